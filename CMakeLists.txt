@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.25)
+project(mrac_arm VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 23)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(MRAC_STRICT "Treat warnings as errors in our own code" OFF)
+option(MRAC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(MRAC_BUILD_TESTS "Build the test suite" ON)
+option(MRAC_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(MracDependencies)
+include(MracTargets)
+include(MracIdl)
+
+if(MRAC_BUILD_TESTS)
+  enable_testing()
+  include(GoogleTest)
+endif()
+
+# Folders follow the data flow (see docs/architecture.md); each one is one idea.
+set(MRAC_SUBDIRS
+  idl
+  libs/common libs/control libs/sim libs/can libs/drive libs/config libs/rt libs/dds
+  libs/planning libs/safety
+  services
+  tests
+)
+foreach(dir IN LISTS MRAC_SUBDIRS)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
