@@ -30,6 +30,11 @@ set(MRAC_SUBDIRS
   services
   tests
 )
+# A partial build (e.g. -DMRAC_ONLY="libs/common;libs/dds;tests") configures only those folders.
+set(MRAC_ONLY "" CACHE STRING "Only configure these top-level folders (empty: all)")
+if(MRAC_ONLY)
+  set(MRAC_SUBDIRS ${MRAC_ONLY})
+endif()
 foreach(dir IN LISTS MRAC_SUBDIRS)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})

@@ -1,0 +1,47 @@
+# Shared by deploy/test.sh and deploy/demo.sh: install what is missing, then build build/.
+# Sourced, not executed.
+
+MRAC_PACKAGES=(
+  g++ cmake make pkg-config
+  libfastrtps-dev libfastcdr-dev fastddsgen
+  libeigen3-dev libspdlog-dev libyaml-cpp-dev libcli11-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  tshark python3-matplotlib iproute2
+)
+
+mrac_missing_packages() {
+  local pkg missing=()
+  for pkg in "${MRAC_PACKAGES[@]}"; do
+    if ! dpkg-query -W -f='${db:Status-Abbrev}' "$pkg" 2>/dev/null | grep -q '^ii'; then
+      missing+=("$pkg")
+    fi
+  done
+  echo "${missing[@]}"
+}
+
+mrac_install_packages() {
+  local missing
+  missing=$(mrac_missing_packages)
+  if [[ -z "$missing" ]]; then
+    return 0
+  fi
+  if [[ $(id -u) -ne 0 ]]; then
+    echo "mrac-arm: missing Debian packages: $missing" >&2
+    echo "Install them with:" >&2
+    echo "  sudo apt-get update && sudo DEBIAN_FRONTEND=noninteractive apt-get install -y $missing" >&2
+    exit 1
+  fi
+  echo "mrac-arm: installing $missing"
+  apt-get update
+  # shellcheck disable=SC2086
+  DEBIAN_FRONTEND=noninteractive apt-get install -y $missing
+}
+
+# Configures (once) and builds the release preset incrementally in build/.
+mrac_build() {
+  local root=$1
+  local strict=OFF
+  [[ "${MRAC_STRICT:-0}" == 1 ]] && strict=ON
+  cmake --preset release -S "$root" -DMRAC_STRICT="$strict" >/dev/null
+  cmake --build --preset release
+}

@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# Installs what is missing (Debian 12), builds build/ and runs every test with ctest.
+# Extra arguments go to ctest, e.g. `deploy/test.sh -L fault` or `-R Dds`.
+# MRAC_STRICT=1 turns warnings into errors (CI does this).
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+# shellcheck source=deploy/lib/setup.sh
+source "$root/deploy/lib/setup.sh"
+
+mrac_install_packages
+start=$(date +%s)
+mrac_build "$root"
+echo "mrac-arm: build took $(( $(date +%s) - start )) s"
+cd "$root/build"
+ctest --output-on-failure -j2 --timeout 600 "$@"

@@ -1,0 +1,70 @@
+#pragma once
+/// One DDS participant per process, created from the project's XML profile.
+/// A missing, unreadable or invalid profile is a hard error: Fast DDS would otherwise fall
+/// back silently to its builtin transports, multicast included.
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include "mrac/common/error.hpp"
+#include "mrac/dds/discovery.hpp"
+#include "mrac/dds/qos.hpp"
+
+namespace mrac::dds {
+
+inline constexpr const char* kParticipantProfile = "mrac_participant";
+inline constexpr std::uint32_t kMaxDomainId = 232;
+
+struct ParticipantConfig {
+  std::string profile_file;   ///< DDS XML profile, e.g. deploy/dds/loopback.xml
+  std::uint32_t domain_id = 0;
+  std::string name;           ///< participant name seen by monitors, e.g. "mrac-joint-2"
+  /// Called from a Fast DDS thread for every participant discovered (not our own).
+  std::function<void(const DiscoveredParticipant&)> on_participant_discovered;
+};
+
+class Participant {
+ public:
+  static Result<std::unique_ptr<Participant>> create(ParticipantConfig config);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  /// The topic `name` of `TypeSupport` (registered once per participant).
+  Result<eprosima::fastdds::dds::Topic*> topic(const std::string& name,
+                                                eprosima::fastdds::dds::TypeSupport type);
+
+  /// Writer/reader QoS of a preset from the profile, with the deadline and lease applied.
+  Result<eprosima::fastdds::dds::DataWriterQos> writer_qos(const TopicQos& qos) const;
+  Result<eprosima::fastdds::dds::DataReaderQos> reader_qos(const TopicQos& qos) const;
+
+  eprosima::fastdds::dds::Publisher* publisher() { return publisher_; }
+  eprosima::fastdds::dds::Subscriber* subscriber() { return subscriber_; }
+  eprosima::fastdds::dds::DomainParticipant* native() { return participant_; }
+  const ParticipantConfig& config() const { return config_; }
+  /// Locators this participant announces (metatraffic and default, unicast and multicast).
+  std::vector<AnnouncedLocator> announced_locators() const;
+
+ private:
+  explicit Participant(ParticipantConfig config);
+
+  ParticipantConfig config_;
+  std::unique_ptr<DiscoveryListener> listener_;
+  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  std::mutex topics_mutex_;  // set-up only
+  std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
+};
+
+}  // namespace mrac::dds

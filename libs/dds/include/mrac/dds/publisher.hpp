@@ -1,0 +1,87 @@
+#pragma once
+/// A typed DDS writer on one topic with a named QoS preset.
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+
+#include "mrac/dds/participant.hpp"
+#include "mrac/dds/topics.hpp"
+
+namespace mrac::dds {
+
+struct PublisherStats {
+  std::uint64_t written = 0;
+  std::uint64_t write_errors = 0;
+  std::int32_t matched = 0;
+};
+
+template <class T>
+class Publisher {
+ public:
+  /// Creates the writer on topic `TopicTraits<T>::kName` (or `topic_name` when given).
+  static Result<std::unique_ptr<Publisher>> create(Participant& participant, const TopicQos& qos,
+                                                   std::string topic_name = TopicTraits<T>::kName) {
+    auto topic = participant.topic(
+        topic_name,
+        eprosima::fastdds::dds::TypeSupport(new typename TopicTraits<T>::PubSubType()));
+    if (!topic) {
+      return std::unexpected(topic.error());
+    }
+    auto writer_qos = participant.writer_qos(qos);
+    if (!writer_qos) {
+      return std::unexpected(writer_qos.error());
+    }
+    std::unique_ptr<Publisher> self(new Publisher(participant));
+    self->writer_ = participant.publisher()->create_datawriter(*topic, *writer_qos,
+                                                               &self->listener_);
+    if (self->writer_ == nullptr) {
+      return fail("cannot create a DDS writer on topic '" + topic_name + "'");
+    }
+    return self;
+  }
+
+  ~Publisher() {
+    if (writer_ != nullptr) {
+      participant_.publisher()->delete_datawriter(writer_);
+    }
+  }
+  Publisher(const Publisher&) = delete;
+  Publisher& operator=(const Publisher&) = delete;
+
+  /// Real-time: no allocation with the preallocated history policy of the loop preset.
+  bool write(const T& sample) noexcept {
+    // Fast DDS takes a non-const pointer but does not modify the sample.
+    const bool ok = writer_->write(const_cast<T*>(&sample));  // NOLINT(cppcoreguidelines-pro-type-const-cast)
+    (ok ? written_ : write_errors_).fetch_add(1, std::memory_order_relaxed);
+    return ok;
+  }
+
+  PublisherStats stats() const noexcept {
+    return {written_.load(std::memory_order_relaxed), write_errors_.load(std::memory_order_relaxed),
+            listener_.matched.load(std::memory_order_relaxed)};
+  }
+  std::int32_t matched() const noexcept { return listener_.matched.load(); }
+
+ private:
+  struct Listener : eprosima::fastdds::dds::DataWriterListener {
+    void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
+                                const eprosima::fastdds::dds::PublicationMatchedStatus& s) override {
+      matched.store(s.current_count);
+    }
+    std::atomic<std::int32_t> matched{0};
+  };
+
+  explicit Publisher(Participant& participant) : participant_(participant) {}
+
+  Participant& participant_;
+  Listener listener_;
+  eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
+  std::atomic<std::uint64_t> written_{0};
+  std::atomic<std::uint64_t> write_errors_{0};
+};
+
+}  // namespace mrac::dds

@@ -1,0 +1,37 @@
+#pragma once
+/// Named QoS presets. Each preset is a data_writer/data_reader profile pair in the DDS XML
+/// profile (deploy/dds/loopback.xml); code adds the per-rate deadline and liveliness lease.
+#include <chrono>
+#include <string>
+
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+
+namespace mrac::dds {
+
+enum class QosPreset {
+  kLoop,     ///< JointState/JointCommand/JointSetpoint: BEST_EFFORT, KEEP_LAST 1, deadline,
+             ///< MANUAL_BY_TOPIC liveliness
+  kState,    ///< SafetyState: RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1, deadline
+  kCommand,  ///< MotionRequest/SafetyCommand: RELIABLE, VOLATILE (no replay to late joiners)
+  kStatus,   ///< ControllerStatus/GatewayStatus: BEST_EFFORT monitoring
+};
+
+/// The XML profile base name of a preset: "loop", "state", "command", "status".
+const char* preset_name(QosPreset preset);
+
+struct TopicQos {
+  QosPreset preset = QosPreset::kStatus;
+  std::chrono::nanoseconds deadline{0};          ///< 0 = none
+  std::chrono::nanoseconds liveliness_lease{0};  ///< 0 = the profile's (infinite)
+};
+
+/// Loop-topic QoS for a control period: deadline = max(3 periods, 3 ms) (the 2.9 deadline
+/// timer rounds down to whole ms) and a MANUAL_BY_TOPIC lease of max(5 periods, 20 ms).
+TopicQos loop_qos(std::chrono::nanoseconds period);
+
+/// Applies the deadline and lease of `qos` on top of a profile's QoS.
+void apply(const TopicQos& qos, eprosima::fastdds::dds::DataWriterQos& writer);
+void apply(const TopicQos& qos, eprosima::fastdds::dds::DataReaderQos& reader);
+
+}  // namespace mrac::dds

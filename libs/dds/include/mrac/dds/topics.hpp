@@ -1,0 +1,35 @@
+#pragma once
+/// The generated topic types and their topic names (the bare type names).
+#include <mrac_msgs/ControllerStatusPubSubTypes.h>
+#include <mrac_msgs/GatewayStatusPubSubTypes.h>
+#include <mrac_msgs/JointCommandPubSubTypes.h>
+#include <mrac_msgs/JointSetpointPubSubTypes.h>
+#include <mrac_msgs/JointStatePubSubTypes.h>
+#include <mrac_msgs/MotionRequestPubSubTypes.h>
+#include <mrac_msgs/SafetyCommandPubSubTypes.h>
+#include <mrac_msgs/SafetyStatePubSubTypes.h>
+
+namespace mrac::dds {
+
+template <class T>
+struct TopicTraits;
+
+#define MRAC_DDS_TOPIC(Type)                                  \
+  template <>                                                 \
+  struct TopicTraits<mrac::msg::Type> {                       \
+    using PubSubType = mrac::msg::Type##PubSubType;           \
+    static constexpr const char* kName = #Type;               \
+  }
+
+MRAC_DDS_TOPIC(JointState);
+MRAC_DDS_TOPIC(JointCommand);
+MRAC_DDS_TOPIC(JointSetpoint);
+MRAC_DDS_TOPIC(ControllerStatus);
+MRAC_DDS_TOPIC(SafetyState);
+MRAC_DDS_TOPIC(MotionRequest);
+MRAC_DDS_TOPIC(SafetyCommand);
+MRAC_DDS_TOPIC(GatewayStatus);
+
+#undef MRAC_DDS_TOPIC
+
+}  // namespace mrac::dds

@@ -1,0 +1,142 @@
+#include "mrac/dds/participant.hpp"
+
+#include <cstdlib>
+#include <fstream>
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+
+namespace mrac::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+namespace {
+
+Result<void> load_profile_file(const std::string& path) {
+  if (path.empty()) {
+    return fail("no DDS profile file given (expected e.g. deploy/dds/loopback.xml)");
+  }
+  std::ifstream file(path);
+  if (!file.good()) {
+    return fail("DDS profile '" + path +
+                "' is missing or unreadable; refusing to start, because Fast DDS would fall "
+                "back to its builtin transports with multicast");
+  }
+  // Never pick up a DEFAULT_FASTRTPS_PROFILES.xml from the working directory.
+  setenv("SKIP_DEFAULT_XML", "1", 1);
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  if (factory->load_XML_profiles_file(path) != ReturnCode_t::RETCODE_OK) {
+    return fail("DDS profile '" + path + "' is not a valid Fast DDS XML profile file");
+  }
+  return {};
+}
+
+}  // namespace
+
+Participant::Participant(ParticipantConfig config) : config_(std::move(config)) {}
+
+Result<std::unique_ptr<Participant>> Participant::create(ParticipantConfig config) {
+  if (config.domain_id > kMaxDomainId) {
+    return fail("DDS domain id " + std::to_string(config.domain_id) + " is out of range [0, " +
+                std::to_string(kMaxDomainId) + "]");
+  }
+  if (auto loaded = load_profile_file(config.profile_file); !loaded) {
+    return std::unexpected(loaded.error());
+  }
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipantQos qos;
+  if (factory->get_participant_qos_from_profile(kParticipantProfile, qos) !=
+      ReturnCode_t::RETCODE_OK) {
+    return fail("DDS profile '" + config.profile_file + "' has no participant profile '" +
+                kParticipantProfile + "'");
+  }
+  if (qos.transport().use_builtin_transports) {
+    return fail("DDS profile '" + config.profile_file +
+                "' enables Fast DDS builtin transports (useBuiltinTransports must be false)");
+  }
+  qos.name(config.name);
+
+  std::unique_ptr<Participant> self(new Participant(std::move(config)));
+  self->listener_ = std::make_unique<DiscoveryListener>(self->config_.on_participant_discovered);
+  self->participant_ = factory->create_participant(
+      static_cast<fdds::DomainId_t>(self->config_.domain_id), qos, self->listener_.get(),
+      fdds::StatusMask::none());
+  if (self->participant_ == nullptr) {
+    return fail("cannot create a DDS participant on domain " +
+                std::to_string(self->config_.domain_id) + " with profile '" +
+                self->config_.profile_file + "'");
+  }
+  self->publisher_ = self->participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  self->subscriber_ = self->participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (self->publisher_ == nullptr || self->subscriber_ == nullptr) {
+    return fail("cannot create the DDS publisher/subscriber entities");
+  }
+  return self;
+}
+
+Participant::~Participant() {
+  if (participant_ != nullptr) {
+    participant_->delete_contained_entities();
+    fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  }
+}
+
+Result<fdds::Topic*> Participant::topic(const std::string& name, fdds::TypeSupport type) {
+  std::lock_guard lock(topics_mutex_);
+  if (auto it = topics_.find(name); it != topics_.end()) {
+    return it->second;
+  }
+  if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
+    return fail("cannot register DDS type '" + type.get_type_name() + "'");
+  }
+  fdds::Topic* topic = participant_->create_topic(name, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  if (topic == nullptr) {
+    return fail("cannot create DDS topic '" + name + "'");
+  }
+  topics_.emplace(name, topic);
+  return topic;
+}
+
+Result<fdds::DataWriterQos> Participant::writer_qos(const TopicQos& qos) const {
+  fdds::DataWriterQos out;
+  const std::string profile = std::string(preset_name(qos.preset)) + "_writer";
+  if (publisher_->get_datawriter_qos_from_profile(profile, out) != ReturnCode_t::RETCODE_OK) {
+    return fail("DDS profile '" + config_.profile_file + "' has no data_writer profile '" +
+                profile + "'");
+  }
+  apply(qos, out);
+  return out;
+}
+
+Result<fdds::DataReaderQos> Participant::reader_qos(const TopicQos& qos) const {
+  fdds::DataReaderQos out;
+  const std::string profile = std::string(preset_name(qos.preset)) + "_reader";
+  if (subscriber_->get_datareader_qos_from_profile(profile, out) != ReturnCode_t::RETCODE_OK) {
+    return fail("DDS profile '" + config_.profile_file + "' has no data_reader profile '" +
+                profile + "'");
+  }
+  apply(qos, out);
+  return out;
+}
+
+std::vector<AnnouncedLocator> Participant::announced_locators() const {
+  std::vector<AnnouncedLocator> out;
+  const auto qos = participant_->get_qos();
+  const auto& builtin = qos.wire_protocol().builtin;
+  for (const auto& l : builtin.metatrafficUnicastLocatorList) {
+    out.push_back(describe_locator("metatraffic_unicast", l));
+  }
+  for (const auto& l : builtin.metatrafficMulticastLocatorList) {
+    out.push_back(describe_locator("metatraffic_multicast", l));
+  }
+  for (const auto& l : qos.wire_protocol().default_unicast_locator_list) {
+    out.push_back(describe_locator("default_unicast", l));
+  }
+  for (const auto& l : qos.wire_protocol().default_multicast_locator_list) {
+    out.push_back(describe_locator("default_multicast", l));
+  }
+  return out;
+}
+
+}  // namespace mrac::dds

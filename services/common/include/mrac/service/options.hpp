@@ -1,0 +1,40 @@
+#pragma once
+/// Command-line options every service shares: --root, --domain, --dds-profile, --log-file,
+/// --log-level.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "mrac/common/error.hpp"
+
+namespace mrac::service {
+
+inline constexpr const char* kDefaultDdsProfile = "deploy/dds/loopback.xml";
+
+struct CommonOptions {
+  std::string root;                            ///< repository root ("" = from the executable)
+  std::uint32_t domain_id = 0;                 ///< DDS domain
+  std::string dds_profile = kDefaultDdsProfile;  ///< relative paths resolve against the root
+  std::string log_file;                        ///< "" = stderr only
+  std::string log_level = "info";
+};
+
+void add_common_options(CLI::App& app, CommonOptions& options);
+
+/// Parses argv; prints help or a clear error. Returns the exit code to use when main must
+/// return now (help: 0, bad arguments: 2), or -1 to go on.
+int parse_cli(CLI::App& app, int argc, char** argv);
+
+/// The root folder and the absolute DDS profile path.
+struct ResolvedPaths {
+  std::filesystem::path root;
+  std::filesystem::path dds_profile;
+};
+Result<ResolvedPaths> resolve_paths(const CommonOptions& options);
+
+/// Sets up logging for `process_name`; returns the exit code on error (1) or -1.
+int init_logging(const std::string& process_name, const CommonOptions& options);
+
+}  // namespace mrac::service

@@ -1,0 +1,46 @@
+#include "mrac/service/options.hpp"
+
+#include <cstdio>
+
+#include "mrac/common/logging.hpp"
+#include "mrac/service/paths.hpp"
+
+namespace mrac::service {
+
+void add_common_options(CLI::App& app, CommonOptions& options) {
+  app.add_option("--root", options.root, "Repository root (default: found from the executable)");
+  app.add_option("--domain", options.domain_id, "DDS domain id")->check(CLI::Range(0, 232));
+  app.add_option("--dds-profile", options.dds_profile,
+                 "Fast DDS XML profile (default: deploy/dds/loopback.xml)");
+  app.add_option("--log-file", options.log_file, "Also log to this file");
+  app.add_option("--log-level", options.log_level, "trace, debug, info, warn, error")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
+}
+
+int parse_cli(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  return -1;
+}
+
+Result<ResolvedPaths> resolve_paths(const CommonOptions& options) {
+  auto root = project_root(options.root);
+  if (!root) {
+    return std::unexpected(root.error());
+  }
+  return ResolvedPaths{*root, resolve(*root, options.dds_profile)};
+}
+
+int init_logging(const std::string& process_name, const CommonOptions& options) {
+  if (auto ok = setup_logging(process_name, options.log_file, options.log_level); !ok) {
+    std::fprintf(stderr, "%s: %s\n", process_name.c_str(), ok.error().message.c_str());
+    return 1;
+  }
+  return -1;
+}
+
+}  // namespace mrac::service

@@ -1,0 +1,114 @@
+#include "process.hpp"
+
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+namespace mrac::test {
+
+ChildProcess ChildProcess::start(const std::vector<std::string>& argv,
+                                 const std::string& log_path) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int fd = open(log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+    if (fd >= 0) {
+      dup2(fd, STDOUT_FILENO);
+      dup2(fd, STDERR_FILENO);
+      close(fd);
+    }
+    std::vector<char*> args;
+    for (const auto& a : argv) {
+      args.push_back(const_cast<char*>(a.c_str()));  // NOLINT: execv's signature
+    }
+    args.push_back(nullptr);
+    execv(args[0], args.data());
+    _exit(127);
+  }
+  return ChildProcess(pid);
+}
+
+ChildProcess::ChildProcess(ChildProcess&& other) noexcept
+    : pid_(other.pid_), exit_code_(other.exit_code_) {
+  other.pid_ = -1;
+}
+
+ChildProcess::~ChildProcess() {
+  if (pid_ > 0 && !exit_code_) {
+    ::kill(pid_, SIGKILL);
+    int status = 0;
+    waitpid(pid_, &status, 0);
+  }
+}
+
+std::optional<int> ChildProcess::wait_for(std::chrono::milliseconds timeout) {
+  if (exit_code_) {
+    return exit_code_;
+  }
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (true) {
+    int status = 0;
+    const pid_t r = waitpid(pid_, &status, WNOHANG);
+    if (r == pid_) {
+      exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      return exit_code_;
+    }
+    if (std::chrono::steady_clock::now() >= deadline) {
+      return std::nullopt;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
+void ChildProcess::signal(int signal_number) const {
+  if (pid_ > 0 && !exit_code_) {
+    ::kill(pid_, signal_number);
+  }
+}
+
+int ChildProcess::stop(std::chrono::milliseconds grace) {
+  signal(SIGTERM);
+  if (auto code = wait_for(grace)) {
+    return *code;
+  }
+  signal(SIGKILL);
+  return wait_for(std::chrono::milliseconds(5000)).value_or(-1);
+}
+
+bool ChildProcess::running() { return !wait_for(std::chrono::milliseconds(0)).has_value(); }
+
+RunResult run(const std::vector<std::string>& argv, std::chrono::milliseconds timeout,
+              const std::string& log_path) {
+  std::filesystem::remove(log_path);
+  auto child = ChildProcess::start(argv, log_path);
+  RunResult result;
+  auto code = child.wait_for(timeout);
+  result.exit_code = code ? *code : child.stop();
+  result.output = read_file(log_path);
+  return result;
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string scratch_dir(const std::string& test_name) {
+  const auto dir = std::filesystem::path(MRAC_BIN_DIR).parent_path() / "test-out" / test_name;
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+unsigned test_domain_id(unsigned salt) {
+  // Spread over 100-199 by PID so parallel ctest processes rarely collide.
+  return 100U + (static_cast<unsigned>(getpid()) * 7U + salt) % 100U;
+}
+
+}  // namespace mrac::test

@@ -1,0 +1,53 @@
+#pragma once
+/// Test helper: start a real process, wait for it with a bound, stop it by PID.
+#include <sys/types.h>
+
+#include <chrono>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace mrac::test {
+
+class ChildProcess {
+ public:
+  /// Starts `argv[0]` with `argv`; stdout and stderr go to `log_path` (appended).
+  static ChildProcess start(const std::vector<std::string>& argv, const std::string& log_path);
+  ~ChildProcess();  // SIGKILLs the child if it still runs
+  ChildProcess(ChildProcess&& other) noexcept;
+  ChildProcess& operator=(ChildProcess&&) = delete;
+  ChildProcess(const ChildProcess&) = delete;
+
+  pid_t pid() const { return pid_; }
+  /// Waits up to `timeout`; the exit code (128 + signal when killed), or nullopt on timeout.
+  std::optional<int> wait_for(std::chrono::milliseconds timeout);
+  /// Sends `signal_number` to the child's PID.
+  void signal(int signal_number) const;
+  /// SIGTERM, then SIGKILL after `grace`; returns the exit code.
+  int stop(std::chrono::milliseconds grace = std::chrono::milliseconds(3000));
+  bool running();
+
+ private:
+  explicit ChildProcess(pid_t pid) : pid_(pid) {}
+  pid_t pid_ = -1;
+  std::optional<int> exit_code_;
+};
+
+/// Runs a command to completion (bounded); returns exit code and combined output.
+struct RunResult {
+  int exit_code = -1;
+  std::string output;
+};
+RunResult run(const std::vector<std::string>& argv, std::chrono::milliseconds timeout,
+              const std::string& log_path);
+
+/// Reads a whole file ("" if missing).
+std::string read_file(const std::string& path);
+
+/// A per-test scratch folder under the build tree's test output.
+std::string scratch_dir(const std::string& test_name);
+
+/// A DDS domain id unique to this test process, so that tests can run side by side.
+unsigned test_domain_id(unsigned salt = 0);
+
+}  // namespace mrac::test

@@ -1,0 +1,2 @@
+mrac_add_test(participant_test SOURCES participant_test.cpp DEPS mrac_dds LABELS unit TIMEOUT 60)
+mrac_add_test(qos_test SOURCES qos_test.cpp DEPS mrac_dds)

@@ -1,0 +1,40 @@
+#include "mrac/dds/qos.hpp"
+
+#include <gtest/gtest.h>
+
+namespace mrac::dds {
+namespace {
+
+using namespace std::chrono_literals;
+
+TEST(Qos, LoopQosAt100HzUsesThreePeriodsAndTwentyMsLeaseFloor) {
+  const auto qos = loop_qos(10ms);
+  EXPECT_EQ(qos.preset, QosPreset::kLoop);
+  EXPECT_EQ(qos.deadline, 30ms);
+  EXPECT_EQ(qos.liveliness_lease, 50ms);
+}
+
+TEST(Qos, LoopQosAt1kHzKeepsDeadlineAboveTimerResolution) {
+  const auto qos = loop_qos(1ms);
+  EXPECT_EQ(qos.deadline, 3ms);
+  EXPECT_EQ(qos.liveliness_lease, 20ms);
+}
+
+TEST(Qos, ApplySetsDeadlineAndLease) {
+  eprosima::fastdds::dds::DataReaderQos reader;
+  TopicQos qos{QosPreset::kLoop, 30ms, 50ms};
+  apply(qos, reader);
+  EXPECT_EQ(reader.deadline().period.seconds, 0);
+  EXPECT_EQ(reader.deadline().period.nanosec, 30'000'000u);
+  EXPECT_EQ(reader.liveliness().lease_duration.nanosec, 50'000'000u);
+}
+
+TEST(Qos, PresetNamesMatchProfileNames) {
+  EXPECT_STREQ(preset_name(QosPreset::kLoop), "loop");
+  EXPECT_STREQ(preset_name(QosPreset::kState), "state");
+  EXPECT_STREQ(preset_name(QosPreset::kCommand), "command");
+  EXPECT_STREQ(preset_name(QosPreset::kStatus), "status");
+}
+
+}  // namespace
+}  // namespace mrac::dds
