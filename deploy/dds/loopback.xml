@@ -6,7 +6,7 @@
     no multicast locator anywhere.
   - QoS presets used by libs/dds (deadline and liveliness lease are set per rate in code):
     loop_writer/loop_reader, state_writer/state_reader, command_writer/command_reader,
-    status_writer/status_reader.
+    status_writer/status_reader, record_reader.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
@@ -139,6 +139,17 @@
       </qos>
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
+      </topic>
+    </data_reader>
+
+    <!-- Recorder readers of loop and status topics: keep a burst, never drop on a slow flush. -->
+    <data_reader profile_name="record_reader">
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
       </topic>
     </data_reader>
   </profiles>

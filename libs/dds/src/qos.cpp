@@ -33,6 +33,8 @@ const char* preset_name(QosPreset preset) {
       return "command";
     case QosPreset::kStatus:
       return "status";
+    case QosPreset::kRecord:
+      return "record";
   }
   return "status";
 }

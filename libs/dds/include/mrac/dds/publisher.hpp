@@ -1,6 +1,8 @@
 #pragma once
 /// A typed DDS writer on one topic with a named QoS preset.
 #include <atomic>
+#include <chrono>
+#include <thread>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -65,6 +67,28 @@ class Publisher {
             listener_.matched.load(std::memory_order_relaxed)};
   }
   std::int32_t matched() const noexcept { return listener_.matched.load(); }
+
+  /// Set-up/CLI use: waits until `count` readers matched, up to `timeout`.
+  bool wait_for_matched(std::int32_t count, std::chrono::milliseconds timeout) const {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (matched() < count) {
+      if (std::chrono::steady_clock::now() >= end) {
+        return false;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return true;
+  }
+
+  /// RELIABLE topics: waits until every matched reader acknowledged what was written.
+  bool wait_for_acknowledgments(std::chrono::milliseconds timeout) {
+    const auto sec = std::chrono::duration_cast<std::chrono::seconds>(timeout);
+    const eprosima::fastrtps::Duration_t max_wait(
+        static_cast<std::int32_t>(sec.count()),
+        static_cast<std::uint32_t>(std::chrono::nanoseconds(timeout - sec).count()));
+    return writer_->wait_for_acknowledgments(max_wait) ==
+           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+  }
 
  private:
   struct Listener : eprosima::fastdds::dds::DataWriterListener {

@@ -15,6 +15,7 @@ enum class QosPreset {
   kState,    ///< SafetyState: RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1, deadline
   kCommand,  ///< MotionRequest/SafetyCommand: RELIABLE, VOLATILE (no replay to late joiners)
   kStatus,   ///< ControllerStatus/GatewayStatus: BEST_EFFORT monitoring
+  kRecord,   ///< recorder readers of loop/status topics: BEST_EFFORT, KEEP_LAST 64, no deadline
 };
 
 /// The XML profile base name of a preset: "loop", "state", "command", "status".
