@@ -60,10 +60,11 @@ function(mrac_add_executable target)
   endif()
 endfunction()
 
-# mrac_add_test(<name> SOURCES ... [DEPS ...] [LABELS ...])
-# One GoogleTest executable; its tests are discovered when ctest runs.
+# mrac_add_test(<name> SOURCES ... [DEPS ...] [LABELS ...] [TIMEOUT s] [RUN_SERIAL])
+# One GoogleTest executable; its tests are discovered when ctest runs. RUN_SERIAL keeps
+# timing-sensitive tests (real-time deadlines) from sharing the 2 cores with other tests.
 function(mrac_add_test name)
-  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "RUN_SERIAL" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
   if(NOT MRAC_BUILD_TESTS)
     return()
   endif()
@@ -82,9 +83,13 @@ function(mrac_add_test name)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   target_compile_definitions(${name} PRIVATE
     MRAC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" MRAC_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+  set(serial FALSE)
+  if(ARG_RUN_SERIAL)
+    set(serial TRUE)
+  endif()
   gtest_discover_tests(${name}
     DISCOVERY_MODE PRE_TEST
-    PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT})
+    PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT} RUN_SERIAL ${serial})
 endfunction()
 
 # mrac_add_benchmark(<name> SOURCES ... DEPS ...)

@@ -101,7 +101,9 @@ std::string read_file(const std::string& path) {
 }
 
 std::string scratch_dir(const std::string& test_name) {
+  // Fresh for every run, so that logs of earlier runs never mix in.
   const auto dir = std::filesystem::path(MRAC_BIN_DIR).parent_path() / "test-out" / test_name;
+  std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir.string();
 }

@@ -98,6 +98,32 @@ Result<fdds::Topic*> Participant::topic(const std::string& name, fdds::TypeSuppo
   return topic;
 }
 
+Result<fdds::TopicDescription*> Participant::filtered_topic(
+    const std::string& topic_name, fdds::TypeSupport type, const std::string& expression,
+    const std::vector<std::string>& parameters) {
+  auto base = topic(topic_name, std::move(type));
+  if (!base) {
+    return std::unexpected(base.error());
+  }
+  std::string name = topic_name + "|" + expression;
+  for (const auto& p : parameters) {
+    name += "|" + p;
+  }
+  std::lock_guard lock(topics_mutex_);
+  if (auto it = filtered_.find(name); it != filtered_.end()) {
+    return it->second;
+  }
+  auto* filtered = participant_->create_contentfilteredtopic(
+      "mrac_filtered_" + std::to_string(filtered_.size()) + "_" + topic_name, *base, expression,
+      parameters);
+  if (filtered == nullptr) {
+    return fail("cannot create a content filter '" + expression + "' on topic '" + topic_name +
+                "'");
+  }
+  filtered_.emplace(name, filtered);
+  return filtered;
+}
+
 Result<fdds::DataWriterQos> Participant::writer_qos(const TopicQos& qos) const {
   fdds::DataWriterQos out;
   const std::string profile = std::string(preset_name(qos.preset)) + "_writer";

@@ -13,6 +13,7 @@
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/ContentFilteredTopic.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
@@ -44,6 +45,12 @@ class Participant {
   Result<eprosima::fastdds::dds::Topic*> topic(const std::string& name,
                                                 eprosima::fastdds::dds::TypeSupport type);
 
+  /// A content-filtered view of `topic_name` (e.g. "joint_id = %0" with {"2"}): the reader
+  /// then sees only the matching instances.
+  Result<eprosima::fastdds::dds::TopicDescription*> filtered_topic(
+      const std::string& topic_name, eprosima::fastdds::dds::TypeSupport type,
+      const std::string& expression, const std::vector<std::string>& parameters);
+
   /// Writer/reader QoS of a preset from the profile, with the deadline and lease applied.
   Result<eprosima::fastdds::dds::DataWriterQos> writer_qos(const TopicQos& qos) const;
   Result<eprosima::fastdds::dds::DataReaderQos> reader_qos(const TopicQos& qos) const;
@@ -65,6 +72,7 @@ class Participant {
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   std::mutex topics_mutex_;  // set-up only
   std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
+  std::map<std::string, eprosima::fastdds::dds::ContentFilteredTopic*> filtered_;
 };
 
 }  // namespace mrac::dds

@@ -7,6 +7,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
@@ -44,15 +45,31 @@ struct SubscriberCallbacks {
   std::function<void(std::int32_t alive, std::int32_t not_alive)> on_liveliness_changed;
 };
 
+/// A reader-side content filter, e.g. {"joint_id = %0", {"2"}}.
+struct ContentFilter {
+  std::string expression;
+  std::vector<std::string> parameters;
+};
+
 template <class T>
 class Subscriber {
  public:
   static Result<std::unique_ptr<Subscriber>> create(Participant& participant, const TopicQos& qos,
                                                     SubscriberCallbacks<T> callbacks,
+                                                    const ContentFilter& filter = {},
                                                     std::string topic_name = TopicTraits<T>::kName) {
-    auto topic = participant.topic(
-        topic_name,
-        eprosima::fastdds::dds::TypeSupport(new typename TopicTraits<T>::PubSubType()));
+    eprosima::fastdds::dds::TypeSupport type(new typename TopicTraits<T>::PubSubType());
+    Result<eprosima::fastdds::dds::TopicDescription*> topic = fail("no topic");
+    if (filter.expression.empty()) {
+      auto plain = participant.topic(topic_name, type);
+      if (plain) {
+        topic = *plain;
+      } else {
+        topic = std::unexpected(plain.error());
+      }
+    } else {
+      topic = participant.filtered_topic(topic_name, type, filter.expression, filter.parameters);
+    }
     if (!topic) {
       return std::unexpected(topic.error());
     }
