@@ -1,0 +1,45 @@
+#pragma once
+/// The safety vocabulary shared by the supervisor, the gateway and the planner
+/// (values as on the SafetyState topic, docs/topics.md and docs/safety.md).
+#include <cstdint>
+
+namespace mrac::safety {
+
+enum class SafetyStateId : std::uint8_t {
+  kInit = 0,
+  kReady = 1,
+  kRunning = 2,
+  kStopping = 3,
+  kStopped = 4,
+  kFault = 5,
+};
+
+/// IEC 60204-1 stop categories; kNone while no stop is active.
+enum class StopCategory : std::uint8_t { kCat0 = 0, kCat1 = 1, kCat2 = 2, kNone = 255 };
+
+enum class Reason : std::uint32_t {
+  kNone = 0,
+  kStopRequested = 1,
+  kGatewaySilent = 2,
+  kControllerSilent = 3,
+  kPlannerSilent = 4,
+  kPositionLimit = 5,
+  kVelocityLimit = 6,
+  kFollowingError = 7,
+  kSaturation = 8,
+  kNonFinite = 9,
+  kDriveFault = 10,
+  kBusFault = 11,
+  kGatewayStopped = 12,
+};
+
+const char* to_string(SafetyStateId state) noexcept;
+const char* to_string(Reason reason) noexcept;
+
+/// True in states where motion must not continue (a stop is being executed or done).
+constexpr bool is_stop_state(SafetyStateId s) noexcept {
+  return s == SafetyStateId::kStopping || s == SafetyStateId::kStopped ||
+         s == SafetyStateId::kFault;
+}
+
+}  // namespace mrac::safety

@@ -1,0 +1,86 @@
+#pragma once
+/// The safety state machine: INIT -> READY -> RUNNING -> STOPPING -> STOPPED | FAULT (latched
+/// until a reset). Pure: inputs are plain values with monotonic time in ns, no I/O.
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "mrac/safety/safety_types.hpp"
+
+namespace mrac::safety {
+
+inline constexpr int kJointCount = 4;
+
+struct JointLimits {
+  double min_position_rad = 0.0;
+  double max_position_rad = 0.0;
+  double max_velocity_rad_s = 0.0;
+};
+
+struct SupervisorConfig {
+  std::array<JointLimits, kJointCount> limits{};
+  double max_following_error_rad = 0.0873;  ///< 5 deg
+  std::int64_t silence_timeout_ns = 50'000'000;  ///< a loop writer silent this long is dead
+  std::int64_t saturation_timeout_ns = 2'000'000'000;
+  std::int64_t stop_timeout_ns = 3'000'000'000;  ///< STOPPING -> STOPPED at the latest
+  bool auto_run = true;  ///< READY -> RUNNING without a command (after INIT or a reset)
+  StopCategory fault_category = StopCategory::kCat1;
+};
+
+struct JointStateInput {
+  int joint_id = 0;  ///< 1-4
+  std::uint64_t seq = 0;
+  double position_rad = 0, velocity_rad_s = 0, voltage_v = 0;
+  std::uint8_t drive_state = 255;  ///< CiA 402 state number (docs/topics.md), 7 = fault
+  bool all_enabled = false;
+};
+
+struct Verdict {
+  SafetyStateId state = SafetyStateId::kInit;
+  StopCategory category = StopCategory::kNone;
+  Reason reason = Reason::kNone;
+  int offending_joint = 0;
+  std::string text;
+};
+
+class Supervisor {
+ public:
+  explicit Supervisor(const SupervisorConfig& config);
+
+  void on_joint_state(const JointStateInput& input, std::int64_t now_ns);
+  void on_setpoint(int joint_id, double position_rad, double velocity_rad_s,
+                   double acceleration_rad_s2, std::int64_t now_ns);
+  void on_command(int joint_id, double voltage_v, bool saturated, std::int64_t now_ns);
+  /// A drive fault seen by the gateway (EMCY code or fault statusword) on `joint_id`.
+  void on_drive_fault(int joint_id, std::uint16_t emcy_code, std::int64_t now_ns);
+  void request_stop(StopCategory category, std::int64_t now_ns);
+  void request_reset(std::int64_t now_ns);
+  /// Evaluates the timers (silence, saturation, stop completion). Call periodically.
+  void tick(std::int64_t now_ns);
+
+  const Verdict& verdict() const { return verdict_; }
+  /// Increments on every state change (the topic counter also counts periodic publications).
+  std::uint64_t changes() const { return changes_; }
+
+ private:
+  struct Watch {
+    std::int64_t state_ns = -1, setpoint_ns = -1, command_ns = -1, saturated_since_ns = -1;
+    double position_rad = 0, velocity_rad_s = 0, setpoint_rad = 0;
+    bool have_setpoint = false, enabled = false, drive_fault = false;
+  };
+
+  void raise(Reason reason, int joint_id, const std::string& text, std::int64_t now_ns);
+  void enter(SafetyStateId state, StopCategory category, Reason reason, int joint,
+             std::string text, std::int64_t now_ns);
+  bool all_alive(std::int64_t now_ns, Reason* why, int* joint) const;
+  bool any_enabled() const;
+
+  SupervisorConfig config_;
+  std::array<Watch, kJointCount> watch_{};
+  Verdict verdict_;
+  std::uint64_t changes_ = 0;
+  std::int64_t entered_ns_ = 0;
+  bool fault_pending_ = false;  ///< FAULT entered while the stop executes
+};
+
+}  // namespace mrac::safety

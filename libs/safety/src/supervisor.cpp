@@ -1,0 +1,249 @@
+#include "mrac/safety/supervisor.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace mrac::safety {
+namespace {
+
+constexpr std::uint8_t kOperationEnabled = 4;
+constexpr std::uint8_t kFaultReactionActive = 6;
+constexpr std::uint8_t kFault = 7;
+
+bool valid_joint(int joint_id) { return joint_id >= 1 && joint_id <= kJointCount; }
+
+std::string joint_text(int joint_id, const std::string& what) {
+  return "joint " + std::to_string(joint_id) + ": " + what;
+}
+
+std::string number(double v) {
+  std::ostringstream out;
+  out.precision(4);
+  out << v;
+  return out.str();
+}
+
+}  // namespace
+
+Supervisor::Supervisor(const SupervisorConfig& config) : config_(config) {
+  verdict_.text = "waiting for every process";
+}
+
+void Supervisor::on_joint_state(const JointStateInput& in, std::int64_t now_ns) {
+  if (!valid_joint(in.joint_id)) {
+    return;
+  }
+  Watch& w = watch_[static_cast<std::size_t>(in.joint_id - 1)];
+  w.state_ns = now_ns;
+  if (!std::isfinite(in.position_rad) || !std::isfinite(in.velocity_rad_s) ||
+      !std::isfinite(in.voltage_v)) {
+    raise(Reason::kNonFinite, in.joint_id, joint_text(in.joint_id, "non-finite JointState"),
+          now_ns);
+    return;
+  }
+  w.position_rad = in.position_rad;
+  w.velocity_rad_s = in.velocity_rad_s;
+  w.enabled = in.drive_state == kOperationEnabled;
+  const auto& lim = config_.limits[static_cast<std::size_t>(in.joint_id - 1)];
+  if (in.drive_state == kFault || in.drive_state == kFaultReactionActive) {
+    if (!w.drive_fault) {
+      w.drive_fault = true;
+      raise(Reason::kDriveFault, in.joint_id, joint_text(in.joint_id, "drive in fault"), now_ns);
+    }
+    return;
+  }
+  if (in.position_rad < lim.min_position_rad || in.position_rad > lim.max_position_rad) {
+    raise(Reason::kPositionLimit, in.joint_id,
+          joint_text(in.joint_id, "position " + number(in.position_rad) + " rad outside [" +
+                                      number(lim.min_position_rad) + ", " +
+                                      number(lim.max_position_rad) + "]"),
+          now_ns);
+    return;
+  }
+  if (std::abs(in.velocity_rad_s) > lim.max_velocity_rad_s) {
+    raise(Reason::kVelocityLimit, in.joint_id,
+          joint_text(in.joint_id, "velocity " + number(in.velocity_rad_s) + " rad/s over " +
+                                      number(lim.max_velocity_rad_s)),
+          now_ns);
+    return;
+  }
+  if (verdict_.state == SafetyStateId::kRunning && w.enabled && in.all_enabled &&
+      w.have_setpoint) {
+    const double error = in.position_rad - w.setpoint_rad;
+    if (std::abs(error) > config_.max_following_error_rad) {
+      raise(Reason::kFollowingError, in.joint_id,
+            joint_text(in.joint_id, "following error " + number(error) + " rad over " +
+                                        number(config_.max_following_error_rad)),
+            now_ns);
+    }
+  }
+}
+
+void Supervisor::on_setpoint(int joint_id, double position_rad, double velocity_rad_s,
+                             double acceleration_rad_s2, std::int64_t now_ns) {
+  if (!valid_joint(joint_id)) {
+    return;
+  }
+  Watch& w = watch_[static_cast<std::size_t>(joint_id - 1)];
+  if (!std::isfinite(position_rad) || !std::isfinite(velocity_rad_s) ||
+      !std::isfinite(acceleration_rad_s2)) {
+    raise(Reason::kNonFinite, joint_id, joint_text(joint_id, "non-finite JointSetpoint"), now_ns);
+    return;
+  }
+  w.setpoint_ns = now_ns;
+  w.setpoint_rad = position_rad;
+  w.have_setpoint = true;
+}
+
+void Supervisor::on_command(int joint_id, double voltage_v, bool saturated, std::int64_t now_ns) {
+  if (!valid_joint(joint_id)) {
+    return;
+  }
+  Watch& w = watch_[static_cast<std::size_t>(joint_id - 1)];
+  if (!std::isfinite(voltage_v)) {
+    raise(Reason::kNonFinite, joint_id, joint_text(joint_id, "non-finite JointCommand"), now_ns);
+    return;
+  }
+  w.command_ns = now_ns;
+  if (saturated && w.enabled) {
+    if (w.saturated_since_ns < 0) {
+      w.saturated_since_ns = now_ns;
+    }
+  } else {
+    w.saturated_since_ns = -1;
+  }
+}
+
+void Supervisor::on_drive_fault(int joint_id, std::uint16_t emcy_code, std::int64_t now_ns) {
+  std::ostringstream text;
+  text << "EMCY 0x" << std::hex << emcy_code;
+  raise(Reason::kDriveFault, joint_id, joint_text(joint_id, text.str()), now_ns);
+}
+
+void Supervisor::request_stop(StopCategory category, std::int64_t now_ns) {
+  if (verdict_.state == SafetyStateId::kFault || verdict_.state == SafetyStateId::kStopped) {
+    return;
+  }
+  enter(SafetyStateId::kStopping, category, Reason::kStopRequested, 0, "stop requested", now_ns);
+}
+
+void Supervisor::request_reset(std::int64_t now_ns) {
+  if (verdict_.state != SafetyStateId::kFault && verdict_.state != SafetyStateId::kStopped) {
+    return;
+  }
+  for (auto& w : watch_) {
+    w.drive_fault = false;
+    w.saturated_since_ns = -1;
+  }
+  enter(SafetyStateId::kReady, StopCategory::kNone, Reason::kNone, 0, "reset", now_ns);
+}
+
+void Supervisor::tick(std::int64_t now_ns) {
+  Reason why = Reason::kNone;
+  int joint = 0;
+  switch (verdict_.state) {
+    case SafetyStateId::kInit:
+      if (all_alive(now_ns, &why, &joint)) {
+        enter(SafetyStateId::kReady, StopCategory::kNone, Reason::kNone, 0, "every process alive",
+              now_ns);
+      }
+      break;
+    case SafetyStateId::kReady:
+      if (!all_alive(now_ns, &why, &joint)) {
+        enter(SafetyStateId::kInit, StopCategory::kNone, why, joint, "waiting for every process",
+              now_ns);
+      } else if (config_.auto_run) {
+        enter(SafetyStateId::kRunning, StopCategory::kNone, Reason::kNone, 0, "running", now_ns);
+      }
+      break;
+    case SafetyStateId::kRunning:
+      if (!all_alive(now_ns, &why, &joint)) {
+        raise(why, joint, joint == 0 ? to_string(why) : joint_text(joint, to_string(why)), now_ns);
+        break;
+      }
+      for (int j = 1; j <= kJointCount; ++j) {
+        const Watch& w = watch_[static_cast<std::size_t>(j - 1)];
+        if (w.saturated_since_ns >= 0 &&
+            now_ns - w.saturated_since_ns > config_.saturation_timeout_ns) {
+          raise(Reason::kSaturation, j, joint_text(j, to_string(Reason::kSaturation)), now_ns);
+          break;
+        }
+      }
+      break;
+    case SafetyStateId::kStopping:
+      if (!any_enabled() || now_ns - entered_ns_ > config_.stop_timeout_ns) {
+        enter(SafetyStateId::kStopped, verdict_.category, verdict_.reason, verdict_.offending_joint,
+              verdict_.text, now_ns);
+      }
+      break;
+    case SafetyStateId::kStopped:
+    case SafetyStateId::kFault:
+      break;
+  }
+}
+
+void Supervisor::raise(Reason reason, int joint_id, const std::string& text, std::int64_t now_ns) {
+  if (verdict_.state == SafetyStateId::kFault) {
+    return;  // latched: the first cause stays
+  }
+  if (verdict_.state == SafetyStateId::kInit || verdict_.state == SafetyStateId::kReady) {
+    if (reason == Reason::kGatewaySilent || reason == Reason::kControllerSilent ||
+        reason == Reason::kPlannerSilent) {
+      return;  // not everyone is up yet: that is what INIT waits for
+    }
+  }
+  enter(SafetyStateId::kFault, config_.fault_category, reason, joint_id, text, now_ns);
+}
+
+void Supervisor::enter(SafetyStateId state, StopCategory category, Reason reason, int joint,
+                       std::string text, std::int64_t now_ns) {
+  verdict_.state = state;
+  verdict_.category = category;
+  verdict_.reason = reason;
+  verdict_.offending_joint = joint;
+  verdict_.text = std::move(text);
+  entered_ns_ = now_ns;
+  ++changes_;
+}
+
+bool Supervisor::all_alive(std::int64_t now_ns, Reason* why, int* joint) const {
+  const auto silent = [&](std::int64_t t) {
+    return t < 0 || now_ns - t > config_.silence_timeout_ns;
+  };
+  int silent_states = 0;
+  for (const auto& w : watch_) {
+    silent_states += silent(w.state_ns) ? 1 : 0;
+  }
+  if (silent_states > 0) {
+    *why = Reason::kGatewaySilent;
+    *joint = 0;
+    return false;
+  }
+  for (int j = 1; j <= kJointCount; ++j) {
+    const Watch& w = watch_[static_cast<std::size_t>(j - 1)];
+    if (silent(w.command_ns)) {
+      *why = Reason::kControllerSilent;
+      *joint = j;
+      return false;
+    }
+  }
+  for (const auto& w : watch_) {
+    if (silent(w.setpoint_ns)) {
+      *why = Reason::kPlannerSilent;
+      *joint = 0;
+      return false;
+    }
+  }
+  return true;
+}
+
+bool Supervisor::any_enabled() const {
+  for (const auto& w : watch_) {
+    if (w.enabled) {
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace mrac::safety
