@@ -7,14 +7,10 @@
 namespace mrac::config {
 namespace {
 
-std::string format_number(double v) {
-  std::ostringstream out;
-  out << v;
-  return out.str();
-}
-
 std::string range_text(double min, double max) {
-  return "[" + format_number(min) + ", " + format_number(max) + "]";
+  std::ostringstream out;
+  out << "[" << min << ", " << max << "]";
+  return out.str();
 }
 
 }  // namespace
