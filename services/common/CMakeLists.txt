@@ -1,6 +1,6 @@
 mrac_add_library(service
-  SOURCES src/paths.cpp src/options.cpp src/signals.cpp
-  DEPS mrac_common mrac_logging CLI11::CLI11)
+  SOURCES src/paths.cpp src/options.cpp src/signals.cpp src/rt_cli.cpp
+  DEPS mrac_common mrac_logging mrac_rt CLI11::CLI11)
 if(TARGET mrac_dds)
   add_library(mrac_service_dds STATIC src/dds_setup.cpp)
   target_link_libraries(mrac_service_dds PUBLIC mrac_service mrac_dds PRIVATE mrac_warnings)

@@ -1,0 +1,86 @@
+// mrac-supervisor: the safety supervisor (issue 5, docs/safety.md).
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+
+#include "mrac/common/units.hpp"
+#include "mrac/config/arm_config.hpp"
+#include "mrac/service/dds_setup.hpp"
+#include "mrac/service/paths.hpp"
+#include "mrac/service/rt_cli.hpp"
+#include "mrac/service/signals.hpp"
+#include "supervisor_node.hpp"
+
+int main(int argc, char** argv) {
+  using namespace mrac;
+  CLI::App app{"mrac-supervisor: watches every process and limit, publishes SafetyState"};
+  service::CommonOptions common;
+  service::add_common_options(app, common);
+  rt::RtOptions rt_options;
+  service::add_rt_options(app, rt_options);
+  std::string robot = "deploy/robots/arm4.yaml";
+  double rate_hz = 100.0;
+  double following_error_deg = 5.0;
+  double silence_ms = 0.0;
+  double saturation_s = 2.0;
+  double stop_timeout_s = 3.0;
+  bool no_auto_run = false;
+  app.add_option("--robot", robot, "Robot YAML (joint limits)");
+  app.add_option("--rate", rate_hz, "Control rate of the system, Hz")->check(CLI::Range(10.0, 2000.0));
+  app.add_option("--following-error-deg", following_error_deg, "Following error limit, deg")
+      ->check(CLI::Range(0.01, 90.0));
+  app.add_option("--silence-ms", silence_ms,
+                 "A loop writer silent this long is dead (default max(10 periods, 50 ms))")
+      ->check(CLI::Range(1.0, 10000.0));
+  app.add_option("--saturation-s", saturation_s, "Longest allowed command saturation, s")
+      ->check(CLI::Range(0.01, 60.0));
+  app.add_option("--stop-timeout-s", stop_timeout_s, "STOPPING -> STOPPED at the latest, s")
+      ->check(CLI::Range(0.1, 60.0));
+  app.add_flag("--no-auto-run", no_auto_run, "Stay READY until a reset command");
+  if (const int code = service::parse_cli(app, argc, argv); code >= 0) {
+    return code;
+  }
+  if (const int code = service::init_logging("mrac-supervisor", common); code >= 0) {
+    return code;
+  }
+  auto paths = service::resolve_paths(common);
+  if (!paths) {
+    spdlog::error("{}", paths.error().message);
+    return 1;
+  }
+  auto arm = config::load_arm_model_file(service::resolve(paths->root, robot).string());
+  if (!arm) {
+    spdlog::error("{}", arm.error().message);
+    return 1;
+  }
+  supervisor::NodeConfig config;
+  config.rate_hz = rate_hz;
+  config.control_rate_hz = rate_hz;
+  for (std::size_t i = 0; i < safety::kJointCount; ++i) {
+    const auto& j = arm->joints[i];
+    config.safety.limits[i] = {rad_from_deg(j.min_position_deg), rad_from_deg(j.max_position_deg),
+                               rad_from_deg(j.velocity_limit_deg_s)};
+  }
+  config.safety.max_following_error_rad = rad_from_deg(following_error_deg);
+  const double default_silence_ms = std::max(10.0 * 1000.0 / rate_hz, 50.0);
+  config.safety.silence_timeout_ns =
+      static_cast<std::int64_t>((silence_ms > 0 ? silence_ms : default_silence_ms) * 1e6);
+  config.safety.saturation_timeout_ns = static_cast<std::int64_t>(saturation_s * 1e9);
+  config.safety.stop_timeout_ns = static_cast<std::int64_t>(stop_timeout_s * 1e9);
+  config.safety.auto_run = !no_auto_run;
+
+  service::install_stop_handlers();
+  auto participant = service::make_participant(common, "mrac-supervisor");
+  if (!participant) {
+    spdlog::error("{}", participant.error().message);
+    return 1;
+  }
+  supervisor::SupervisorNode node(**participant, config);
+  if (auto ok = node.configure(); !ok) {
+    spdlog::error("{}", ok.error().message);
+    return 1;
+  }
+  service::apply_and_log_rt_options(rt_options);
+  spdlog::info("supervising at {} Hz on domain {}", rate_hz, common.domain_id);
+  return node.run();
+}

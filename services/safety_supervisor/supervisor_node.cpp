@@ -1,0 +1,160 @@
+#include "supervisor_node.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+
+#include "mrac/common/clock.hpp"
+#include "mrac/rt/periodic_clock.hpp"
+#include "mrac/service/signals.hpp"
+
+namespace mrac::supervisor {
+
+using safety::SafetyStateId;
+using safety::StopCategory;
+
+dds::TopicQos safety_state_qos(double publish_rate_hz) {
+  dds::TopicQos qos;
+  qos.preset = dds::QosPreset::kState;
+  qos.deadline = std::chrono::nanoseconds(static_cast<std::int64_t>(5e9 / publish_rate_hz));
+  return qos;
+}
+
+SupervisorNode::SupervisorNode(dds::Participant& participant, const NodeConfig& config)
+    : participant_(participant), config_(config), supervisor_(config.safety) {}
+
+Result<void> SupervisorNode::configure() {
+  const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / config_.control_rate_hz));
+  const auto loop = dds::loop_qos(period);
+  auto pub = dds::Publisher<msg::SafetyState>::create(participant_,
+                                                      safety_state_qos(config_.publish_rate_hz));
+  if (!pub) {
+    return std::unexpected(pub.error());
+  }
+  safety_pub_ = std::move(*pub);
+
+  dds::SubscriberCallbacks<msg::JointState> on_state;
+  on_state.on_sample = [this](const msg::JointState& s, const dds::SampleMeta&) {
+    std::lock_guard lock(mutex_);
+    const int j = static_cast<int>(s.joint_id());
+    if (j >= 1 && j <= safety::kJointCount) {
+      auto& last = last_state_seq_[static_cast<std::size_t>(j - 1)];
+      if (s.seq() <= last && last != 0) {
+        ++backwards_state_seq_;
+      }
+      last = s.seq();
+    }
+    supervisor_.on_joint_state({j, s.seq(), s.position_rad(), s.velocity_rad_s(),
+                                s.applied_voltage_v(), s.drive_state(), (s.flags() & 2U) != 0},
+                               monotonic_ns());
+  };
+  dds::SubscriberCallbacks<msg::JointSetpoint> on_setpoint;
+  on_setpoint.on_sample = [this](const msg::JointSetpoint& s, const dds::SampleMeta&) {
+    std::lock_guard lock(mutex_);
+    supervisor_.on_setpoint(static_cast<int>(s.joint_id()), s.position_rad(), s.velocity_rad_s(),
+                            s.acceleration_rad_s2(), monotonic_ns());
+  };
+  dds::SubscriberCallbacks<msg::JointCommand> on_command;
+  on_command.on_sample = [this](const msg::JointCommand& c, const dds::SampleMeta&) {
+    std::lock_guard lock(mutex_);
+    supervisor_.on_command(static_cast<int>(c.joint_id()), c.voltage_v(),
+                           (c.status_bits() & 1U) != 0, monotonic_ns());
+  };
+  dds::SubscriberCallbacks<msg::GatewayStatus> on_gateway;
+  on_gateway.on_sample = [this](const msg::GatewayStatus& g, const dds::SampleMeta&) {
+    std::lock_guard lock(mutex_);
+    watch_gateway(g, monotonic_ns());
+  };
+  dds::SubscriberCallbacks<msg::SafetyCommand> on_safety_command;
+  on_safety_command.on_sample = [this](const msg::SafetyCommand& c, const dds::SampleMeta&) {
+    std::lock_guard lock(mutex_);
+    const auto now = monotonic_ns();
+    if (c.command() == 0) {
+      const auto cat = c.stop_category() <= 2 ? static_cast<StopCategory>(c.stop_category())
+                                              : StopCategory::kCat1;
+      spdlog::warn("stop (category {}) requested by '{}'", static_cast<int>(cat), c.source());
+      supervisor_.request_stop(cat, now);
+    } else if (c.command() == 1) {
+      spdlog::info("reset requested by '{}'", c.source());
+      supervisor_.request_reset(now);
+    } else {
+      spdlog::warn("ignoring SafetyCommand with unknown command {}", c.command());
+    }
+  };
+
+  auto s1 = dds::Subscriber<msg::JointState>::create(participant_, loop, on_state);
+  auto s2 = dds::Subscriber<msg::JointSetpoint>::create(participant_, loop, on_setpoint);
+  auto s3 = dds::Subscriber<msg::JointCommand>::create(participant_, loop, on_command);
+  auto s4 = dds::Subscriber<msg::GatewayStatus>::create(
+      participant_, {dds::QosPreset::kStatus, {}, {}}, on_gateway);
+  auto s5 = dds::Subscriber<msg::SafetyCommand>::create(
+      participant_, {dds::QosPreset::kCommand, {}, {}}, on_safety_command);
+  for (const Error* e : {s1 ? nullptr : &s1.error(), s2 ? nullptr : &s2.error(),
+                         s3 ? nullptr : &s3.error(), s4 ? nullptr : &s4.error(),
+                         s5 ? nullptr : &s5.error()}) {
+    if (e != nullptr) {
+      return std::unexpected(*e);
+    }
+  }
+  state_sub_ = std::move(*s1);
+  setpoint_sub_ = std::move(*s2);
+  command_sub_ = std::move(*s3);
+  gateway_sub_ = std::move(*s4);
+  command_in_sub_ = std::move(*s5);
+  return {};
+}
+
+void SupervisorNode::watch_gateway(const msg::GatewayStatus& status, std::int64_t now_ns) {
+  for (std::size_t i = 0; i < safety::kJointCount; ++i) {
+    const std::uint16_t code = status.drives()[i].last_emcy_code();
+    if (code != 0 && code != last_emcy_[i]) {
+      supervisor_.on_drive_fault(static_cast<int>(i + 1), code, now_ns);
+    }
+    last_emcy_[i] = code;
+  }
+}
+
+void SupervisorNode::publish(std::int64_t now_realtime_ns) {
+  const auto& v = supervisor_.verdict();
+  msg::SafetyState out;
+  out.counter(++counter_);
+  out.stamp_ns(now_realtime_ns);
+  out.state(static_cast<std::uint8_t>(v.state));
+  out.stop_category(static_cast<std::uint8_t>(v.category));
+  out.offending_joint(static_cast<std::uint8_t>(v.offending_joint));
+  out.reason_code(static_cast<std::uint32_t>(v.reason));
+  out.reason_text(v.text.substr(0, 96));
+  safety_pub_->write(out);
+}
+
+int SupervisorNode::run() {
+  const auto period_ns = static_cast<std::int64_t>(1e9 / config_.rate_hz);
+  const auto publish_every_ns = static_cast<std::int64_t>(1e9 / config_.publish_rate_hz);
+  rt::PeriodicClock clock(period_ns, monotonic_ns());
+  std::int64_t last_publish = 0;
+  while (!service::stop_requested()) {
+    clock.wait_next();
+    const auto now = monotonic_ns();
+    std::lock_guard lock(mutex_);
+    supervisor_.tick(now);
+    const bool changed = supervisor_.changes() != published_changes_;
+    if (changed) {
+      const auto& v = supervisor_.verdict();
+      const auto log_level =
+          v.state == SafetyStateId::kFault ? spdlog::level::err : spdlog::level::info;
+      spdlog::log(log_level, "safety state {} (category {}, reason {}, joint {}): {}",
+                  safety::to_string(v.state), static_cast<int>(v.category),
+                  safety::to_string(v.reason), v.offending_joint, v.text);
+      published_changes_ = supervisor_.changes();
+    }
+    if (changed || now - last_publish >= publish_every_ns) {
+      publish(realtime_ns());
+      last_publish = now;
+    }
+  }
+  spdlog::info("stopping; {} JointState samples had a backwards or repeated seq",
+               backwards_state_seq_);
+  return 0;
+}
+
+}  // namespace mrac::supervisor
