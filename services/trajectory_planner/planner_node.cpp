@@ -1,0 +1,418 @@
+#include "planner_node.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <thread>
+
+#include "mrac/common/clock.hpp"
+#include "mrac/common/units.hpp"
+#include "mrac/service/signals.hpp"
+
+namespace mrac::planner {
+namespace {
+
+using planning::kJointCount;
+using planning::MotionMode;
+
+constexpr std::uint8_t kAllJoints = (1U << kJointCount) - 1U;
+constexpr std::uint8_t kAllDrivesEnabledFlag = 1U << 1;
+constexpr std::uint16_t kTrajectoryTimeRunningFlag = 1U << 0;
+/// SafetyState is published at >= 20 Hz; docs/topics.md gives readers a 200 ms deadline.
+constexpr auto kSafetyStateDeadline = std::chrono::milliseconds(200);
+
+bool is_stop_state(std::uint8_t state, bool started) noexcept {
+  const auto id = static_cast<SafetyStateId>(state);
+  return id == SafetyStateId::kStopping || id == SafetyStateId::kStopped ||
+         id == SafetyStateId::kFault || (started && id == SafetyStateId::kUnknown);
+}
+
+const char* safety_state_name(std::uint8_t state) {
+  switch (static_cast<SafetyStateId>(state)) {
+    case SafetyStateId::kInit:
+      return "INIT";
+    case SafetyStateId::kReady:
+      return "READY";
+    case SafetyStateId::kRunning:
+      return "RUNNING";
+    case SafetyStateId::kStopping:
+      return "STOPPING";
+    case SafetyStateId::kStopped:
+      return "STOPPED";
+    case SafetyStateId::kFault:
+      return "FAULT";
+    case SafetyStateId::kUnknown:
+      return "none (no SafetyState within its deadline)";
+  }
+  return "unknown";
+}
+
+const char* request_kind_name(std::uint8_t kind) {
+  switch (kind) {
+    case 0:
+      return "hold";
+    case 1:
+      return "sine";
+    case 2:
+      return "point-to-point";
+    default:
+      return "unknown kind";
+  }
+}
+
+}  // namespace
+
+PlannerNode::PlannerNode(const NodeConfig& config)
+    : config_(config),
+      period_s_(std::chrono::duration<double>(config.period).count()),
+      planner_(config.limits, period_s_) {}
+
+Result<std::unique_ptr<PlannerNode>> PlannerNode::create(dds::Participant& participant,
+                                                         const NodeConfig& config) {
+  std::unique_ptr<PlannerNode> node(new PlannerNode(config));
+  PlannerNode* self = node.get();
+  const dds::TopicQos loop = dds::loop_qos(config.period);
+
+  auto setpoint_pub = dds::Publisher<msg::JointSetpoint>::create(participant, loop);
+  if (!setpoint_pub) {
+    return std::unexpected(setpoint_pub.error());
+  }
+  self->setpoint_pub_ = std::move(*setpoint_pub);
+
+  dds::SubscriberCallbacks<msg::SafetyState> on_safety;
+  on_safety.on_sample = [self](const msg::SafetyState& s, const dds::SampleMeta&) {
+    self->on_safety_state(s);
+  };
+  on_safety.on_deadline_missed = [self] {
+    self->safety_deadline_misses_.fetch_add(1, std::memory_order_relaxed);
+    self->safety_state_.store(static_cast<std::uint8_t>(SafetyStateId::kUnknown));
+  };
+  dds::TopicQos state_qos;
+  state_qos.preset = dds::QosPreset::kState;
+  state_qos.deadline = kSafetyStateDeadline;
+  auto safety_sub = dds::Subscriber<msg::SafetyState>::create(participant, state_qos, on_safety);
+  if (!safety_sub) {
+    return std::unexpected(safety_sub.error());
+  }
+  self->safety_sub_ = std::move(*safety_sub);
+
+  dds::SubscriberCallbacks<msg::MotionRequest> on_request;
+  on_request.on_sample = [self](const msg::MotionRequest& r, const dds::SampleMeta&) {
+    self->on_motion_request(r);
+  };
+  dds::TopicQos command_qos;
+  command_qos.preset = dds::QosPreset::kCommand;
+  auto request_sub =
+      dds::Subscriber<msg::MotionRequest>::create(participant, command_qos, on_request);
+  if (!request_sub) {
+    return std::unexpected(request_sub.error());
+  }
+  self->request_sub_ = std::move(*request_sub);
+
+  dds::SubscriberCallbacks<msg::JointState> on_state;
+  on_state.on_sample = [self](const msg::JointState& s, const dds::SampleMeta&) {
+    self->on_joint_state(s);
+  };
+  auto state_sub = dds::Subscriber<msg::JointState>::create(participant, loop, on_state);
+  if (!state_sub) {
+    return std::unexpected(state_sub.error());
+  }
+  self->state_sub_ = std::move(*state_sub);
+  return node;
+}
+
+void PlannerNode::on_safety_state(const msg::SafetyState& state) noexcept {
+  safety_state_.store(state.state(), std::memory_order_release);
+}
+
+void PlannerNode::on_motion_request(const msg::MotionRequest& request) noexcept {
+  if (!requests_.push(request)) {
+    dropped_requests_.fetch_add(1, std::memory_order_relaxed);
+  }
+}
+
+void PlannerNode::on_joint_state(const msg::JointState& state) noexcept {
+  const std::uint32_t joint_id = state.joint_id();
+  if (joint_id < 1 || joint_id > kJointCount || !std::isfinite(state.position_rad()) ||
+      !std::isfinite(state.velocity_rad_s())) {
+    rejected_states_.fetch_add(1, std::memory_order_relaxed);
+    return;
+  }
+  const std::size_t i = joint_id - 1;
+  const auto bit = static_cast<std::uint8_t>(1U << i);
+  const std::uint64_t seq = state.seq();
+  if (last_acted_seq_ && seq <= *last_acted_seq_) {
+    if (seq == *last_acted_seq_) {  // a late sample of the cycle acted on: still fresh
+      measured_[i] = {state.position_rad(), state.velocity_rad_s()};
+      joints_measured_ |= bit;
+    } else {
+      rejected_states_.fetch_add(1, std::memory_order_relaxed);
+    }
+    return;
+  }
+  if (cycle_.joints_seen != 0 && seq != cycle_.seq) {
+    if (seq < cycle_.seq) {
+      rejected_states_.fetch_add(1, std::memory_order_relaxed);
+      return;
+    }
+    incomplete_cycles_.fetch_add(1, std::memory_order_relaxed);
+    act(cycle_);  // a sample is missing: act on what arrived before the next cycle starts
+    cycle_ = {};
+  }
+  measured_[i] = {state.position_rad(), state.velocity_rad_s()};
+  joints_measured_ |= bit;
+  cycle_.seq = seq;
+  cycle_.joints_seen |= bit;
+  cycle_.all_enabled = cycle_.all_enabled && (state.flags() & kAllDrivesEnabledFlag) != 0;
+  if (cycle_.joints_seen == kAllJoints) {
+    act(cycle_);
+    cycle_ = {};
+  }
+}
+
+void PlannerNode::act(const CycleInput& input) noexcept {
+  if (joints_measured_ != kAllJoints) {
+    return;  // nothing to hold at yet
+  }
+  const std::uint64_t seq = input.seq;
+  last_acted_seq_ = seq;
+  cycles_.fetch_add(1, std::memory_order_relaxed);
+  const std::uint8_t safety = safety_state_.load(std::memory_order_acquire);
+  const bool started = seq0_.has_value();
+
+  if (is_stop_state(safety, started)) {
+    if (!stopped_) {
+      planner_.stop(measured_, seq);
+      stopped_ = true;
+      report({Event::Kind::kStopping, seq, 0, 0, safety, {}, planner_.segment_duration_s(), 0.0});
+    }
+  } else if (stopped_ && planner_.sample(seq).mode != MotionMode::kControlledStop) {
+    planner_.hold(measured_positions(), seq);
+    stopped_ = false;
+    report({Event::Kind::kHeldAfterStop, seq, 0, 0, safety, {}, 0.0, 0.0});
+  }
+
+  const bool running = static_cast<SafetyStateId>(safety) == SafetyStateId::kRunning;
+  if (!started && !stopped_) {
+    if (running && input.all_enabled) {
+      start_trajectory(seq);
+    } else {
+      planner_.hold(measured_positions(), seq);
+    }
+  }
+  apply_requests(seq, seq0_ && running && input.all_enabled && !stopped_ && !end_seq_);
+
+  if (seq0_ && config_.duration_s > 0.0) {
+    const std::uint64_t end =
+        *seq0_ + static_cast<std::uint64_t>(std::llround(config_.duration_s / period_s_));
+    if (!end_seq_ && seq + 1 >= end) {
+      if (!stopped_) {
+        planner_.hold_current(end);
+      }
+      end_seq_ = end;
+      report({Event::Kind::kDurationEnded, end, 0, 0, safety, {}, config_.duration_s, 0.0});
+    }
+    const auto one_second = static_cast<std::uint64_t>(std::llround(1.0 / period_s_));
+    if (end_seq_ && seq >= *end_seq_ + one_second) {
+      finished_.store(true, std::memory_order_release);
+    }
+  }
+  publish(seq);
+}
+
+void PlannerNode::start_trajectory(std::uint64_t seq) noexcept {
+  seq0_ = seq;
+  double start_error_rad = 0.0;
+  if (config_.start.sine) {
+    // Validated at start-up; t = (seq − seq₀)·period from here on.
+    (void)planner_.start_sine(config_.start.sine_joints, 0.0, seq);
+    const planning::PlannedCycle at_zero = planner_.sample(seq);
+    for (std::size_t i = 0; i < kJointCount; ++i) {
+      start_error_rad = std::max(
+          start_error_rad, std::abs(measured_[i].position_rad - at_zero.joints[i].position_rad));
+    }
+  } else {
+    planner_.hold(measured_positions(), seq);
+  }
+  report({Event::Kind::kStarted,
+          seq,
+          0,
+          0,
+          static_cast<std::uint8_t>(SafetyStateId::kRunning),
+          {},
+          0.0,
+          start_error_rad});
+}
+
+void PlannerNode::apply_requests(std::uint64_t seq, bool accepting) noexcept {
+  msg::MotionRequest r;
+  while (requests_.pop(r)) {
+    Event event{Event::Kind::kAccepted,
+                seq,
+                r.request_id(),
+                r.kind(),
+                safety_state_.load(std::memory_order_relaxed),
+                {},
+                0.0,
+                0.0};
+    if (!accepting) {
+      event.kind = Event::Kind::kNotRunning;
+      rejected_requests_.fetch_add(1, std::memory_order_relaxed);
+      report(event);
+      continue;
+    }
+    switch (r.kind()) {
+      case 0:
+        planner_.brake_and_hold(seq);
+        break;
+      case 1: {
+        planning::JointArray amplitude_rad{};
+        planning::JointArray phase_rad{};
+        for (std::size_t i = 0; i < kJointCount; ++i) {
+          amplitude_rad[i] = r.sine_amplitude_rad()[i];
+          phase_rad[i] = r.sine_phase_rad()[i];
+        }
+        event.check = planner_.start_sine_from_current(amplitude_rad, phase_rad, r.sine_period_s(),
+                                                       r.duration_s(), seq);
+        break;
+      }
+      case 2: {
+        planning::JointArray goal_rad{};
+        for (std::size_t i = 0; i < kJointCount; ++i) {
+          goal_rad[i] = r.goal_position_rad()[i];
+        }
+        // 0 is the IDL default: the full configured limits.
+        const double scale = r.velocity_scale() == 0.0 ? 1.0 : r.velocity_scale();
+        event.check = planner_.start_move(goal_rad, scale, seq);
+        break;
+      }
+      default:
+        event.kind = Event::Kind::kUnknownKind;
+        rejected_requests_.fetch_add(1, std::memory_order_relaxed);
+        report(event);
+        continue;
+    }
+    if (!event.check.ok()) {
+      event.kind = Event::Kind::kRejected;
+      rejected_requests_.fetch_add(1, std::memory_order_relaxed);
+    } else {
+      event.duration_s = planner_.segment_duration_s();
+    }
+    report(event);
+  }
+}
+
+void PlannerNode::publish(std::uint64_t seq) noexcept {
+  for (const std::uint64_t s : {seq, seq + 1}) {
+    if (last_published_seq_ && s <= *last_published_seq_) {
+      continue;
+    }
+    const planning::PlannedCycle cycle = planner_.sample(s);
+    const bool time_running = seq0_ && s >= *seq0_;
+    for (std::size_t i = 0; i < kJointCount; ++i) {
+      setpoint_msg_.joint_id(static_cast<std::uint32_t>(i + 1));
+      setpoint_msg_.seq(s);
+      setpoint_msg_.stamp_ns(realtime_ns());
+      setpoint_msg_.writer_seq(++writer_seq_);
+      setpoint_msg_.position_rad(cycle.joints[i].position_rad);
+      setpoint_msg_.velocity_rad_s(cycle.joints[i].velocity_rad_s);
+      setpoint_msg_.acceleration_rad_s2(cycle.joints[i].acceleration_rad_s2);
+      setpoint_msg_.mode(static_cast<std::uint8_t>(cycle.mode));
+      setpoint_msg_.flags(time_running ? kTrajectoryTimeRunningFlag : std::uint16_t{0});
+      setpoint_pub_->write(setpoint_msg_);
+    }
+    last_published_seq_ = s;
+  }
+}
+
+planning::JointArray PlannerNode::measured_positions() const noexcept {
+  planning::JointArray out{};
+  for (std::size_t i = 0; i < kJointCount; ++i) {
+    out[i] = measured_[i].position_rad;
+  }
+  return out;
+}
+
+void PlannerNode::report(const Event& event) noexcept {
+  if (!events_.push(event)) {
+    dropped_events_.fetch_add(1, std::memory_order_relaxed);
+  }
+}
+
+void PlannerNode::log(const Event& e) const {
+  switch (e.kind) {
+    case Event::Kind::kStarted:
+      spdlog::info(
+          "seq0 = {}: every drive enabled and the supervisor RUNNING; trajectory time starts "
+          "({}); largest |measured - q(0)| = {:.3f} deg",
+          e.seq, config_.start.sine ? "sine, eq. (19)" : "hold", deg_from_rad(e.start_error_rad));
+      if (deg_from_rad(e.start_error_rad) > 1.0) {
+        spdlog::warn("the arm is {:.2f} deg away from the trajectory's start position",
+                     deg_from_rad(e.start_error_rad));
+      }
+      break;
+    case Event::Kind::kStopping:
+      spdlog::warn(
+          "seq {}: safety state {}: controlled stop of every joint from its measured state "
+          "({:.3f} s), then hold",
+          e.seq, safety_state_name(e.safety_state), e.duration_s);
+      break;
+    case Event::Kind::kHeldAfterStop:
+      spdlog::info("seq {}: safety state {}: holding where the arm is until a new MotionRequest",
+                   e.seq, safety_state_name(e.safety_state));
+      break;
+    case Event::Kind::kAccepted:
+      spdlog::info("MotionRequest {} ({}) accepted at seq {}: planned motion {:.3f} s",
+                   e.request_id, request_kind_name(e.request_kind), e.seq, e.duration_s);
+      break;
+    case Event::Kind::kRejected:
+      spdlog::warn("MotionRequest {} ({}) rejected: {}", e.request_id,
+                   request_kind_name(e.request_kind), planning::describe(e.check));
+      break;
+    case Event::Kind::kUnknownKind:
+      spdlog::warn("MotionRequest {} rejected: unknown kind {} (0 hold, 1 sine, 2 point-to-point)",
+                   e.request_id, e.request_kind);
+      break;
+    case Event::Kind::kNotRunning:
+      spdlog::warn(
+          "MotionRequest {} ({}) rejected: the planner is not running (supervisor state {}; "
+          "it needs RUNNING with every drive enabled, no stop and the run not ended)",
+          e.request_id, request_kind_name(e.request_kind), safety_state_name(e.safety_state));
+      break;
+    case Event::Kind::kDurationEnded:
+      spdlog::info("seq {}: --duration {} s reached: holding the final setpoint, exiting in 1 s",
+                   e.seq, e.duration_s);
+      break;
+  }
+}
+
+int PlannerNode::run() {
+  spdlog::info(
+      "planning at {:.1f} Hz; waiting for JointState, SafetyState RUNNING and every "
+      "drive enabled",
+      1.0 / period_s_);
+  Event event;
+  while (!service::stop_requested() && !finished_.load(std::memory_order_acquire)) {
+    while (events_.pop(event)) {
+      log(event);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  while (events_.pop(event)) {
+    log(event);
+  }
+  const auto setpoints = setpoint_pub_->stats();
+  spdlog::info(
+      "{}: {} cycles, {} setpoints written ({} write errors), {} rejected JointState samples, "
+      "{} incomplete cycles, {} rejected and {} dropped MotionRequests, {} SafetyState "
+      "deadline misses",
+      finished_.load() ? "run finished" : "stopped by signal", cycles_.load(), setpoints.written,
+      setpoints.write_errors, rejected_states_.load(), incomplete_cycles_.load(),
+      rejected_requests_.load(), dropped_requests_.load(), safety_deadline_misses_.load());
+  if (dropped_events_.load() > 0) {
+    spdlog::warn("{} log events were dropped", dropped_events_.load());
+  }
+  return 0;
+}
+
+}  // namespace mrac::planner

@@ -1,0 +1,136 @@
+#pragma once
+/// mrac-planner's node: wires JointState, SafetyState and MotionRequest to the pure planning
+/// core and publishes JointSetpoint per docs/topics.md "Cycle pairing". Configure (create()),
+/// then run() until SIGTERM or the end of --duration.
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <optional>
+
+#include "mrac/dds/publisher.hpp"
+#include "mrac/dds/subscriber.hpp"
+#include "mrac/planning/planner.hpp"
+#include "spsc_queue.hpp"
+
+namespace mrac::planner {
+
+/// The trajectory that starts at seq₀.
+struct StartTrajectory {
+  bool sine = true;                    ///< false: hold where the arm is
+  planning::SineJoints sine_joints{};  ///< eq. (19) per joint
+};
+
+struct NodeConfig {
+  planning::ArmLimits limits{};
+  std::chrono::nanoseconds period{10'000'000};
+  StartTrajectory start;
+  double duration_s = 0.0;  ///< trajectory seconds, then hold and exit; 0 = until SIGTERM
+};
+
+/// SafetyState.state values (docs/topics.md).
+enum class SafetyStateId : std::uint8_t {
+  kInit = 0,
+  kReady = 1,
+  kRunning = 2,
+  kStopping = 3,
+  kStopped = 4,
+  kFault = 5,
+  kUnknown = 255,  ///< none received yet, or its deadline missed
+};
+
+class PlannerNode {
+ public:
+  static Result<std::unique_ptr<PlannerNode>> create(dds::Participant& participant,
+                                                     const NodeConfig& config);
+  PlannerNode(const PlannerNode&) = delete;
+  PlannerNode& operator=(const PlannerNode&) = delete;
+
+  /// Logs what the cycle thread reports until a stop signal (or the end of --duration).
+  /// Returns the exit code.
+  int run();
+
+ private:
+  /// What the cycle thread tells the logging thread.
+  struct Event {
+    enum class Kind : std::uint8_t {
+      kStarted,
+      kStopping,
+      kHeldAfterStop,
+      kAccepted,
+      kRejected,
+      kUnknownKind,
+      kNotRunning,
+      kDurationEnded,
+    };
+    Kind kind = Kind::kStarted;
+    std::uint64_t seq = 0;
+    std::uint64_t request_id = 0;
+    std::uint8_t request_kind = 0;
+    std::uint8_t safety_state = 0;
+    planning::GoalCheck check;
+    double duration_s = 0.0;       ///< accepted: planned motion time
+    double start_error_rad = 0.0;  ///< started: largest |measured − q(0)|
+  };
+
+  /// The samples of the cycle being collected.
+  struct CycleInput {
+    std::uint64_t seq = 0;
+    std::uint8_t joints_seen = 0;  ///< bit i: joint i+1
+    bool all_enabled = true;       ///< JointState flag bit 1 on every sample of the cycle
+  };
+
+  PlannerNode(const NodeConfig& config);
+
+  void on_joint_state(const msg::JointState& state) noexcept;
+  void on_safety_state(const msg::SafetyState& state) noexcept;
+  void on_motion_request(const msg::MotionRequest& request) noexcept;
+
+  /// Once per cycle `input.seq`: reacts to safety and requests, publishes setpoints.
+  /// Real-time: no allocation, locks or I/O.
+  void act(const CycleInput& input) noexcept;
+  void start_trajectory(std::uint64_t seq) noexcept;
+  void apply_requests(std::uint64_t seq, bool accepting) noexcept;
+  void publish(std::uint64_t seq) noexcept;
+  planning::JointArray measured_positions() const noexcept;
+  void report(const Event& event) noexcept;
+  void log(const Event& event) const;
+
+  NodeConfig config_;
+  double period_s_;
+  planning::Planner planner_;
+  std::unique_ptr<dds::Publisher<msg::JointSetpoint>> setpoint_pub_;
+  msg::JointSetpoint setpoint_msg_;
+
+  // Cycle thread (the JointState listener) only.
+  planning::MeasuredJoints measured_{};
+  std::uint8_t joints_measured_ = 0;
+  CycleInput cycle_;
+  std::optional<std::uint64_t> last_acted_seq_;
+  std::optional<std::uint64_t> last_published_seq_;
+  std::optional<std::uint64_t> seq0_;
+  std::optional<std::uint64_t> end_seq_;  ///< --duration: hold from here, exit 1 s later
+  bool stopped_ = false;
+  std::uint64_t writer_seq_ = 0;
+
+  // Between threads.
+  std::atomic<std::uint8_t> safety_state_{static_cast<std::uint8_t>(SafetyStateId::kUnknown)};
+  SpscQueue<msg::MotionRequest, 16> requests_;
+  SpscQueue<Event, 64> events_;
+  std::atomic<bool> finished_{false};
+  std::atomic<std::uint64_t> cycles_{0};
+  std::atomic<std::uint64_t> rejected_states_{0};
+  std::atomic<std::uint64_t> incomplete_cycles_{0};
+  std::atomic<std::uint64_t> rejected_requests_{0};
+  std::atomic<std::uint64_t> dropped_requests_{0};
+  std::atomic<std::uint64_t> dropped_events_{0};
+  std::atomic<std::uint64_t> safety_deadline_misses_{0};
+
+  // Readers last: destroyed first, so no callback outlives what it uses.
+  std::unique_ptr<dds::Subscriber<msg::SafetyState>> safety_sub_;
+  std::unique_ptr<dds::Subscriber<msg::MotionRequest>> request_sub_;
+  std::unique_ptr<dds::Subscriber<msg::JointState>> state_sub_;
+};
+
+}  // namespace mrac::planner

@@ -1,0 +1,6 @@
+mrac_add_test(sine_test SOURCES sine_test.cpp DEPS mrac_planning)
+mrac_add_test(controlled_stop_test SOURCES controlled_stop_test.cpp DEPS mrac_planning)
+mrac_add_test(synchronised_move_test SOURCES synchronised_move_test.cpp DEPS mrac_planning)
+mrac_add_test(goal_check_test SOURCES goal_check_test.cpp DEPS mrac_planning)
+mrac_add_test(planner_test SOURCES planner_test.cpp DEPS mrac_planning)
+mrac_add_benchmark(planner_bench SOURCES planner_bench.cpp DEPS mrac_planning)
