@@ -1,0 +1,70 @@
+#include "command_inbox.hpp"
+
+namespace mrac::gateway {
+
+CommandVerdict CommandInbox::offer(std::uint32_t joint_id, std::uint64_t seq, double voltage_v,
+                                   std::uint64_t writer_id, std::int64_t now_ns) noexcept {
+  if (joint_id < 1 || joint_id > kJoints) {
+    count(slots_[0], CommandVerdict::kBadJoint);
+    return CommandVerdict::kBadJoint;
+  }
+  Slot& slot = slots_[joint_id - 1];
+  const auto reject = [&](CommandVerdict v) {
+    count(slot, v);
+    return v;
+  };
+  if (!std::isfinite(voltage_v)) {
+    return reject(CommandVerdict::kNonFinite);
+  }
+  if (std::abs(voltage_v) > 5.0005) {
+    return reject(CommandVerdict::kOutOfRange);
+  }
+  std::uint64_t owner = slot.owner.load(std::memory_order_relaxed);
+  if (owner != writer_id) {
+    const bool owner_gone =
+        owner == 0 || now_ns - slot.owner_seen_ns.load(std::memory_order_relaxed) > owner_timeout_ns_;
+    if (!owner_gone) {
+      return reject(CommandVerdict::kNotOwner);
+    }
+    slot.owner.store(writer_id, std::memory_order_relaxed);
+  }
+  slot.owner_seen_ns.store(now_ns, std::memory_order_relaxed);
+  const std::uint64_t current = current_seq_.load(std::memory_order_acquire);
+  if (seq < current) {
+    return reject(CommandVerdict::kStale);
+  }
+  if (seq > current) {
+    return reject(CommandVerdict::kFuture);
+  }
+  const auto mv = static_cast<std::int16_t>(std::lround(voltage_v * 1000.0));
+  slot.packed.store((seq << 16) | static_cast<std::uint16_t>(mv), std::memory_order_release);
+  count(slot, CommandVerdict::kAccepted);
+  signal_.notify();
+  return CommandVerdict::kAccepted;
+}
+
+bool CommandInbox::take(int joint_index, std::uint64_t seq, std::int16_t& voltage_mv) const noexcept {
+  const std::uint64_t packed =
+      slots_[static_cast<std::size_t>(joint_index)].packed.load(std::memory_order_acquire);
+  if ((packed >> 16) != seq) {
+    return false;
+  }
+  voltage_mv = static_cast<std::int16_t>(static_cast<std::uint16_t>(packed & 0xFFFFU));
+  return true;
+}
+
+bool CommandInbox::complete(std::uint64_t seq) const noexcept {
+  for (const auto& slot : slots_) {
+    if ((slot.packed.load(std::memory_order_acquire) >> 16) != seq) {
+      return false;
+    }
+  }
+  return true;
+}
+
+InboxCounters CommandInbox::counters(int joint_index) const noexcept {
+  const auto& c = slots_[static_cast<std::size_t>(joint_index)].counts;
+  return {c[0].load(), c[1].load(), c[2].load(), c[3].load(), c[4].load(), c[5].load(), c[6].load()};
+}
+
+}  // namespace mrac::gateway

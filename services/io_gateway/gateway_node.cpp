@@ -1,0 +1,379 @@
+#include "gateway_node.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <ctime>
+#include <fstream>
+
+#include "mrac/common/clock.hpp"
+#include "mrac/common/units.hpp"
+#include "mrac/rt/periodic_clock.hpp"
+#include "mrac/service/signals.hpp"
+
+namespace mrac::gateway {
+namespace {
+
+using drive::DriveRequest;
+using drive::DriveState;
+
+constexpr std::uint8_t kUnknownState = 255;
+constexpr std::uint8_t kSafetyRunning = 2;
+constexpr std::uint8_t kSafetyStopping = 3;
+constexpr std::uint8_t kSafetyStopped = 4;
+constexpr std::uint8_t kSafetyFault = 5;
+
+std::int64_t thread_cpu_ns() noexcept { return clock_ns(CLOCK_THREAD_CPUTIME_ID); }
+
+}  // namespace
+
+GatewayNode::GatewayNode(dds::Participant& participant, BusMaster& bus,
+                         const GatewayConfig& config)
+    : participant_(participant),
+      bus_(bus),
+      config_(config),
+      period_ns_(static_cast<std::int64_t>(1e9 / config.rate_hz)) {
+  for (int i = 0; i < kDriveCount; ++i) {
+    states_[static_cast<std::size_t>(i)].joint_id(static_cast<std::uint32_t>(i + 1));
+  }
+  inbox_.set_owner_timeout_ns(std::max<std::int64_t>(10 * period_ns_, 100'000'000));
+}
+
+Result<void> GatewayNode::configure() {
+  const auto loop = dds::loop_qos(std::chrono::nanoseconds(period_ns_));
+  auto state_pub = dds::Publisher<msg::JointState>::create(participant_, loop);
+  if (!state_pub) {
+    return std::unexpected(state_pub.error());
+  }
+  state_pub_ = std::move(*state_pub);
+  auto status_pub = dds::Publisher<msg::GatewayStatus>::create(
+      participant_, {dds::QosPreset::kStatus, {}, {}});
+  if (!status_pub) {
+    return std::unexpected(status_pub.error());
+  }
+  status_pub_ = std::move(*status_pub);
+
+  dds::SubscriberCallbacks<msg::JointCommand> on_command;
+  on_command.on_sample = [this](const msg::JointCommand& c, const dds::SampleMeta& meta) {
+    inbox_.offer(c.joint_id(), c.seq(), c.voltage_v(), meta.writer_id, monotonic_ns());
+  };
+  auto command_sub = dds::Subscriber<msg::JointCommand>::create(participant_, loop, on_command);
+  if (!command_sub) {
+    return std::unexpected(command_sub.error());
+  }
+  command_sub_ = std::move(*command_sub);
+
+  dds::SubscriberCallbacks<msg::SafetyState> on_safety;
+  on_safety.on_sample = [this](const msg::SafetyState& s, const dds::SampleMeta&) {
+    safety_category_.store(s.stop_category(), std::memory_order_relaxed);
+    safety_state_.store(s.state(), std::memory_order_relaxed);
+    safety_seen_ns_.store(monotonic_ns(), std::memory_order_release);
+  };
+  dds::TopicQos safety_qos{dds::QosPreset::kState, {}, {}};
+  auto safety_sub = dds::Subscriber<msg::SafetyState>::create(participant_, safety_qos, on_safety);
+  if (!safety_sub) {
+    return std::unexpected(safety_sub.error());
+  }
+  safety_sub_ = std::move(*safety_sub);
+  return {};
+}
+
+bool GatewayNode::drive_lost(int index, std::int64_t now_ns) const noexcept {
+  const auto& proxy = bus_.proxy(index);
+  if (!proxy.state()) {
+    return false;  // never seen yet: not lost, just not there
+  }
+  if (static_cast<int>(proxy.gap_cycles()) > config_.tpdo_gap_cycles) {
+    return true;
+  }
+  const auto age = proxy.heartbeat_age_ns(now_ns);
+  return age && *age > static_cast<std::int64_t>(config_.drive_heartbeat_timeout_s * 1e9);
+}
+
+void GatewayNode::publish_states(std::uint64_t seq, std::int64_t sync_stamp_ns) noexcept {
+  const std::int64_t now = monotonic_ns();
+  bool all_enabled = true;
+  for (int i = 0; i < kDriveCount; ++i) {
+    const auto& proxy = bus_.proxy(i);
+    all_enabled &= proxy.state() == DriveState::kOperationEnabled && bus_.fresh(i);
+  }
+  for (int i = 0; i < kDriveCount; ++i) {
+    const auto& proxy = bus_.proxy(i);
+    const auto& fb = proxy.feedback();
+    auto& s = states_[static_cast<std::size_t>(i)];
+    const double rad_per_count = rad_from_deg(bus_.resolution_deg(i));
+    const bool lost = drive_lost(i, now);
+    bus_fault_ |= lost;
+    s.seq(seq);
+    s.sync_stamp_ns(sync_stamp_ns);
+    s.position_counts(fb.position_counts);
+    s.velocity_counts_s(fb.velocity_counts_s);
+    s.position_rad(fb.position_counts * rad_per_count);
+    s.velocity_rad_s(fb.velocity_counts_s * rad_per_count);
+    s.applied_voltage_v(fb.voltage_mv / 1000.0);
+    s.current_a(fb.current_ma / 1000.0);
+    s.statusword(fb.statusword);
+    s.drive_state(lost || !proxy.state() ? kUnknownState
+                                         : static_cast<std::uint8_t>(*proxy.state()));
+    s.flags(static_cast<std::uint8_t>((bus_.fresh(i) ? 0U : 1U) | (all_enabled ? 2U : 0U)));
+    s.stamp_ns(realtime_ns());
+    state_pub_->write(s);
+  }
+}
+
+bool GatewayNode::wait_for_commands(std::uint64_t seq, std::int64_t deadline_ns) noexcept {
+  while (!inbox_.complete(seq)) {
+    const std::uint32_t seen = inbox_.signal().count();
+    if (inbox_.complete(seq)) {
+      break;
+    }
+    const std::int64_t left = deadline_ns - monotonic_ns();
+    if (left <= 0 || service::stop_requested()) {
+      return false;
+    }
+    inbox_.signal().wait_for(seen, std::min<std::int64_t>(left, 50'000'000));
+  }
+  return true;
+}
+
+GatewayNode::Mode GatewayNode::safety_mode(std::int64_t now_ns) noexcept {
+  const std::int64_t seen = safety_seen_ns_.load(std::memory_order_acquire);
+  if (seen == 0 || now_ns - seen > static_cast<std::int64_t>(config_.safety_timeout_s * 1e9)) {
+    return seen == 0 ? Mode::kHold : Mode::kNoSafety;
+  }
+  const std::uint8_t state = safety_state_.load(std::memory_order_relaxed);
+  const std::uint8_t category = safety_category_.load(std::memory_order_relaxed);
+  if (state == kSafetyRunning) {
+    return Mode::kRun;
+  }
+  if (state == kSafetyStopping || state == kSafetyStopped || state == kSafetyFault) {
+    if (category == 0) {
+      return Mode::kStopCat0;
+    }
+    return category == 2 ? Mode::kStopCat2 : Mode::kStopCat1;
+  }
+  return Mode::kHold;  // INIT, READY: drives stay disabled
+}
+
+bool GatewayNode::all_still() const noexcept {
+  for (int i = 0; i < kDriveCount; ++i) {
+    const double v = states_[static_cast<std::size_t>(i)].velocity_rad_s();
+    if (std::abs(v) > config_.still_velocity_rad_s) {
+      return false;
+    }
+  }
+  return true;
+}
+
+void GatewayNode::decide(std::uint64_t seq, Mode mode,
+                         std::array<std::uint16_t, kDriveCount>& controlwords,
+                         std::array<std::int16_t, kDriveCount>& voltages_mv) noexcept {
+  const std::int64_t now = monotonic_ns();
+  if (mode != last_mode_) {
+    if (mode == Mode::kStopCat1 || mode == Mode::kStopCat2 || mode == Mode::kStopCat0 ||
+        mode == Mode::kNoSafety) {
+      stop_started_ns_ = now;
+      stop_done_ = false;
+    }
+    if (mode == Mode::kRun) {
+      bus_fault_ = false;
+      for (auto& j : joints_) {
+        j.controller_lost = false;
+        j.late_in_row = 0;
+      }
+    }
+    last_mode_ = mode;
+  }
+  if (mode == Mode::kStopCat1 && !stop_done_ &&
+      (all_still() || now - stop_started_ns_ > static_cast<std::int64_t>(config_.stop_timeout_s * 1e9))) {
+    stop_done_ = true;
+  }
+  const bool stop_everything = bus_fault_ && mode == Mode::kRun;
+  for (int i = 0; i < kDriveCount; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    auto& joint = joints_[k];
+    auto& proxy = bus_.proxy(i);
+    std::int16_t mv = 0;
+    const bool arrived = inbox_.take(i, seq, mv);
+    const bool follow = mode == Mode::kRun || mode == Mode::kStopCat2 ||
+                        (mode == Mode::kStopCat1 && !stop_done_);
+    if (arrived) {
+      joint.late_in_row = 0;
+    } else if (proxy.state() == DriveState::kOperationEnabled) {
+      ++joint.late;
+      ++late_commands_;
+      ++joint.late_in_row;
+    }
+    if (follow && !arrived && joint.late_in_row > 0) {
+      if (joint.late_in_row <= config_.max_late_cycles) {
+        mv = joint.last_mv;
+        ++joint.substituted;
+      } else {
+        joint.controller_lost = true;
+      }
+    }
+    DriveRequest request = DriveRequest::kDisableVoltage;
+    if (mode == Mode::kNoSafety || stop_everything || (follow && joint.controller_lost)) {
+      request = DriveRequest::kQuickStop;
+      mv = 0;
+    } else if (follow) {
+      request = proxy.state() == DriveState::kFault ? DriveRequest::kFaultReset
+                                                    : DriveRequest::kEnableOperation;
+    } else if (mode == Mode::kStopCat1 && stop_done_) {
+      request = DriveRequest::kShutdown;  // brake engages
+      mv = 0;
+    } else {
+      request = proxy.state() == DriveState::kFault && mode == Mode::kHold
+                    ? DriveRequest::kFaultReset
+                    : DriveRequest::kDisableVoltage;
+      mv = 0;
+    }
+    if (proxy.state() != DriveState::kOperationEnabled) {
+      mv = 0;
+    }
+    joint.last_mv = mv;
+    voltages_mv[k] = mv;
+    controlwords[k] = proxy.next_controlword(request);
+  }
+}
+
+void GatewayNode::publish_status(std::uint64_t seq) noexcept {
+  const std::int64_t now = monotonic_ns();
+  auto& drives = status_.drives();
+  for (int i = 0; i < kDriveCount; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const auto& proxy = bus_.proxy(i);
+    const auto c = inbox_.counters(i);
+    auto& d = drives[k];
+    d.joint_id(static_cast<std::uint32_t>(i + 1));
+    d.drive_state(states_[k].drive_state());
+    d.nmt_state(proxy.nmt_state() ? static_cast<std::uint8_t>(*proxy.nmt_state()) : 255);
+    d.statusword(proxy.feedback().statusword);
+    d.last_emcy_code(proxy.last_emcy_code());
+    d.heartbeat_age_ns(proxy.heartbeat_age_ns(now).value_or(-1));
+    d.tpdo_gaps(proxy.tpdo1_gap().missed + proxy.tpdo2_gap().missed);
+    d.late_commands(joints_[k].late);
+    d.substituted_commands(joints_[k].substituted);
+    d.rejected_commands(c.bad_joint + c.non_finite + c.out_of_range + c.not_owner + c.future);
+  }
+  const auto bs = bus_.bus_stats();
+  status_.seq(seq);
+  status_.stamp_ns(realtime_ns());
+  status_.writer_seq(++status_seq_);
+  status_.frames_sent(bus_.stats().frames_sent);
+  status_.frames_received(bus_.stats().frames_received);
+  status_.malformed_datagrams(bs.malformed_datagrams);
+  status_.invalid_frames(bus_.stats().bad_frames);
+  status_.unknown_frames(bus_.stats().unknown_frames);
+  status_.cycles(cycles_);
+  status_.missed_cycles(missed_cycles_);
+  status_.cycle_time_max_ns(window_cycle_cpu_max_ns_);
+  status_.jitter_max_ns(window_jitter_max_ns_);
+  status_.safety_input_state(safety_state_.load());
+  status_.stopping(last_mode_ == Mode::kRun || last_mode_ == Mode::kHold ? 0 : 1);
+  status_pub_->write(status_);
+  window_cycle_cpu_max_ns_ = 0;
+  window_jitter_max_ns_ = 0;
+}
+
+void GatewayNode::shutdown_drives() noexcept {
+  std::array<std::uint16_t, kDriveCount> controlwords{};
+  std::array<std::int16_t, kDriveCount> voltages{};
+  for (int i = 0; i < kDriveCount; ++i) {
+    controlwords[static_cast<std::size_t>(i)] = bus_.proxy(i).next_controlword(DriveRequest::kDisableVoltage);
+  }
+  bus_.send_commands(controlwords, voltages, false);
+}
+
+int GatewayNode::run() {
+  rt::PeriodicClock clock(period_ns_, monotonic_ns());
+  std::uint64_t seq = 0;
+  std::int64_t next_sync_stamp = 0;  // lock-step: SYNC already sent with the last RPDOs
+  int exit_code = 0;
+  std::array<std::uint16_t, kDriveCount> controlwords{};
+  std::array<std::int16_t, kDriveCount> voltages{};
+  while (!service::stop_requested() && (config_.max_cycles == 0 || seq < config_.max_cycles)) {
+    if (!config_.lockstep) {
+      const std::int64_t late = clock.wait_next();
+      jitter_.add(late);
+      window_jitter_max_ns_ = std::max(window_jitter_max_ns_, late);
+    }
+    const std::int64_t cpu0 = thread_cpu_ns();
+    ++seq;
+    inbox_.open_cycle(seq);
+    const std::int64_t sync_stamp = next_sync_stamp != 0 ? next_sync_stamp : bus_.send_sync();
+    const std::int64_t sync_mono = bus_.last_sync_monotonic_ns();
+    const std::int64_t rx_window =
+        config_.lockstep ? 200'000'000 : static_cast<std::int64_t>(0.5 * static_cast<double>(period_ns_));
+    bus_.collect_tpdos(sync_mono + rx_window);
+    const std::int64_t pub0 = thread_cpu_ns();
+    publish_states(seq, sync_stamp);
+    publish_cpu_.add(thread_cpu_ns() - pub0);
+    const std::int64_t cpu_before_wait = thread_cpu_ns();
+
+    const std::int64_t deadline =
+        config_.lockstep ? sync_mono + static_cast<std::int64_t>(config_.lockstep_timeout_s * 1e9)
+                         : sync_mono + static_cast<std::int64_t>(config_.budget_fraction *
+                                                                 static_cast<double>(period_ns_));
+    const bool complete = wait_for_commands(seq, deadline);
+    const std::int64_t cpu_after_wait = thread_cpu_ns();
+    if (!complete && config_.lockstep && !service::stop_requested()) {
+      std::string missing;
+      std::int16_t mv = 0;
+      for (int i = 0; i < kDriveCount; ++i) {
+        if (!inbox_.take(i, seq, mv)) {
+          missing += (missing.empty() ? "" : ", ") + std::to_string(i + 1);
+        }
+      }
+      spdlog::error("lock-step timeout: no command for cycle {} from joint(s) {} within {} s",
+                    seq, missing, config_.lockstep_timeout_s);
+      ++missed_cycles_;
+      exit_code = 3;
+      break;
+    }
+    bus_.poll();
+    decide(seq, safety_mode(monotonic_ns()), controlwords, voltages);
+    const bool continue_lockstep = config_.lockstep && !service::stop_requested() &&
+                                   (config_.max_cycles == 0 || seq < config_.max_cycles);
+    next_sync_stamp = bus_.send_commands(controlwords, voltages, continue_lockstep);
+    latency_.add(monotonic_ns() - sync_mono);
+    ++cycles_;
+    const std::int64_t cycle_cpu = (thread_cpu_ns() - cpu0) - (cpu_after_wait - cpu_before_wait);
+    cycle_cpu_.add(cycle_cpu);
+    window_cycle_cpu_max_ns_ = std::max(window_cycle_cpu_max_ns_, cycle_cpu);
+    const std::int64_t now = monotonic_ns();
+    if (now >= next_status_ns_) {
+      publish_status(seq);
+      next_status_ns_ = now + 100'000'000;
+    }
+  }
+  shutdown_drives();
+  write_stats();
+  spdlog::info("stopped after {} cycles: {} late commands, {} missed cycles, {} skipped periods",
+               cycles_, late_commands_, missed_cycles_, clock.skipped_cycles());
+  return exit_code;
+}
+
+void GatewayNode::write_stats() const {
+  if (config_.stats_json.empty()) {
+    return;
+  }
+  std::ofstream out(config_.stats_json);
+  const auto dump = [&](const char* name, const rt::LatencyStats& stats, bool last) {
+    const auto p = stats.percentiles(1000.0);
+    out << "  \"" << name << "\": {\"count\": " << p.count << ", \"p50\": " << p.p50
+        << ", \"p90\": " << p.p90 << ", \"p99\": " << p.p99 << ", \"p999\": " << p.p999
+        << ", \"max\": " << p.max << ", \"mean\": " << p.mean << "}" << (last ? "\n" : ",\n");
+  };
+  out << "{\n  \"rate_hz\": " << config_.rate_hz << ",\n  \"lockstep\": "
+      << (config_.lockstep ? "true" : "false") << ",\n  \"cycles\": " << cycles_
+      << ",\n  \"late_commands\": " << late_commands_ << ",\n  \"missed_cycles\": " << missed_cycles_
+      << ",\n";
+  dump("latency_us", latency_, false);
+  dump("jitter_us", jitter_, false);
+  dump("cycle_cpu_us", cycle_cpu_, false);
+  dump("publish_cpu_us", publish_cpu_, true);
+  out << "}\n";
+}
+
+}  // namespace mrac::gateway

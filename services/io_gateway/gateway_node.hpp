@@ -1,0 +1,91 @@
+#pragma once
+/// mrac-gateway: the cycle master. Each cycle: SYNC, read the TPDOs and publish JointState,
+/// collect that cycle's JointCommands, send the RPDOs. Obeys SafetyState (IEC 60204-1 stop
+/// categories); a missing SafetyState is itself a stop.
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "bus_master.hpp"
+#include "command_inbox.hpp"
+#include "mrac/dds/publisher.hpp"
+#include "mrac/dds/subscriber.hpp"
+#include "mrac/rt/latency_stats.hpp"
+
+namespace mrac::gateway {
+
+struct GatewayConfig {
+  double rate_hz = 100.0;
+  bool lockstep = false;           ///< next SYNC as soon as every command arrived
+  double budget_fraction = 0.8;    ///< real time: commands due this fraction of a period after SYNC
+  int max_late_cycles = 3;         ///< a late command is replaced by the last one this often
+  double lockstep_timeout_s = 5.0; ///< lock-step: a missing command aborts the run after this
+  int tpdo_gap_cycles = 3;         ///< a longer TPDO gap stops the arm
+  double drive_heartbeat_timeout_s = 0.3;
+  double safety_timeout_s = 0.2;   ///< no SafetyState this long: stop
+  double stop_timeout_s = 0.8;     ///< Cat 1: disable the drives at the latest after this
+  double still_velocity_rad_s = 0.01;
+  std::uint64_t max_cycles = 0;    ///< 0 = until a signal
+  std::string stats_json;          ///< write cycle statistics here at exit
+};
+
+class GatewayNode {
+ public:
+  GatewayNode(dds::Participant& participant, BusMaster& bus, const GatewayConfig& config);
+  Result<void> configure();
+  /// Runs the cycle loop until a signal or max_cycles. Returns the exit code.
+  int run();
+
+ private:
+  enum class Mode : std::uint8_t { kHold, kRun, kStopCat0, kStopCat1, kStopCat2, kNoSafety };
+  struct JointCycle {
+    std::int16_t last_mv = 0;
+    int late_in_row = 0;
+    bool controller_lost = false;
+    std::uint64_t late = 0, substituted = 0;
+  };
+
+  void publish_states(std::uint64_t seq, std::int64_t sync_stamp_ns) noexcept;
+  bool wait_for_commands(std::uint64_t seq, std::int64_t deadline_ns) noexcept;
+  Mode safety_mode(std::int64_t now_ns) noexcept;
+  void decide(std::uint64_t seq, Mode mode, std::array<std::uint16_t, kDriveCount>& controlwords,
+              std::array<std::int16_t, kDriveCount>& voltages_mv) noexcept;
+  bool all_still() const noexcept;
+  bool drive_lost(int index, std::int64_t now_ns) const noexcept;
+  void publish_status(std::uint64_t seq) noexcept;
+  void shutdown_drives() noexcept;
+  void write_stats() const;
+
+  dds::Participant& participant_;
+  BusMaster& bus_;
+  GatewayConfig config_;
+  std::int64_t period_ns_;
+  CommandInbox inbox_;
+  std::array<JointCycle, kDriveCount> joints_{};
+  std::array<msg::JointState, kDriveCount> states_{};
+  msg::GatewayStatus status_;
+
+  std::atomic<std::uint8_t> safety_state_{255};
+  std::atomic<std::uint8_t> safety_category_{255};
+  std::atomic<std::int64_t> safety_seen_ns_{0};
+  Mode last_mode_ = Mode::kHold;
+  std::int64_t stop_started_ns_ = 0;
+  bool stop_done_ = false;
+  bool bus_fault_ = false;
+  std::uint64_t cycles_ = 0, missed_cycles_ = 0, late_commands_ = 0, status_seq_ = 0;
+  std::int64_t next_status_ns_ = 0;
+  std::int64_t window_cycle_cpu_max_ns_ = 0, window_jitter_max_ns_ = 0;
+  rt::LatencyStats latency_{1 << 20};     ///< SYNC sent -> last RPDO sent
+  rt::LatencyStats jitter_{1 << 20};      ///< cycle start lateness
+  rt::LatencyStats cycle_cpu_{1 << 20};   ///< the gateway thread's own CPU time per cycle
+  rt::LatencyStats publish_cpu_{1 << 20}; ///< of which in JointState writes
+
+  std::unique_ptr<dds::Publisher<msg::JointState>> state_pub_;
+  std::unique_ptr<dds::Publisher<msg::GatewayStatus>> status_pub_;
+  std::unique_ptr<dds::Subscriber<msg::JointCommand>> command_sub_;
+  std::unique_ptr<dds::Subscriber<msg::SafetyState>> safety_sub_;
+};
+
+}  // namespace mrac::gateway
