@@ -5,3 +5,5 @@ if(TARGET mrac_service_dds)
   mrac_add_test(dds_two_process_test SOURCES dds_two_process_test.cpp
     DEPS mrac_test_support LABELS integration TIMEOUT 90 RUN_SERIAL)
 endif()
+add_subdirectory(planner)
+add_subdirectory(tools)
