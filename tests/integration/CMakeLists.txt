@@ -5,5 +5,11 @@ if(TARGET mrac_service_dds)
   mrac_add_test(dds_two_process_test SOURCES dds_two_process_test.cpp
     DEPS mrac_test_support LABELS integration TIMEOUT 90 RUN_SERIAL)
 endif()
-add_subdirectory(planner)
-add_subdirectory(tools)
+
+# One folder per component under test (planner/, tools/, arm_sim/, system/, ...).
+file(GLOB MRAC_INTEGRATION_DIRS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir IN LISTS MRAC_INTEGRATION_DIRS)
+  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
