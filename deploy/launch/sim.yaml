@@ -1,0 +1,94 @@
+# The distributed simulation on one host: recorder, supervisor, arm simulator, gateway, four
+# joint controllers and the planner, each a direct child of mrac-launch.
+#   build/bin/mrac-launch deploy/launch/sim.yaml [--law pid] [--trajectory sine:T=10]
+#       [--duration 40] [--lockstep] [--rate 100] [--domain 0] [--out out/run]
+# Schema and semantics: docs/operations.md. Relative paths in arguments (robot, control)
+# resolve against --root, which every service gets.
+defaults:
+  law: mrac                       # mrac | mrac_dr | pid | tde_ntsm
+  trajectory: "sine:T=20"         # hold | sine:T=<s>[,A=<deg>]
+  duration_s: 40                  # trajectory seconds; the planner ends the run after them
+  rate_hz: 100                    # control rate, 10-2000 Hz; also the arm simulator's period
+  lockstep: false                 # true: ${lockstep_flag} is --lockstep (gateway, joints)
+  domain: 0
+  out: out/run
+  log_level: info
+  can_port_sim: 11898             # CAN-ETH UDP port of the arm simulator (127.0.0.1)
+  can_port_gw: 11899              # CAN-ETH UDP port of the gateway (127.0.0.1)
+  robot: deploy/robots/arm4.yaml
+  control: deploy/control/paper.yaml
+
+# Two cores: the bus side (arm simulator, gateway) on CPU 0, the controllers on CPU 1.
+# SCHED_FIFO is optional (`priority: 1-99`); on this shared VM pinning helped and SCHED_FIFO
+# made the raw round trip worse (issue 7), so no priority is set here. `--no-rt` ignores both.
+processes:
+  - name: recorder
+    exec: mrac-record
+    args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
+           --out, "${out}/recording"]
+
+  - name: supervisor
+    exec: mrac-supervisor
+    args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
+           --robot, "${robot}", --rate, "${rate_hz}"]
+
+  - name: arm_sim
+    exec: mrac-arm-sim
+    args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
+           --robot, "${robot}", --rate, "${rate_hz}",
+           --bus, "caneth:${can_port_sim}@127.0.0.1:${can_port_gw}"]
+    cpu: [0]
+
+  - name: gateway
+    exec: mrac-gateway
+    args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
+           --robot, "${robot}", --rate, "${rate_hz}", "${lockstep_flag}",
+           --bus, "caneth:${can_port_gw}@127.0.0.1:${can_port_sim}"]
+    cpu: [0]
+
+  - name: joint1
+    exec: mrac-joint
+    args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
+           --joint, 1, --law, "${law}", --rate, "${rate_hz}", "${lockstep_flag}",
+           --control, "${control}", --robot, "${robot}"]
+    cpu: [1]
+    restart: on-failure
+    max_restarts: 3
+    backoff_s: 0.5
+
+  - name: joint2
+    exec: mrac-joint
+    args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
+           --joint, 2, --law, "${law}", --rate, "${rate_hz}", "${lockstep_flag}",
+           --control, "${control}", --robot, "${robot}"]
+    cpu: [1]
+    restart: on-failure
+    max_restarts: 3
+    backoff_s: 0.5
+
+  - name: joint3
+    exec: mrac-joint
+    args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
+           --joint, 3, --law, "${law}", --rate, "${rate_hz}", "${lockstep_flag}",
+           --control, "${control}", --robot, "${robot}"]
+    cpu: [1]
+    restart: on-failure
+    max_restarts: 3
+    backoff_s: 0.5
+
+  - name: joint4
+    exec: mrac-joint
+    args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
+           --joint, 4, --law, "${law}", --rate, "${rate_hz}", "${lockstep_flag}",
+           --control, "${control}", --robot, "${robot}"]
+    cpu: [1]
+    restart: on-failure
+    max_restarts: 3
+    backoff_s: 0.5
+
+  - name: planner
+    exec: mrac-planner
+    args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
+           --trajectory, "${trajectory}", --duration, "${duration_s}", --rate, "${rate_hz}",
+           --robot, "${robot}"]
+    ends_run: true

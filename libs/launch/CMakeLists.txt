@@ -1,0 +1,6 @@
+# Pure parts of the operator tools: the launch-file model and its checked YAML loader,
+# ${var} substitution, operator argument checks (trajectory, goals) and the run summary.
+# No processes, no signals, no DDS: services/launcher and services/move do that.
+mrac_add_library(launch
+  SOURCES src/variables.cpp src/operator_args.cpp src/launch_file.cpp src/run_summary.cpp
+  DEPS mrac_common mrac_config)

@@ -1,0 +1,26 @@
+#pragma once
+/// Launch variables and `${name}` substitution. Set-up code only.
+#include <functional>
+#include <map>
+#include <string>
+#include <string_view>
+
+#include "mrac/common/error.hpp"
+
+namespace mrac::launch {
+
+/// Variable name -> value, e.g. {"law", "mrac"}. Booleans are "true"/"false".
+using Variables = std::map<std::string, std::string, std::less<>>;
+
+/// True for a name made of [A-Za-z_][A-Za-z0-9_]*.
+bool is_variable_name(std::string_view name);
+
+/// Replaces every `${name}` in `text` by its value. A `$` not followed by `{` is literal.
+/// Errors: an unknown variable (listing the known ones) or an unclosed `${`.
+Result<std::string> substitute(std::string_view text, const Variables& variables);
+
+/// Sets `lockstep_flag` to "--lockstep" when `lockstep` is "true", else to "" (only when
+/// `lockstep` is defined), so that an argument `${lockstep_flag}` can vanish.
+void derive_variables(Variables& variables);
+
+}  // namespace mrac::launch

@@ -1,0 +1,129 @@
+// mrac-launch <launch.yaml> [overrides]: starts every process of the launch file as a direct
+// child, supervises and restarts them, and stops them all by PID. See docs/operations.md.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "launcher.hpp"
+#include "mrac/common/logging.hpp"
+#include "mrac/launch/operator_args.hpp"
+#include "mrac/service/options.hpp"
+#include "mrac/service/signals.hpp"
+
+namespace {
+
+using mrac::launcher::LauncherOptions;
+
+struct Cli {
+  std::string law, trajectory, duration, rate, domain, out, log_level = "info";
+  std::string timeout, stop_grace;
+  std::vector<std::string> sets;
+  bool lockstep = false;
+  bool dry_run = false;
+};
+
+// Collects the overrides and checks the launcher's own numeric options; "" when fine.
+std::string collect(const CLI::App& app, const Cli& cli, LauncherOptions& options) {
+  const std::pair<const char*, const std::string*> variables[] = {{"--law", &cli.law},
+                                                                  {"--trajectory", &cli.trajectory},
+                                                                  {"--duration", &cli.duration},
+                                                                  {"--rate", &cli.rate},
+                                                                  {"--domain", &cli.domain},
+                                                                  {"--out", &cli.out},
+                                                                  {"--log-level", &cli.log_level}};
+  const char* names[] = {"law",    "trajectory", "duration_s", "rate_hz",
+                         "domain", "out",        "log_level"};
+  for (std::size_t i = 0; i < std::size(variables); ++i) {
+    if (app.count(variables[i].first) > 0) {
+      options.overrides.push_back({variables[i].first, names[i], *variables[i].second});
+    }
+  }
+  if (cli.lockstep) {
+    options.overrides.push_back({"--lockstep", "lockstep", "true"});
+  }
+  for (const auto& set : cli.sets) {
+    const auto eq = set.find('=');
+    if (eq == std::string::npos) {
+      return "--set: '" + set + "' is not NAME=VALUE";
+    }
+    options.overrides.push_back({"--set", set.substr(0, eq), set.substr(eq + 1)});
+  }
+  if (app.count("--timeout") > 0) {
+    auto timeout = mrac::launch::parse_number(cli.timeout);
+    if (!timeout || *timeout < 0.0 || *timeout > 86400.0) {
+      return "--timeout: " + (timeout ? cli.timeout + " is out of range [0, 86400] s (0: no bound)"
+                                      : timeout.error().message);
+    }
+    options.timeout_s = *timeout;
+  }
+  if (app.count("--stop-grace") > 0) {
+    auto grace = mrac::launch::parse_number(cli.stop_grace);
+    if (!grace || *grace <= 0.0 || *grace > 60.0) {
+      return "--stop-grace: " +
+             (grace ? cli.stop_grace + " is out of range (0, 60] s" : grace.error().message);
+    }
+    options.stop_grace_s = *grace;
+  }
+  return "";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"mrac-launch: starts the processes of a launch file as direct children"};
+  LauncherOptions options;
+  Cli cli;
+  app.add_option("launch_file", options.launch_file, "Launch YAML, e.g. deploy/launch/sim.yaml")
+      ->required();
+  app.add_option("--law", cli.law, "Control law: mrac, mrac_dr, pid, tde_ntsm");
+  app.add_option("--trajectory", cli.trajectory, "hold | sine:T=<s>[,A=<deg>]");
+  app.add_option("--duration", cli.duration, "Trajectory seconds (variable duration_s)");
+  app.add_flag("--lockstep", cli.lockstep, "Lock-step gateway (variable lockstep)");
+  app.add_option("--rate", cli.rate, "Control rate in Hz; also the arm simulator's period");
+  app.add_option("--domain", cli.domain, "DDS domain id [0, 232]");
+  app.add_option("--out", cli.out, "Output folder (logs, recording, launch_summary.json)");
+  app.add_option("--log-level", cli.log_level, "trace, debug, info, warn, error, off");
+  app.add_option("--set", cli.sets, "NAME=VALUE for any variable of the launch file's defaults")
+      ->allow_extra_args(false);
+  app.add_option("--timeout", cli.timeout,
+                 "Wall-clock bound in s (0: none; default 3 x duration_s + 120)");
+  app.add_option("--stop-grace", cli.stop_grace, "Seconds between SIGTERM and SIGKILL (5)");
+  app.add_flag("--no-rt", options.no_rt, "Ignore the CPU affinity and SCHED_FIFO priorities");
+  app.add_option("--root", options.root, "Repository root (default: found from the executable)");
+  app.add_flag("--dry-run", cli.dry_run, "Print every process's command line and exit");
+  std::string footer = "Launch variables checked by mrac-launch:";
+  for (const auto& line : mrac::launch::known_variables()) {
+    footer += "\n  " + line;
+  }
+  app.footer(footer +
+             "\nExit codes: 0 ok, 1 a process failed, 2 bad arguments or launch file, "
+             "3 wall-clock bound reached.\n");
+  if (const int code = mrac::service::parse_cli(app, argc, argv); code >= 0) {
+    return code;
+  }
+  if (const std::string error = collect(app, cli, options); !error.empty()) {
+    std::fprintf(stderr, "mrac-launch: %s\n", error.c_str());
+    return mrac::launcher::kExitBadConfig;
+  }
+  auto launcher = mrac::launcher::Launcher::configure(options);
+  if (!launcher) {
+    std::fprintf(stderr, "mrac-launch: %s\n", launcher.error().message.c_str());
+    return mrac::launcher::kExitBadConfig;
+  }
+  if (cli.dry_run) {
+    (*launcher)->print_plan(stdout);
+    return mrac::launcher::kExitOk;
+  }
+  if (auto ok = (*launcher)->check_executables(); !ok) {
+    std::fprintf(stderr, "mrac-launch: %s\n", ok.error().message.c_str());
+    return mrac::launcher::kExitBadConfig;
+  }
+  const std::string log_file = (*launcher)->out_dir() + "/logs/launch.log";
+  if (auto ok = mrac::setup_logging("mrac-launch", log_file, cli.log_level); !ok) {
+    std::fprintf(stderr, "mrac-launch: %s\n", ok.error().message.c_str());
+    return mrac::launcher::kExitChildFailed;
+  }
+  mrac::service::install_stop_handlers();
+  return (*launcher)->run();
+}

@@ -1,0 +1,183 @@
+#include "monitor.hpp"
+
+#include <unistd.h>
+
+#include <thread>
+
+#include "mrac/common/clock.hpp"
+#include "mrac/service/signals.hpp"
+
+namespace mrac::monitor {
+namespace {
+
+constexpr auto kPoll = std::chrono::milliseconds(20);
+
+template <class T, class Handler>
+Result<std::unique_ptr<dds::Subscriber<T>>> make_reader(dds::Participant& participant,
+                                                        dds::QosPreset preset, Handler handler) {
+  dds::TopicQos qos;
+  qos.preset = preset;
+  dds::SubscriberCallbacks<T> callbacks;
+  callbacks.on_sample = [handler](const T& sample, const dds::SampleMeta&) { handler(sample); };
+  return dds::Subscriber<T>::create(participant, qos, std::move(callbacks));
+}
+
+}  // namespace
+
+Monitor::Monitor(MonitorOptions options, std::uint32_t domain_id) : options_(options) {
+  view_.domain_id = domain_id;
+}
+
+Monitor::~Monitor() {
+  // Readers first: no callback may run into a half-destroyed monitor.
+  state_reader_.reset();
+  setpoint_reader_.reset();
+  command_reader_.reset();
+  status_reader_.reset();
+  safety_reader_.reset();
+  gateway_reader_.reset();
+}
+
+Result<std::unique_ptr<Monitor>> Monitor::create(dds::Participant& participant,
+                                                 const MonitorOptions& options) {
+  std::unique_ptr<Monitor> self(new Monitor(options, participant.config().domain_id));
+  Monitor* m = self.get();
+  // Status preset: best effort, no deadline, so it matches the loop and status writers.
+  using dds::QosPreset;
+  auto state = make_reader<msg::JointState>(participant, QosPreset::kStatus,
+                                            [m](const auto& s) { m->on_state(s); });
+  if (!state) {
+    return std::unexpected(state.error());
+  }
+  self->state_reader_ = std::move(*state);
+  auto setpoint = make_reader<msg::JointSetpoint>(participant, QosPreset::kStatus,
+                                                  [m](const auto& s) { m->on_setpoint(s); });
+  if (!setpoint) {
+    return std::unexpected(setpoint.error());
+  }
+  self->setpoint_reader_ = std::move(*setpoint);
+  auto command = make_reader<msg::JointCommand>(participant, QosPreset::kStatus,
+                                                [m](const auto& s) { m->on_command(s); });
+  if (!command) {
+    return std::unexpected(command.error());
+  }
+  self->command_reader_ = std::move(*command);
+  auto status = make_reader<msg::ControllerStatus>(participant, QosPreset::kStatus,
+                                                   [m](const auto& s) { m->on_status(s); });
+  if (!status) {
+    return std::unexpected(status.error());
+  }
+  self->status_reader_ = std::move(*status);
+  auto safety = make_reader<msg::SafetyState>(participant, QosPreset::kState,
+                                              [m](const auto& s) { m->on_safety(s); });
+  if (!safety) {
+    return std::unexpected(safety.error());
+  }
+  self->safety_reader_ = std::move(*safety);
+  auto gateway = make_reader<msg::GatewayStatus>(participant, QosPreset::kStatus,
+                                                 [m](const auto& s) { m->on_gateway(s); });
+  if (!gateway) {
+    return std::unexpected(gateway.error());
+  }
+  self->gateway_reader_ = std::move(*gateway);
+  return self;
+}
+
+JointView* Monitor::joint(std::uint32_t joint_id) {
+  return joint_id >= 1 && joint_id <= kJoints ? &view_.joints[joint_id - 1] : nullptr;
+}
+
+void Monitor::on_state(const msg::JointState& s) {
+  std::lock_guard lock(mutex_);
+  if (auto* j = joint(s.joint_id())) {
+    j->state = s;
+    j->has_state = true;
+    j->state_received_ns = monotonic_ns();
+    sync_stamps_[s.joint_id() - 1][s.seq() % kSyncRing] = {s.seq(), s.sync_stamp_ns()};
+  }
+}
+
+void Monitor::on_setpoint(const msg::JointSetpoint& s) {
+  std::lock_guard lock(mutex_);
+  if (auto* j = joint(s.joint_id())) {
+    j->setpoint = s;
+    j->has_setpoint = true;
+  }
+}
+
+void Monitor::on_command(const msg::JointCommand& s) {
+  std::lock_guard lock(mutex_);
+  auto* j = joint(s.joint_id());
+  if (j == nullptr) {
+    return;
+  }
+  j->command = s;
+  j->has_command = true;
+  const SyncStamp& sync = sync_stamps_[s.joint_id() - 1][s.seq() % kSyncRing];
+  if (sync.seq != s.seq() || sync.sync_stamp_ns == 0) {
+    ++j->unmatched_commands;
+    return;
+  }
+  auto& latency = j->latency;
+  latency.last_ns = s.stamp_ns() - sync.sync_stamp_ns;
+  latency.max_ns = std::max(latency.max_ns, latency.last_ns);
+  latency.sum_ns += latency.last_ns;
+  ++latency.count;
+}
+
+void Monitor::on_status(const msg::ControllerStatus& s) {
+  std::lock_guard lock(mutex_);
+  if (auto* j = joint(s.joint_id())) {
+    j->status = s;
+    j->has_status = true;
+  }
+}
+
+void Monitor::on_safety(const msg::SafetyState& s) {
+  std::lock_guard lock(mutex_);
+  view_.safety = s;
+  view_.has_safety = true;
+  view_.safety_received_ns = monotonic_ns();
+}
+
+void Monitor::on_gateway(const msg::GatewayStatus& s) {
+  std::lock_guard lock(mutex_);
+  view_.gateway = s;
+  view_.has_gateway = true;
+  view_.gateway_received_ns = monotonic_ns();
+}
+
+View Monitor::snapshot() const {
+  std::lock_guard lock(mutex_);
+  return view_;
+}
+
+int Monitor::run(std::FILE* out) {
+  if (options_.once) {
+    const auto deadline = std::chrono::steady_clock::now() +
+                          std::chrono::duration<double>(options_.discovery_timeout_s);
+    while (std::chrono::steady_clock::now() < deadline && !service::stop_requested() &&
+           !snapshot().complete()) {
+      std::this_thread::sleep_for(kPoll);
+    }
+    std::fputs(render(snapshot(), monotonic_ns()).c_str(), out);
+    std::fflush(out);
+    return 0;
+  }
+  const bool terminal = isatty(fileno(out)) != 0;
+  const auto period = std::chrono::duration<double>(1.0 / options_.refresh_hz);
+  auto next = std::chrono::steady_clock::now();
+  while (!service::stop_requested()) {
+    const std::string text = render(snapshot(), monotonic_ns());
+    // Home, clear to the end of the screen: no flicker from a full clear.
+    std::fputs(terminal ? ("\x1b[H" + text + "\x1b[J").c_str() : (text + "\n").c_str(), out);
+    std::fflush(out);
+    next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
+    while (std::chrono::steady_clock::now() < next && !service::stop_requested()) {
+      std::this_thread::sleep_for(kPoll);
+    }
+  }
+  return 0;
+}
+
+}  // namespace mrac::monitor

@@ -1,0 +1,61 @@
+#pragma once
+// What the monitor shows: the latest samples per joint, the safety state and the gateway
+// status, and their rendering as text (one line per joint starting "joint N", one line
+// "safety: <STATE>").
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "mrac/dds/topics.hpp"
+
+namespace mrac::monitor {
+
+inline constexpr std::size_t kJoints = 4;
+
+/// Loop latency of one joint: JointCommand.stamp_ns - JointState.sync_stamp_ns of the same seq.
+struct LatencyStats {
+  std::int64_t last_ns = 0;
+  std::int64_t max_ns = 0;
+  std::uint64_t count = 0;
+  std::int64_t sum_ns = 0;
+};
+
+struct JointView {
+  bool has_state = false;
+  bool has_setpoint = false;
+  bool has_command = false;
+  bool has_status = false;
+  msg::JointState state;
+  msg::JointSetpoint setpoint;
+  msg::JointCommand command;
+  msg::ControllerStatus status;
+  std::int64_t state_received_ns = 0;  ///< monotonic
+  LatencyStats latency;
+  std::uint64_t unmatched_commands = 0;  ///< commands whose JointState seq was not seen
+};
+
+struct View {
+  std::array<JointView, kJoints> joints;
+  bool has_safety = false;
+  msg::SafetyState safety;
+  std::int64_t safety_received_ns = 0;  ///< monotonic
+  bool has_gateway = false;
+  msg::GatewayStatus gateway;
+  std::int64_t gateway_received_ns = 0;  ///< monotonic
+  std::uint32_t domain_id = 0;
+
+  /// True when every topic of every joint, the safety state and the gateway were seen.
+  bool complete() const;
+};
+
+/// "INIT" .. "FAULT" for SafetyState.state, "UNKNOWN(n)" otherwise.
+std::string safety_state_name(std::uint8_t state);
+/// A short CiA 402 state name ("enabled", "fault", ...).
+std::string drive_state_name(std::uint8_t state);
+/// "mrac", "pid", ... for law_id.
+std::string law_name(std::uint8_t law_id);
+
+/// The snapshot as text; `now_ns` is monotonic (for data ages).
+std::string render(const View& view, std::int64_t now_ns);
+
+}  // namespace mrac::monitor

@@ -1,0 +1,162 @@
+// mrac-move --stop [--category 0|1|2] | --reset | --goal d1,d2,d3,d4 | --sine T=<s>[,A=<deg>]
+// | --hold: publishes one request, waits for it to be acknowledged, and exits.
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <string>
+
+#include "move_client.hpp"
+#include "mrac/common/units.hpp"
+#include "mrac/launch/operator_args.hpp"
+#include "mrac/service/dds_setup.hpp"
+#include "mrac/service/options.hpp"
+
+namespace {
+
+constexpr int kExitNotDelivered = 1;
+constexpr int kExitBadArguments = 2;
+
+struct Cli {
+  bool stop = false;
+  bool reset = false;
+  bool hold = false;
+  std::string category, goal, speed, sine, duration, wait;
+};
+
+// The checked request, or the message naming the option, the value and the allowed range.
+mrac::Result<mrac::move::Request> to_request(const CLI::App& app, const Cli& cli) {
+  using mrac::fail;
+  namespace launch = mrac::launch;
+  const int actions = static_cast<int>(cli.stop) + static_cast<int>(cli.reset) +
+                      static_cast<int>(cli.hold) + static_cast<int>(app.count("--goal")) +
+                      static_cast<int>(app.count("--sine"));
+  if (actions != 1) {
+    return fail("give exactly one of --stop, --reset, --goal, --sine, --hold (got " +
+                std::to_string(actions) + ")");
+  }
+  const auto only_with = [&](const char* option, bool allowed, const char* action) {
+    return app.count(option) == 0 || allowed ? std::string()
+                                             : std::string(option) + " goes only with " + action;
+  };
+  for (const auto& problem : {only_with("--category", cli.stop, "--stop"),
+                              only_with("--speed", app.count("--goal") > 0, "--goal"),
+                              only_with("--duration", app.count("--sine") > 0, "--sine")}) {
+    if (!problem.empty()) {
+      return fail(problem);
+    }
+  }
+  if (cli.stop) {
+    mrac::move::StopRequest stop;
+    if (app.count("--category") > 0) {
+      auto category = launch::parse_integer(cli.category, 0, 2);
+      if (!category) {
+        return mrac::prefix(category.error(), "--category");
+      }
+      stop.category = static_cast<std::uint8_t>(*category);
+    }
+    return stop;
+  }
+  if (cli.reset) {
+    return mrac::move::ResetRequest{};
+  }
+  if (cli.hold) {
+    return mrac::move::HoldRequest{};
+  }
+  if (app.count("--goal") > 0) {
+    auto goal_deg = launch::parse_goal_deg(cli.goal);
+    if (!goal_deg) {
+      return mrac::prefix(goal_deg.error(), "--goal");
+    }
+    mrac::move::GoalRequest goal;
+    for (std::size_t i = 0; i < goal.position_rad.size(); ++i) {
+      goal.position_rad[i] = mrac::rad_from_deg((*goal_deg)[i]);
+    }
+    if (app.count("--speed") > 0) {
+      auto speed = launch::parse_number(cli.speed);
+      if (!speed) {
+        return mrac::prefix(speed.error(), "--speed");
+      }
+      if (*speed <= 0.0 || *speed > 1.0) {
+        return fail("--speed: " + cli.speed + " is out of range (0, 1] of the joint limits");
+      }
+      goal.velocity_scale = *speed;
+    }
+    return goal;
+  }
+  auto sine_args = launch::parse_sine_args(cli.sine);
+  if (!sine_args) {
+    return mrac::prefix(sine_args.error(), "--sine: '" + cli.sine + "'");
+  }
+  mrac::move::SineRequest sine;
+  sine.period_s = sine_args->period_s;
+  sine.amplitude_rad =
+      mrac::rad_from_deg(sine_args->amplitude_deg.value_or(launch::kPaperSineAmplitude_deg));
+  if (app.count("--duration") > 0) {
+    auto duration = launch::parse_number(cli.duration);
+    if (!duration) {
+      return mrac::prefix(duration.error(), "--duration");
+    }
+    if (*duration < 0.0 || *duration > 86400.0) {
+      return fail("--duration: " + cli.duration +
+                  " is out of range [0, 86400] s (0: until the "
+                  "next request)");
+    }
+    sine.duration_s = *duration;
+  }
+  return sine;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"mrac-move: stop, reset, or give the planner a new motion"};
+  mrac::service::CommonOptions common;
+  common.log_level = "warn";
+  mrac::service::add_common_options(app, common);
+  Cli cli;
+  app.add_flag("--stop", cli.stop, "Stop (SafetyCommand to the supervisor)");
+  app.add_option("--category", cli.category, "Stop category 0, 1 or 2 (IEC 60204-1; default 1)");
+  app.add_flag("--reset", cli.reset, "Reset a stop or a latched fault");
+  app.add_option("--goal", cli.goal, "Point-to-point goal d1,d2,d3,d4 in degrees");
+  app.add_option("--speed", cli.speed, "--goal: velocity scale (0, 1] of the limits (1)");
+  app.add_option("--sine", cli.sine, "The paper's sinusoid: T=<s>[,A=<deg>] (A default 30)");
+  app.add_option("--duration", cli.duration, "--sine: seconds to run (0: until the next request)");
+  app.add_flag("--hold", cli.hold, "Hold the current position");
+  app.add_option("--wait", cli.wait, "Seconds to wait for a subscriber and its ack (5)");
+  if (const int code = mrac::service::parse_cli(app, argc, argv); code >= 0) {
+    return code;
+  }
+  auto request = to_request(app, cli);
+  if (!request) {
+    std::fprintf(stderr, "mrac-move: %s\n", request.error().message.c_str());
+    return kExitBadArguments;
+  }
+  std::chrono::milliseconds wait(5000);
+  if (app.count("--wait") > 0) {
+    auto wait_s = mrac::launch::parse_number(cli.wait);
+    if (!wait_s || *wait_s < 0.1 || *wait_s > 60.0) {
+      std::fprintf(stderr, "mrac-move: --wait: %s\n",
+                   wait_s ? (cli.wait + " is out of range [0.1, 60] s").c_str()
+                          : wait_s.error().message.c_str());
+      return kExitBadArguments;
+    }
+    wait = std::chrono::milliseconds(static_cast<std::int64_t>(*wait_s * 1000.0));
+  }
+  if (const int code = mrac::service::init_logging("mrac-move", common); code >= 0) {
+    return code;
+  }
+  auto participant = mrac::service::make_participant(common, "mrac-move");
+  if (!participant) {
+    std::fprintf(stderr, "mrac-move: %s\n", participant.error().message.c_str());
+    return kExitNotDelivered;
+  }
+  const std::string what = mrac::move::describe(*request);
+  if (auto sent = mrac::move::send(**participant, *request, wait); !sent) {
+    std::fprintf(stderr, "mrac-move: %s not delivered: %s\n", what.c_str(),
+                 sent.error().message.c_str());
+    return kExitNotDelivered;
+  }
+  std::printf("mrac-move: %s sent on %s (domain %u) and acknowledged\n", what.c_str(),
+              mrac::move::topic_of(*request), common.domain_id);
+  return 0;
+}

@@ -1,0 +1,48 @@
+#pragma once
+// The recorder node: one CSV per topic under --out, flushed at a fixed interval (at most 1 s)
+// and on SIGINT/SIGTERM, so that a SIGKILL loses at most one flush interval.
+#include <filesystem>
+#include <memory>
+#include <tuple>
+
+#include "mrac/common/error.hpp"
+#include "mrac/dds/participant.hpp"
+#include "topic_recorder.hpp"
+
+namespace mrac::recorder {
+
+struct RecorderOptions {
+  std::filesystem::path out_dir;
+  double flush_interval_s = 0.5;      ///< (0, 1] s
+  std::size_t queue_limit = 1000000;  ///< samples per topic between two flushes
+};
+
+class Recorder {
+ public:
+  /// Creates the folder, the files and a reader per topic on `participant` (which must
+  /// outlive the recorder).
+  static Result<std::unique_ptr<Recorder>> create(dds::Participant& participant,
+                                                  const RecorderOptions& options);
+
+  /// Flushes every interval until a stop is requested, then stops the readers, flushes the
+  /// rest and logs the counts. Returns 0, or 1 when a sample was dropped or a write failed.
+  int run();
+
+ private:
+  explicit Recorder(RecorderOptions options) : options_(std::move(options)) {}
+  bool flush_all();
+
+  RecorderOptions options_;
+  std::tuple<std::unique_ptr<TopicRecorder<msg::JointState>>,
+             std::unique_ptr<TopicRecorder<msg::JointCommand>>,
+             std::unique_ptr<TopicRecorder<msg::JointSetpoint>>,
+             std::unique_ptr<TopicRecorder<msg::ControllerStatus>>,
+             std::unique_ptr<TopicRecorder<msg::SafetyState>>,
+             std::unique_ptr<TopicRecorder<msg::MotionRequest>>,
+             std::unique_ptr<TopicRecorder<msg::SafetyCommand>>,
+             std::unique_ptr<TopicRecorder<msg::GatewayStatus>>>
+      topics_;
+  bool write_failed_ = false;
+};
+
+}  // namespace mrac::recorder
