@@ -9,6 +9,7 @@ namespace {
 constexpr std::uint8_t kOperationEnabled = 4;
 constexpr std::uint8_t kFaultReactionActive = 6;
 constexpr std::uint8_t kFault = 7;
+constexpr std::uint8_t kUnknown = 255;  // the gateway lost the drive (TPDO gap, heartbeat)
 
 bool valid_joint(int joint_id) { return joint_id >= 1 && joint_id <= kJointCount; }
 
@@ -41,6 +42,15 @@ void Supervisor::on_joint_state(const JointStateInput& in, std::int64_t now_ns) 
           now_ns);
     return;
   }
+  if (in.drive_state == kUnknown) {
+    w.enabled = false;
+    if (w.drive_known) {
+      raise(Reason::kBusFault, in.joint_id, joint_text(in.joint_id, "drive lost on the bus"),
+            now_ns);
+    }
+    return;
+  }
+  w.drive_known = true;
   w.position_rad = in.position_rad;
   w.velocity_rad_s = in.velocity_rad_s;
   w.enabled = in.drive_state == kOperationEnabled;

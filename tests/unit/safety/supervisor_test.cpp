@@ -112,6 +112,17 @@ TEST(Supervisor, LimitsFollowingErrorAndNonFiniteFault) {
   EXPECT_EQ(d.verdict().reason, Reason::kNonFinite);
 }
 
+TEST(Supervisor, ADriveLostOnTheBusFaultsOnlyAfterItWasSeen) {
+  Supervisor fresh(config());
+  fresh.on_joint_state({2, 1, 0, 0, 0, 255, false}, 5 * kMs);  // not seen yet: no fault
+  EXPECT_EQ(fresh.verdict().state, SafetyStateId::kInit);
+  auto s = running();
+  s.on_joint_state({2, 3, 0, 0, 0, 255, false}, 25 * kMs);
+  EXPECT_EQ(s.verdict().state, SafetyStateId::kFault);
+  EXPECT_EQ(s.verdict().reason, Reason::kBusFault);
+  EXPECT_EQ(s.verdict().offending_joint, 2);
+}
+
 TEST(Supervisor, LongSaturationFaults) {
   auto s = running();
   std::int64_t t = 20 * kMs;

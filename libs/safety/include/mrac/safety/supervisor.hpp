@@ -66,7 +66,7 @@ class Supervisor {
   struct Watch {
     std::int64_t state_ns = -1, setpoint_ns = -1, command_ns = -1, saturated_since_ns = -1;
     double position_rad = 0, velocity_rad_s = 0, setpoint_rad = 0;
-    bool have_setpoint = false, enabled = false, drive_fault = false;
+    bool have_setpoint = false, enabled = false, drive_fault = false, drive_known = false;
   };
 
   void raise(Reason reason, int joint_id, const std::string& text, std::int64_t now_ns);
