@@ -1,0 +1,178 @@
+# Control-law parameters for the 4-DOF arm: the paper's Table 1 plus our mrac_dr.
+# Angles in degrees, commands in volts (the paper's units). Loaded and validated by
+# mrac::config::load_control_config_file(); unknown keys are errors.
+#
+# Nominal joint models θ̈ = −a·θ̇ + K·u at q = 0 (arm straight up), from issue 3's motor table:
+#   K = η·N·kt·4.8/(R·J)·(180/π),  a = (η·N²·kt²/R + viscous)/J,  J = N²·Jm + link inertia.
+# Joint 1 uses the placeholder K = 6600, a = 77 (the formula gives 6770 and 80).
+
+voltage_limit_v: 5.0          # ±5 V drive command, as in the paper
+
+reference_model:              # eq. (6), the paper's values for every joint
+  natural_frequency_rad_s: 16.5
+  damping_ratio: 0.9103
+
+joints:
+  # ---------------------------------------------------------------- joint 1 (yaw, RE 40)
+  - nominal_gain_deg_s2_per_v: 6600
+    nominal_damping_per_s: 77.0
+    pid:                      # Table 1 (Ziegler–Nichols, second method)
+      kp_v_per_deg: 0.552
+      ki_v_per_deg_s: 0.0
+      kd_v_s_per_deg: 0.006
+      derivative_filter_time_constant_s: 0.005
+    tde_ntsm:                 # Table 1
+      inertia_v_s2_per_deg: 4.2e-4
+      exponent_a: 19
+      exponent_b: 15
+      surface_gain_c: 0.1
+      switching_gain_deg_s2: 180
+      boundary_layer_deg: 5
+    mrac:                     # Table 1; the paper's law, started from the nominal gains
+      gamma1: 5.0e-3
+      gamma2: 1.0e-3
+      p12: 2.0e-2
+      p22: 5.0e-3
+      initial_gains: nominal
+      reference_hold: zero_order
+      sigma_leakage: 0.0
+      freeze_on_saturation: false
+    mrac_dr:                  # docs/mrac_dr.md
+      gamma1: 1.5e-2
+      gamma2: 3.0e-3
+      p12: 2.0e-2
+      p22: 5.0e-3
+      initial_gains: nominal
+      reference_hold: first_order
+      sigma_leakage: 30.0     # the 0.03° encoder's velocity noise would bias k̂2
+      freeze_on_saturation: true
+      projection:             # [¼, 4]× the nominal k1 and φ; k2 within ±120/s of damping
+        k1_v_per_deg: [-0.165, -0.0103]
+        k2_v_s_per_deg: [-0.0111, 0.0253]
+        phi_v_per_deg: [0.0103, 0.165]
+      disturbance_bandwidth_rad_s: 100.0
+      disturbance_limit_v: 3.0
+      adaptation_filter_time_constant_s: 0.02
+
+  # ---------------------------------------------------------------- joint 2 (pitch, RE 35)
+  - nominal_gain_deg_s2_per_v: 5015
+    nominal_damping_per_s: 30.6
+    pid:
+      kp_v_per_deg: 0.17
+      ki_v_per_deg_s: 0.0
+      kd_v_s_per_deg: 0.004
+      derivative_filter_time_constant_s: 0.005
+    tde_ntsm:
+      inertia_v_s2_per_deg: 9.1e-5
+      exponent_a: 21
+      exponent_b: 19
+      surface_gain_c: 0.08
+      switching_gain_deg_s2: 180
+      boundary_layer_deg: 4
+    mrac:
+      gamma1: 1.0e-3
+      gamma2: 5.0e-4
+      p12: 6.0e-3
+      p22: 8.0e-4
+      initial_gains: nominal
+      reference_hold: zero_order
+      sigma_leakage: 0.0
+      freeze_on_saturation: false
+    mrac_dr:
+      gamma1: 3.0e-3
+      gamma2: 1.5e-3
+      p12: 6.0e-3
+      p22: 8.0e-4
+      initial_gains: nominal
+      reference_hold: first_order
+      sigma_leakage: 0.0
+      freeze_on_saturation: true
+      projection:
+        k1_v_per_deg: [-0.218, -0.0135]
+        k2_v_s_per_deg: [-0.0239, 0.0241]
+        phi_v_per_deg: [0.0135, 0.218]
+      disturbance_bandwidth_rad_s: 150.0
+      disturbance_limit_v: 3.0
+      adaptation_filter_time_constant_s: 0.02
+
+  # ---------------------------------------------------------------- joint 3 (pitch, RE 30)
+  - nominal_gain_deg_s2_per_v: 9776
+    nominal_damping_per_s: 98.9
+    pid:
+      kp_v_per_deg: 0.15
+      ki_v_per_deg_s: 0.0
+      kd_v_s_per_deg: 0.0039
+      derivative_filter_time_constant_s: 0.005
+    tde_ntsm:
+      inertia_v_s2_per_deg: 9.7e-5
+      exponent_a: 21
+      exponent_b: 19
+      surface_gain_c: 0.08
+      switching_gain_deg_s2: 180
+      boundary_layer_deg: 2
+    mrac:
+      gamma1: 5.0e-3
+      gamma2: 1.0e-3
+      p12: 5.0e-3
+      p22: 8.0e-4
+      initial_gains: nominal
+      reference_hold: zero_order
+      sigma_leakage: 0.0
+      freeze_on_saturation: false
+    mrac_dr:
+      gamma1: 1.5e-2
+      gamma2: 3.0e-3
+      p12: 5.0e-3
+      p22: 8.0e-4
+      initial_gains: nominal
+      reference_hold: first_order
+      sigma_leakage: 0.0
+      freeze_on_saturation: true
+      projection:
+        k1_v_per_deg: [-0.112, -0.00696]
+        k2_v_s_per_deg: [-0.00523, 0.0194]
+        phi_v_per_deg: [0.00696, 0.112]
+      disturbance_bandwidth_rad_s: 150.0
+      disturbance_limit_v: 3.0
+      adaptation_filter_time_constant_s: 0.02
+
+  # ---------------------------------------------------------------- joint 4 (pitch, RE 25)
+  - nominal_gain_deg_s2_per_v: 20518
+    nominal_damping_per_s: 112.5
+    pid:
+      kp_v_per_deg: 0.122
+      ki_v_per_deg_s: 0.0
+      kd_v_s_per_deg: 0.0015
+      derivative_filter_time_constant_s: 0.005
+    tde_ntsm:
+      inertia_v_s2_per_deg: 2.23e-5
+      exponent_a: 9
+      exponent_b: 7
+      surface_gain_c: 0.95
+      switching_gain_deg_s2: 180
+      boundary_layer_deg: 3
+    mrac:
+      gamma1: 2.0e-3
+      gamma2: 5.0e-4
+      p12: 2.0e-3
+      p22: 1.0e-3
+      initial_gains: nominal
+      reference_hold: zero_order
+      sigma_leakage: 0.0
+      freeze_on_saturation: false
+    mrac_dr:
+      gamma1: 6.0e-3
+      gamma2: 1.5e-3
+      p12: 2.0e-3
+      p22: 1.0e-3
+      initial_gains: nominal
+      reference_hold: first_order
+      sigma_leakage: 0.0
+      freeze_on_saturation: true
+      projection:
+        k1_v_per_deg: [-0.0531, -0.00331]
+        k2_v_s_per_deg: [-0.00183, 0.00987]
+        phi_v_per_deg: [0.00331, 0.0531]
+      disturbance_bandwidth_rad_s: 150.0
+      disturbance_limit_v: 3.0
+      adaptation_filter_time_constant_s: 0.02

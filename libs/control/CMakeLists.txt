@@ -1,0 +1,14 @@
+# The control laws: reference model, MRAC, MRAC with disturbance rejection, PID, TDE-NTSM.
+# Pure and allocation-free in step(): Eigen fixed-size types only, no I/O, no logging.
+mrac_add_library(control
+  SOURCES
+    src/types.cpp
+    src/reference_model.cpp
+    src/adaptive_gains.cpp
+    src/mrac.cpp
+    src/disturbance_observer.cpp
+    src/mrac_dr.cpp
+    src/pid.cpp
+    src/tde_ntsm.cpp
+    src/joint_law.cpp
+  DEPS mrac_common Eigen3::Eigen)

@@ -1,0 +1,94 @@
+#pragma once
+/// The adaptive part of MRAC: the gains of eq. (9) and their update law, eq. (12).
+#include <Eigen/Core>
+#include <optional>
+
+#include "mrac/common/error.hpp"
+
+namespace mrac::control {
+
+/// A joint seen as θ̈ = −a·θ̇ + K·u (deg, volts): the nominal model at q = 0.
+struct NominalJointModel {
+  double gain_deg_s2_per_v = 0.0;  ///< K
+  double damping_per_s = 0.0;      ///< a
+};
+
+/// u = k1·θ + k2·θ̇ + φ·r, eq. (9).
+struct AdaptiveGains {
+  double k1_v_per_deg = 0.0;
+  double k2_v_s_per_deg = 0.0;
+  double phi_v_per_deg = 0.0;
+};
+
+/// The gains that make θ̈ = −a·θ̇ + K·u match the reference model (eq. 7):
+/// k1 = −ωn²/K, k2 = (a − 2ξωn)/K, φ = ωn²/K.
+AdaptiveGains ideal_gains(double gain_deg_s2_per_v, double damping_per_s,
+                          double natural_frequency_rad_s, double damping_ratio) noexcept;
+
+enum class InitialGains {
+  kZero,     ///< the paper's textbook start: far too slow with the Table 1 rates
+  kNominal,  ///< ideal_gains() of the nominal joint model
+};
+
+/// Box for parameter projection: every gain stays within [min, max].
+struct GainBounds {
+  AdaptiveGains min;
+  AdaptiveGains max;
+};
+
+/// eq. (12) with s = p12·e1 + p22·e2 (eᵀP·b, with the unknown b absorbed into γ).
+/// Every robustness option is off by default.
+struct AdaptationParams {
+  double gamma1 = 0.0;  ///< rate of k̂ (paper units: deg, s, V)
+  double gamma2 = 0.0;  ///< rate of φ̂
+  double p12 = 0.0;
+  double p22 = 0.0;
+  InitialGains initial_gains = InitialGains::kNominal;
+  /// σ-modification: adds −γ·σ·(ĝ − ĝ0) to eq. (12), pulling the gains back to their initial
+  /// values ĝ0. Bounds the gains under a persistent disturbance. 0 = off.
+  double sigma_leakage = 0.0;
+  /// Parameter projection onto a box; nullopt = off.
+  std::optional<GainBounds> projection;
+  /// No adaptation while the command saturates (the error is then not the gains' fault).
+  bool freeze_on_saturation = false;
+};
+
+Result<void> validate(const AdaptationParams& params);
+
+/// Gains ĝ = [k̂1 k̂2 φ̂] and their forward-Euler update. Regressor w = [θ θ̇ r].
+class GainAdaptation {
+ public:
+  /// `initial` must lie within the projection box when projection is on.
+  static Result<GainAdaptation> create(const AdaptationParams& params,
+                                       const AdaptiveGains& initial);
+
+  /// ĝ·w [V]. Real-time: no allocation, locks or I/O.
+  double command_v(const Eigen::Vector3d& regressor) const noexcept {
+    return gains_.dot(regressor);
+  }
+  /// s for the error e = x − xm. Real-time: no allocation, locks or I/O.
+  double sliding_error(const Eigen::Vector2d& error) const noexcept {
+    return params_.p12 * error(0) + params_.p22 * error(1);
+  }
+  /// ĝ += −Γ·(s·w + σ·(ĝ − ĝ0))·dt_s, then projection; skipped while `saturated` if frozen.
+  /// Real-time: no allocation, locks or I/O.
+  void adapt(double sliding_error, const Eigen::Vector3d& regressor, double dt_s,
+             bool saturated) noexcept;
+  /// Back to the initial gains. Real-time: no allocation, locks or I/O.
+  void reset() noexcept { gains_ = initial_; }
+
+  AdaptiveGains gains() const noexcept { return {gains_(0), gains_(1), gains_(2)}; }
+  const AdaptationParams& params() const noexcept { return params_; }
+
+ private:
+  GainAdaptation() = default;
+
+  AdaptationParams params_{};
+  Eigen::Vector3d rates_ = Eigen::Vector3d::Zero();  // diag(Γ) = [γ1 γ1 γ2]
+  Eigen::Vector3d initial_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d gains_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d lower_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d upper_ = Eigen::Vector3d::Zero();
+};
+
+}  // namespace mrac::control

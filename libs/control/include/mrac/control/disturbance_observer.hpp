@@ -1,0 +1,52 @@
+#pragma once
+/// A disturbance observer for one joint: the time-delay estimate of the lumped disturbance
+/// relative to a nominal model, low-pass filtered. Used by MracDr.
+#include <array>
+
+#include "mrac/common/error.hpp"
+#include "mrac/control/adaptive_gains.hpp"
+
+namespace mrac::control {
+
+struct DisturbanceObserverParams {
+  NominalJointModel nominal;
+  double bandwidth_rad_s = 0.0;  ///< ωf of the first-order low-pass (Q) filter
+};
+
+Result<void> validate(const DisturbanceObserverParams& params);
+
+/// Estimates d in θ̈ = −a0·θ̇ + K0·u + d from the measured velocity and the applied commands:
+///   d_raw(k) = (v(k) − v(k−1))/T + a0·(v(k) + v(k−1))/2 − K0·(u(k−1) + u(k−2))/2,
+///   d̂(k) = d̂(k−1) + (1 − exp(−ωf·T))·(d_raw(k) − d̂(k−1)).
+/// With v = Δposition/T (the drive's velocity), (v(k) − v(k−1))/T is the second difference of
+/// position, which weighs the accelerations of the last two periods equally; hence the two
+/// commands. d collects gravity, friction, coupling and the nominal model's error.
+class DisturbanceObserver {
+ public:
+  static Result<DisturbanceObserver> create(const DisturbanceObserverParams& params,
+                                            double period_s);
+
+  /// Takes the new velocity sample; returns d̂ [deg/s²]. Real-time: no allocation, locks or I/O.
+  double update(double velocity_deg_s, double dt_s) noexcept;
+  /// The command actually applied from this sample on (after the clamp).
+  /// Real-time: no allocation, locks or I/O.
+  void record_command(double voltage_v) noexcept;
+  /// Real-time: no allocation, locks or I/O.
+  void reset() noexcept;
+
+  double estimate_deg_s2() const noexcept { return estimate_deg_s2_; }
+  const DisturbanceObserverParams& params() const noexcept { return params_; }
+
+ private:
+  DisturbanceObserver() = default;
+
+  DisturbanceObserverParams params_{};
+  double smoothing_ = 0.0;  // 1 − exp(−ωf·T)
+  double estimate_deg_s2_ = 0.0;
+  double previous_velocity_deg_s_ = 0.0;
+  std::array<double, 2> command_v_{};  // u(k−1), u(k−2)
+  int samples_ = 0;                    // velocity samples seen, saturating at 2
+  int commands_ = 0;                   // commands recorded, saturating at 2
+};
+
+}  // namespace mrac::control

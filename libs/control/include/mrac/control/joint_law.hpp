@@ -1,0 +1,48 @@
+#pragma once
+/// One joint's control law, selected by name: what services hold.
+#include <utility>
+#include <variant>
+
+#include "mrac/common/error.hpp"
+#include "mrac/control/mrac.hpp"
+#include "mrac/control/mrac_dr.hpp"
+#include "mrac/control/pid.hpp"
+#include "mrac/control/tde_ntsm.hpp"
+#include "mrac/control/types.hpp"
+
+namespace mrac::control {
+
+/// The parameters of every law for one joint (as deploy/control/*.yaml gives them).
+struct LawParams {
+  PidParams pid;
+  TdeNtsmParams tde_ntsm;
+  MracParams mrac;
+  MracDrParams mrac_dr;
+};
+
+Result<void> validate(LawId id, const LawParams& params);
+
+/// A value type holding one of the four laws (no heap).
+class JointLaw {
+ public:
+  /// Validates the chosen law's parameters; `period_s` is the control period.
+  static Result<JointLaw> create(LawId id, const LawParams& params, double period_s);
+
+  /// Real-time: no allocation, locks or I/O.
+  LawOutput step(const JointMeasurement& measurement, const JointSetpoint& setpoint,
+                 double dt_s) noexcept;
+  /// Real-time: no allocation, locks or I/O.
+  void reset() noexcept;
+  LawDiagnostics diagnostics() const noexcept;
+  LawId id() const noexcept;
+
+ private:
+  using Law = std::variant<Pid, TdeNtsm, Mrac, MracDr>;
+  explicit JointLaw(Law law) : law_(std::move(law)) {}
+  template <class Concrete, class Params>
+  static Result<JointLaw> make(const Params& params, double period_s);
+
+  Law law_;
+};
+
+}  // namespace mrac::control

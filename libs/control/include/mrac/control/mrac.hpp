@@ -1,0 +1,50 @@
+#pragma once
+/// The paper's model reference adaptive controller, eqs. (9), (12) and (16).
+#include "mrac/common/error.hpp"
+#include "mrac/control/adaptive_gains.hpp"
+#include "mrac/control/reference_model.hpp"
+#include "mrac/control/types.hpp"
+
+namespace mrac::control {
+
+struct MracParams {
+  ReferenceModelParams reference_model;
+  NominalJointModel nominal;  ///< gives the initial gains when adaptation.initial_gains is kNominal
+  AdaptationParams adaptation;
+  double voltage_limit_v = kDefaultVoltageLimit_v;
+};
+
+Result<void> validate(const MracParams& params);
+
+/// ideal_gains() of the nominal model, or zero, as `params.adaptation.initial_gains` says.
+AdaptiveGains initial_gains(const MracParams& params) noexcept;
+
+/// u = k̂·x + φ̂·r with x = [θ, θ̇] and r from the inverse reference model; the gains adapt with
+/// e = x − xm. The reference model starts at the measured state on the first step after reset.
+class Mrac {
+ public:
+  /// `period_s` is the control period at which the reference model is discretised.
+  static Result<Mrac> create(const MracParams& params, double period_s);
+
+  /// One control cycle; `dt_s` (the period) scales the adaptation.
+  /// Real-time: no allocation, locks or I/O.
+  LawOutput step(const JointMeasurement& measurement, const JointSetpoint& setpoint,
+                 double dt_s) noexcept;
+  /// Back to the initial gains; the reference model restarts on the next step.
+  void reset() noexcept;
+  LawDiagnostics diagnostics() const noexcept { return diagnostics_; }
+  AdaptiveGains gains() const noexcept { return adaptation_.gains(); }
+  const MracParams& params() const noexcept { return params_; }
+
+ private:
+  Mrac(const MracParams& params, const ReferenceModel& reference, const GainAdaptation& adaptation)
+      : params_(params), reference_(reference), adaptation_(adaptation) {}
+
+  MracParams params_;
+  ReferenceModel reference_;
+  GainAdaptation adaptation_;
+  bool started_ = false;
+  LawDiagnostics diagnostics_{};
+};
+
+}  // namespace mrac::control

@@ -1,0 +1,62 @@
+#pragma once
+/// MRAC with disturbance rejection (law `mrac_dr`), the paper's "future work": the MRAC of
+/// eqs. (9) and (12) on a joint that a disturbance observer makes look like its nominal model.
+/// The design and its measurements are in docs/mrac_dr.md.
+#include "mrac/common/error.hpp"
+#include "mrac/control/disturbance_observer.hpp"
+#include "mrac/control/mrac.hpp"
+#include "mrac/control/types.hpp"
+
+namespace mrac::control {
+
+struct MracDrParams {
+  /// The MRAC part; `mrac.nominal` is also the disturbance observer's model.
+  MracParams mrac;
+  double disturbance_bandwidth_rad_s = 0.0;  ///< ωf of the observer's low-pass filter
+  double disturbance_limit_v = 0.0;          ///< clamp on the compensation [V]; 0 = observer off
+  /// Time constant of the low-pass on the velocity signals that drive the adaptation.
+  double adaptation_filter_time_constant_s = 0.0;
+};
+
+Result<void> validate(const MracDrParams& params);
+
+/// u = k̂·x + φ̂·r − d̂/K0, with d̂ from DisturbanceObserver. The gains adapt by eq. (12), but
+/// the velocity error e2 and the velocity in the regressor are low-pass filtered first: the
+/// Δcounts/period velocity's quantisation noise, present in both s and w, would otherwise bias
+/// k̂2 (E[s·θ̇] contains p22·σv²).
+class MracDr {
+ public:
+  static Result<MracDr> create(const MracDrParams& params, double period_s);
+
+  /// Real-time: no allocation, locks or I/O.
+  LawOutput step(const JointMeasurement& measurement, const JointSetpoint& setpoint,
+                 double dt_s) noexcept;
+  /// Back to the initial gains with an empty observer.
+  void reset() noexcept;
+  /// disturbance_estimate is the observer's compensation −d̂/K0 [V].
+  LawDiagnostics diagnostics() const noexcept { return diagnostics_; }
+  AdaptiveGains gains() const noexcept { return adaptation_.gains(); }
+  const MracDrParams& params() const noexcept { return params_; }
+
+ private:
+  MracDr(const MracDrParams& params, const ReferenceModel& reference,
+         const GainAdaptation& adaptation, const DisturbanceObserver& observer,
+         double filter_smoothing)
+      : params_(params),
+        reference_(reference),
+        adaptation_(adaptation),
+        observer_(observer),
+        filter_smoothing_(filter_smoothing) {}
+
+  MracDrParams params_;
+  ReferenceModel reference_;
+  GainAdaptation adaptation_;
+  DisturbanceObserver observer_;
+  double filter_smoothing_;  // 1 − exp(−T/τ), 1 when unfiltered
+  double filtered_velocity_deg_s_ = 0.0;
+  double filtered_velocity_error_deg_s_ = 0.0;
+  bool started_ = false;
+  LawDiagnostics diagnostics_{};
+};
+
+}  // namespace mrac::control

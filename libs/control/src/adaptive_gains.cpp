@@ -1,0 +1,96 @@
+#include "mrac/control/adaptive_gains.hpp"
+
+#include <array>
+#include <cmath>
+#include <string>
+#include <utility>
+
+#include "check.hpp"
+
+namespace mrac::control {
+namespace {
+
+Eigen::Vector3d as_vector(const AdaptiveGains& gains) {
+  return {gains.k1_v_per_deg, gains.k2_v_s_per_deg, gains.phi_v_per_deg};
+}
+
+}  // namespace
+
+AdaptiveGains ideal_gains(double gain_deg_s2_per_v, double damping_per_s,
+                          double natural_frequency_rad_s, double damping_ratio) noexcept {
+  const double wn = natural_frequency_rad_s;
+  return {.k1_v_per_deg = -wn * wn / gain_deg_s2_per_v,
+          .k2_v_s_per_deg = (damping_per_s - 2.0 * damping_ratio * wn) / gain_deg_s2_per_v,
+          .phi_v_per_deg = wn * wn / gain_deg_s2_per_v};
+}
+
+Result<void> validate(const AdaptationParams& params) {
+  for (const auto& [name, value] : {std::pair{"gamma1", params.gamma1},
+                                    {"gamma2", params.gamma2},
+                                    {"p12", params.p12},
+                                    {"p22", params.p22},
+                                    {"sigma_leakage", params.sigma_leakage}}) {
+    if (auto ok = detail::check_non_negative(name, value); !ok) {
+      return ok;
+    }
+  }
+  if (auto ok = detail::check(params.p12 + params.p22 > 0.0, "p12 + p22", params.p12 + params.p22,
+                              "must be > 0");
+      !ok) {
+    return ok;
+  }
+  if (params.projection) {
+    constexpr std::array<const char*, 3> kNames{"k1_v_per_deg", "k2_v_s_per_deg", "phi_v_per_deg"};
+    const Eigen::Vector3d lower = as_vector(params.projection->min);
+    const Eigen::Vector3d upper = as_vector(params.projection->max);
+    for (int i = 0; i < 3; ++i) {
+      if (!(std::isfinite(lower(i)) && std::isfinite(upper(i)) && lower(i) <= upper(i))) {
+        return fail(std::string("projection.") + kNames[static_cast<std::size_t>(i)] + ": [" +
+                    detail::number_text(lower(i)) + ", " + detail::number_text(upper(i)) +
+                    "] must be finite with min <= max");
+      }
+    }
+  }
+  return {};
+}
+
+Result<GainAdaptation> GainAdaptation::create(const AdaptationParams& params,
+                                              const AdaptiveGains& initial) {
+  if (auto ok = validate(params); !ok) {
+    return std::unexpected(ok.error());
+  }
+  GainAdaptation adaptation;
+  adaptation.params_ = params;
+  adaptation.rates_ = {params.gamma1, params.gamma1, params.gamma2};
+  adaptation.initial_ = as_vector(initial);
+  if (!adaptation.initial_.allFinite()) {
+    return fail("initial gains must be finite");
+  }
+  if (params.projection) {
+    adaptation.lower_ = as_vector(params.projection->min);
+    adaptation.upper_ = as_vector(params.projection->max);
+    const Eigen::Vector3d& g = adaptation.initial_;
+    if ((g.array() < adaptation.lower_.array()).any() ||
+        (g.array() > adaptation.upper_.array()).any()) {
+      return fail("initial gains [" + detail::number_text(g(0)) + ", " + detail::number_text(g(1)) +
+                  ", " + detail::number_text(g(2)) + "] lie outside the projection bounds");
+    }
+  }
+  adaptation.gains_ = adaptation.initial_;
+  return adaptation;
+}
+
+void GainAdaptation::adapt(double sliding_error, const Eigen::Vector3d& regressor, double dt_s,
+                           bool saturated) noexcept {
+  if (saturated && params_.freeze_on_saturation) {
+    return;
+  }
+  // eq. (12), forward Euler, plus σ-modification towards the initial gains.
+  gains_ -= dt_s * rates_.cwiseProduct(sliding_error * regressor +
+                                       params_.sigma_leakage * (gains_ - initial_));
+  if (params_.projection) {
+    gains_ = gains_.cwiseMax(lower_).cwiseMin(upper_);
+  }
+}
+
+}  // namespace mrac::control

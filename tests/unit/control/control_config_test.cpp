@@ -1,0 +1,159 @@
+#include "mrac/config/control_config.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "mrac/control/joint_law.hpp"
+
+namespace mrac::config {
+namespace {
+
+const std::string kPaperYaml = std::string(MRAC_SOURCE_DIR) + "/deploy/control/paper.yaml";
+
+std::string paper_text() {
+  std::ifstream file(kPaperYaml);
+  std::stringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+// paper.yaml with the first occurrence of `from` replaced by `to`.
+Result<ControlConfig> load_edited(const std::string& from, const std::string& to) {
+  std::string text = paper_text();
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  text.replace(at, from.size(), to);
+  auto root = ConfigNode::parse(text, "test.yaml");
+  if (!root) {
+    return std::unexpected(root.error());
+  }
+  return load_control_config(*root);
+}
+
+TEST(ControlConfig, LoadsThePaperParameters) {
+  auto config = load_control_config_file(kPaperYaml);
+  ASSERT_TRUE(config.has_value()) << config.error().message;
+
+  EXPECT_DOUBLE_EQ(config->voltage_limit_v, 5.0);
+  EXPECT_DOUBLE_EQ(config->reference_model.natural_frequency_rad_s, 16.5);
+  EXPECT_DOUBLE_EQ(config->reference_model.damping_ratio, 0.9103);
+  ASSERT_EQ(config->joints.size(), 4U);
+  const control::LawParams& j1 = config->joints[0];
+  EXPECT_DOUBLE_EQ(j1.pid.gains.kp_v_per_deg, 0.552);
+  EXPECT_DOUBLE_EQ(j1.pid.gains.kd_v_s_per_deg, 0.006);
+  EXPECT_DOUBLE_EQ(j1.tde_ntsm.inertia_v_s2_per_deg, 4.2e-4);
+  EXPECT_EQ(j1.tde_ntsm.exponent_a, 19);
+  EXPECT_EQ(j1.tde_ntsm.exponent_b, 15);
+  EXPECT_DOUBLE_EQ(j1.mrac.adaptation.gamma1, 5e-3);
+  EXPECT_DOUBLE_EQ(j1.mrac.nominal.gain_deg_s2_per_v, 6600.0);
+  EXPECT_EQ(j1.mrac.reference_model.hold, control::InputHold::kZeroOrder);
+  EXPECT_FALSE(j1.mrac.adaptation.projection.has_value());
+  EXPECT_EQ(j1.mrac_dr.mrac.reference_model.hold, control::InputHold::kFirstOrder);
+  EXPECT_TRUE(j1.mrac_dr.mrac.adaptation.projection.has_value());
+  EXPECT_DOUBLE_EQ(j1.mrac_dr.mrac.voltage_limit_v, 5.0);
+  const control::LawParams& j4 = config->joints[3];
+  EXPECT_DOUBLE_EQ(j4.mrac.adaptation.p22, 1e-3);
+  EXPECT_DOUBLE_EQ(j4.tde_ntsm.surface_gain_c, 0.95);
+  EXPECT_DOUBLE_EQ(j4.mrac_dr.disturbance_bandwidth_rad_s, 150.0);
+}
+
+TEST(ControlConfig, EveryLawOfEveryJointCreatesAtBothRates) {
+  auto config = load_control_config_file(kPaperYaml);
+  ASSERT_TRUE(config.has_value()) << config.error().message;
+  for (const control::LawParams& joint : config->joints) {
+    for (control::LawId id : {control::LawId::kPid, control::LawId::kTdeNtsm, control::LawId::kMrac,
+                              control::LawId::kMracDr}) {
+      for (double period_s : {0.01, 0.001}) {
+        auto law = control::JointLaw::create(id, joint, period_s);
+        EXPECT_TRUE(law.has_value()) << law.error().message;
+      }
+    }
+  }
+}
+
+// The mrac_dr projection box leaves room for a nominal model that is off by ±30%.
+TEST(ControlConfig, MracDrAcceptsNominalModelsOffByThirtyPercent) {
+  auto config = load_control_config_file(kPaperYaml);
+  ASSERT_TRUE(config.has_value()) << config.error().message;
+  for (const control::LawParams& joint : config->joints) {
+    for (double gain_factor : {0.7, 1.3}) {
+      for (double damping_factor : {0.7, 1.3}) {
+        control::MracDrParams p = joint.mrac_dr;
+        p.mrac.nominal.gain_deg_s2_per_v *= gain_factor;
+        p.mrac.nominal.damping_per_s *= damping_factor;
+        auto law = control::MracDr::create(p, 0.01);
+        EXPECT_TRUE(law.has_value()) << law.error().message;
+      }
+    }
+  }
+}
+
+TEST(ControlConfig, OutOfRangeNamesFileKeyValueAndRange) {
+  auto config = load_edited("gamma1: 5.0e-3", "gamma1: -1");
+
+  ASSERT_FALSE(config.has_value());
+  EXPECT_EQ(config.error().message,
+            "test.yaml: joints[0].mrac.gamma1: -1 is out of range [0, 1000]");
+}
+
+TEST(ControlConfig, UnknownKeyIsRejected) {
+  auto config = load_edited("kp_v_per_deg: 0.17", "kp_v_per_dge: 0.17");
+
+  ASSERT_FALSE(config.has_value());
+  EXPECT_NE(config.error().message.find("joints[1].pid.kp_v_per_dge: unknown key"),
+            std::string::npos)
+      << config.error().message;
+}
+
+TEST(ControlConfig, InitialGainsMustBeNominalOrZero) {
+  auto config = load_edited("initial_gains: nominal", "initial_gains: ideal");
+
+  ASSERT_FALSE(config.has_value());
+  EXPECT_EQ(config.error().message,
+            "test.yaml: joints[0].mrac.initial_gains: 'ideal' is not one of: nominal, zero");
+}
+
+TEST(ControlConfig, CrossFieldErrorsNameJointAndLaw) {
+  auto config = load_edited("exponent_a: 21", "exponent_a: 20");
+
+  ASSERT_FALSE(config.has_value());
+  EXPECT_EQ(config.error().message,
+            "test.yaml: joints[1]: tde_ntsm: exponent_a: 20 must be a positive odd integer");
+}
+
+TEST(ControlConfig, ProjectionMustHoldTheInitialGains) {
+  auto config = load_edited("k1_v_per_deg: [-0.165, -0.0103]", "k1_v_per_deg: [-0.03, -0.0103]");
+
+  ASSERT_FALSE(config.has_value());
+  EXPECT_NE(config.error().message.find("joints[0]: mrac_dr: initial gains"), std::string::npos)
+      << config.error().message;
+}
+
+TEST(ControlConfig, ProjectionMinAboveMaxIsAnError) {
+  auto config = load_edited("phi_v_per_deg: [0.0103, 0.165]", "phi_v_per_deg: [0.165, 0.0103]");
+
+  ASSERT_FALSE(config.has_value());
+  EXPECT_EQ(config.error().message,
+            "test.yaml: joints[0].mrac_dr.projection.phi_v_per_deg: [min, max] with min > max");
+}
+
+TEST(ControlConfig, MissingSectionIsNamed) {
+  auto config = load_edited("    tde_ntsm:                 # Table 1", "    tde_nstm:");
+
+  ASSERT_FALSE(config.has_value());
+  EXPECT_NE(config.error().message.find("joints[0]"), std::string::npos) << config.error().message;
+}
+
+TEST(ControlConfig, MissingFileIsAClearError) {
+  auto config = load_control_config_file("/nonexistent/control.yaml");
+
+  ASSERT_FALSE(config.has_value());
+  EXPECT_NE(config.error().message.find("/nonexistent/control.yaml: cannot open"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace mrac::config

@@ -1,0 +1,204 @@
+#include "mrac/control/mrac_dr.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <tuple>
+#include <vector>
+
+#include "lti_plant.hpp"
+#include "mrac/control/disturbance_observer.hpp"
+#include "mrac/control/mrac.hpp"
+
+namespace mrac::control {
+namespace {
+
+constexpr double kPeriod = 0.01;
+constexpr double kGain = 5015.0;  // joint 2's nominal model
+constexpr double kDamping = 30.6;
+constexpr double kResolution = 0.0035;
+
+MracParams mrac_params() {
+  MracParams p;
+  p.reference_model = {16.5, 0.9103};
+  p.nominal = {kGain, kDamping};
+  p.adaptation.gamma1 = 1e-3;  // joint 2 of Table 1
+  p.adaptation.gamma2 = 5e-4;
+  p.adaptation.p12 = 6e-3;
+  p.adaptation.p22 = 8e-4;
+  return p;
+}
+
+MracDrParams mrac_dr_params() {
+  MracDrParams p;
+  p.mrac = mrac_params();
+  p.mrac.reference_model.hold = InputHold::kFirstOrder;
+  p.mrac.adaptation.freeze_on_saturation = true;
+  p.disturbance_bandwidth_rad_s = 150.0;
+  p.disturbance_limit_v = 3.0;
+  p.adaptation_filter_time_constant_s = 0.02;
+  return p;
+}
+
+TEST(DisturbanceObserver, ConvergesToConstantDisturbanceOnNominalPlant) {
+  auto observer = DisturbanceObserver::create({{kGain, kDamping}, 40.0}, kPeriod);
+  ASSERT_TRUE(observer.has_value());
+  testing::LtiPlant plant(kGain, kDamping, kPeriod);
+  const double disturbance_deg_s2 = -750.0;
+
+  for (int k = 0; k < 200; ++k) {
+    observer->update(plant.measure().velocity_deg_s, kPeriod);
+    const double u = 0.3 * std::sin(2.0 * std::numbers::pi * 1.5 * k * kPeriod);
+    observer->record_command(u);
+    plant.advance(u, disturbance_deg_s2);
+  }
+
+  // The half-sample pairing of velocity and command is exact only without damping.
+  EXPECT_NEAR(observer->estimate_deg_s2(), disturbance_deg_s2, 0.005 * 750.0);
+}
+
+// On a double integrator (a = a0 = 0) d_raw is exact: the first sample sees half of the step
+// (its window starts at the step), every later one all of it.
+TEST(DisturbanceObserver, FollowsAStepThroughItsFirstOrderFilter) {
+  const double bandwidth = 40.0;
+  auto observer = DisturbanceObserver::create({{kGain, 0.0}, bandwidth}, kPeriod);
+  ASSERT_TRUE(observer.has_value());
+  testing::LtiPlant plant(kGain, 0.0, kPeriod);
+  std::vector<double> estimate;
+
+  for (int k = 0; k < 40; ++k) {
+    estimate.push_back(observer->update(plant.measure().velocity_deg_s, kPeriod));
+    observer->record_command(0.0);
+    plant.advance(0.0, 100.0);
+  }
+
+  const double alpha = 1.0 - std::exp(-bandwidth * kPeriod);
+  EXPECT_DOUBLE_EQ(estimate[0], 0.0);
+  EXPECT_NEAR(estimate[1], alpha * 50.0, 1e-9);
+  EXPECT_NEAR(estimate[2], estimate[1] + alpha * (100.0 - estimate[1]), 1e-9);
+  EXPECT_NEAR(estimate[3], estimate[2] + alpha * (100.0 - estimate[2]), 1e-9);
+  EXPECT_NEAR(estimate[39], 100.0, 1e-3);
+}
+
+struct TrackingResult {
+  double rms_deg;
+  double max_abs_u_v;
+};
+
+// The paper's fast trajectory on an LTI joint whose true K and a differ from the nominal ones,
+// with a disturbance of about 0.2 V, a 0.0035° encoder and Δcounts velocity.
+enum class Disturbance { kConstant, kSlowlyVarying };
+
+double disturbance_deg_s2(Disturbance kind, double t_s) {
+  return kind == Disturbance::kConstant ? 1200.0
+                                        : 900.0 * std::sin(2.0 * std::numbers::pi * 0.2 * t_s);
+}
+
+template <class Law>
+TrackingResult track(Law law, double gain_factor, double damping_factor, Disturbance kind) {
+  testing::LtiPlant plant(kGain * gain_factor, kDamping * damping_factor, kPeriod, kResolution);
+  const testing::SineSum trajectory{{{30.0, 0.1}}};
+  double sum_squares = 0.0;
+  int samples = 0;
+  double max_abs_u = 0.0;
+  for (int k = 0; k < 4000; ++k) {
+    const double t = k * kPeriod;
+    const JointSetpoint setpoint = trajectory.at(t);
+    if (t > 2.0) {
+      const double error = setpoint.position_deg - plant.position_deg();
+      sum_squares += error * error;
+      ++samples;
+    }
+    const LawOutput out = law.step(plant.measure(), setpoint, kPeriod);
+    plant.advance(out.voltage_v, disturbance_deg_s2(kind, t));
+    max_abs_u = std::max(max_abs_u, std::abs(out.voltage_v));
+  }
+  return {std::sqrt(sum_squares / samples), max_abs_u};
+}
+
+class MracDrMismatch : public ::testing::TestWithParam<std::tuple<double, double, Disturbance>> {};
+
+TEST_P(MracDrMismatch, RejectsDisturbanceFarBetterThanMrac) {
+  const auto [gain_factor, damping_factor, kind] = GetParam();
+  auto mrac = Mrac::create(mrac_params(), kPeriod);
+  auto mrac_dr = MracDr::create(mrac_dr_params(), kPeriod);
+  ASSERT_TRUE(mrac.has_value() && mrac_dr.has_value());
+
+  const TrackingResult plain = track(*mrac, gain_factor, damping_factor, kind);
+  const TrackingResult rejecting = track(*mrac_dr, gain_factor, damping_factor, kind);
+
+  EXPECT_LT(rejecting.rms_deg, 0.05 * plain.rms_deg) << "mrac: " << plain.rms_deg;
+  EXPECT_LT(rejecting.rms_deg, 0.1);
+  EXPECT_LT(rejecting.max_abs_u_v, 5.0);  // never needed the clamp
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    NominalModelOffByThirtyPercent, MracDrMismatch,
+    ::testing::Combine(::testing::Values(0.7, 1.3), ::testing::Values(0.7, 1.3),
+                       ::testing::Values(Disturbance::kConstant, Disturbance::kSlowlyVarying)));
+
+TEST(MracDr, CompensationCancelsAConstantDisturbanceAtRest) {
+  auto law = MracDr::create(mrac_dr_params(), kPeriod);
+  ASSERT_TRUE(law.has_value());
+  testing::LtiPlant plant(kGain, kDamping, kPeriod);
+  const double disturbance_deg_s2 = 1200.0;
+
+  for (int k = 0; k < 500; ++k) {
+    plant.advance(law->step(plant.measure(), {}, kPeriod).voltage_v, disturbance_deg_s2);
+  }
+
+  EXPECT_NEAR(law->diagnostics().disturbance_estimate, -disturbance_deg_s2 / kGain, 1e-4);
+  EXPECT_NEAR(plant.position_deg(), 0.0, 1e-3);
+}
+
+TEST(MracDr, ObserverCompensationIsClamped) {
+  MracDrParams p = mrac_dr_params();
+  p.disturbance_limit_v = 0.1;
+  auto law = MracDr::create(p, kPeriod);
+  ASSERT_TRUE(law.has_value());
+  testing::LtiPlant plant(kGain, kDamping, kPeriod);
+
+  for (int k = 0; k < 300; ++k) {
+    plant.advance(law->step(plant.measure(), {}, kPeriod).voltage_v, 2000.0);
+    EXPECT_LE(std::abs(law->diagnostics().disturbance_estimate), 0.1);
+  }
+  EXPECT_DOUBLE_EQ(law->diagnostics().disturbance_estimate, -0.1);
+}
+
+TEST(MracDr, ResetEmptiesObserverAndRestoresGains) {
+  auto law = MracDr::create(mrac_dr_params(), kPeriod);
+  auto fresh = MracDr::create(mrac_dr_params(), kPeriod);
+  ASSERT_TRUE(law.has_value() && fresh.has_value());
+  testing::LtiPlant plant(kGain, kDamping, kPeriod);
+  const testing::SineSum trajectory{{{30.0, 0.1}}};
+  for (int k = 0; k < 300; ++k) {
+    plant.advance(law->step(plant.measure(), trajectory.at(k * kPeriod), kPeriod).voltage_v, 800.0);
+  }
+  ASSERT_NE(law->diagnostics().disturbance_estimate, 0.0);
+
+  law->reset();
+
+  EXPECT_DOUBLE_EQ(law->gains().k1_v_per_deg, fresh->gains().k1_v_per_deg);
+  for (int k = 0; k < 3; ++k) {
+    const JointMeasurement x{1.0 + k, 2.0};
+    const JointSetpoint setpoint{2.0, 1.0, 0.0};
+    EXPECT_DOUBLE_EQ(law->step(x, setpoint, kPeriod).voltage_v,
+                     fresh->step(x, setpoint, kPeriod).voltage_v);
+  }
+}
+
+TEST(MracDr, RejectsBadParameters) {
+  MracDrParams p = mrac_dr_params();
+  p.disturbance_bandwidth_rad_s = 0.0;
+  auto law = MracDr::create(p, kPeriod);
+  ASSERT_FALSE(law.has_value());
+  EXPECT_NE(law.error().message.find("disturbance_bandwidth_rad_s"), std::string::npos);
+
+  p = mrac_dr_params();
+  p.adaptation_filter_time_constant_s = -1.0;
+  EXPECT_FALSE(MracDr::create(p, kPeriod).has_value());
+}
+
+}  // namespace
+}  // namespace mrac::control
