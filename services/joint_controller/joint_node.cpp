@@ -1,0 +1,312 @@
+#include "joint_node.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+#include "mrac/common/clock.hpp"
+#include "mrac/common/units.hpp"
+#include "mrac/service/signals.hpp"
+
+namespace mrac::joint {
+namespace {
+
+constexpr std::uint8_t kOperationEnabled = 4;
+constexpr std::uint8_t kAllEnabledFlag = 2;
+constexpr std::uint16_t kBitSaturated = 1U << 0;
+constexpr std::uint16_t kBitSetpointHeld = 1U << 1;
+constexpr std::uint16_t kBitStateRejected = 1U << 3;
+constexpr std::uint16_t kBitSetpointRejected = 1U << 4;
+
+double round_to_millivolt(double voltage_v) noexcept { return std::round(voltage_v * 1000.0) / 1000.0; }
+
+void store_max(std::atomic<std::int64_t>& target, std::int64_t value) noexcept {
+  std::int64_t current = target.load(std::memory_order_relaxed);
+  while (value > current &&
+         !target.compare_exchange_weak(current, value, std::memory_order_relaxed)) {
+  }
+}
+
+}  // namespace
+
+JointNode::JointNode(dds::Participant& participant, const JointNodeConfig& config,
+                     control::JointLaw law)
+    : participant_(participant),
+      config_(config),
+      law_(std::move(law)),
+      period_s_(1.0 / config.rate_hz),
+      status_every_(std::max<std::uint64_t>(
+          1, static_cast<std::uint64_t>(std::llround(config.rate_hz / config.status_rate_hz)))) {
+  command_.joint_id(static_cast<std::uint32_t>(config.joint_id));
+  command_.law_id(static_cast<std::uint8_t>(law_.id()));
+  status_.joint_id(static_cast<std::uint32_t>(config.joint_id));
+  status_.law_id(static_cast<std::uint8_t>(law_.id()));
+}
+
+Result<void> JointNode::configure() {
+  const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 * period_s_));
+  const auto loop = dds::loop_qos(period);
+  auto command_pub = dds::Publisher<msg::JointCommand>::create(participant_, loop);
+  if (!command_pub) {
+    return std::unexpected(command_pub.error());
+  }
+  command_pub_ = std::move(*command_pub);
+  auto status_pub = dds::Publisher<msg::ControllerStatus>::create(
+      participant_, {dds::QosPreset::kStatus, {}, {}});
+  if (!status_pub) {
+    return std::unexpected(status_pub.error());
+  }
+  status_pub_ = std::move(*status_pub);
+
+  // Only this joint's instances (the callbacks still check joint_id).
+  const dds::ContentFilter own_joint{"joint_id = %0", {std::to_string(config_.joint_id)}};
+  dds::SubscriberCallbacks<msg::JointState> on_state;
+  on_state.on_sample = [this](const msg::JointState& s, const dds::SampleMeta& m) {
+    this->on_state(s, m);
+  };
+  auto state_sub = dds::Subscriber<msg::JointState>::create(participant_, loop, on_state, own_joint);
+  if (!state_sub) {
+    return std::unexpected(state_sub.error());
+  }
+  state_sub_ = std::move(*state_sub);
+  dds::SubscriberCallbacks<msg::JointSetpoint> on_setpoint;
+  on_setpoint.on_sample = [this](const msg::JointSetpoint& s, const dds::SampleMeta& m) {
+    this->on_setpoint(s, m);
+  };
+  auto setpoint_sub =
+      dds::Subscriber<msg::JointSetpoint>::create(participant_, loop, on_setpoint, own_joint);
+  if (!setpoint_sub) {
+    return std::unexpected(setpoint_sub.error());
+  }
+  setpoint_sub_ = std::move(*setpoint_sub);
+  return {};
+}
+
+void JointNode::reject_state(Verdict verdict) noexcept {
+  rejected_states_.fetch_add(1, std::memory_order_relaxed);
+  last_state_verdict_.store(static_cast<std::uint8_t>(verdict), std::memory_order_relaxed);
+  input_flags_.fetch_or(kBitStateRejected, std::memory_order_relaxed);
+}
+
+void JointNode::reject_setpoint(Verdict verdict) noexcept {
+  rejected_setpoints_.fetch_add(1, std::memory_order_relaxed);
+  last_setpoint_verdict_.store(static_cast<std::uint8_t>(verdict), std::memory_order_relaxed);
+  input_flags_.fetch_or(kBitSetpointRejected, std::memory_order_relaxed);
+}
+
+void JointNode::on_state(const msg::JointState& s, const dds::SampleMeta& meta) noexcept {
+  const std::int64_t received = realtime_ns();
+  if (static_cast<int>(s.joint_id()) != config_.joint_id) {
+    return reject_state(Verdict::kWrongJoint);
+  }
+  if (!std::isfinite(s.position_rad()) || !std::isfinite(s.velocity_rad_s())) {
+    return reject_state(Verdict::kNonFinite);
+  }
+  const auto max_age = static_cast<std::int64_t>(config_.max_sample_age_s * 1e9);
+  if (const Verdict v = check_stamp(s.stamp_ns(), received, max_age); v != Verdict::kAccept) {
+    return reject_state(v);
+  }
+  if (const Verdict v = state_guard_.check(meta.writer_id, s.seq()); v != Verdict::kAccept) {
+    return reject_state(v);
+  }
+  ParkedState parked;
+  parked.seq = s.seq();
+  parked.received_ns = received;
+  parked.position_rad = s.position_rad();
+  parked.velocity_rad_s = s.velocity_rad_s();
+  parked.drive_state = s.drive_state();
+  parked.flags = s.flags();
+  parked.valid = true;
+  parked_.store(parked);
+  try_answer();
+}
+
+void JointNode::on_setpoint(const msg::JointSetpoint& s, const dds::SampleMeta& meta) noexcept {
+  if (static_cast<int>(s.joint_id()) != config_.joint_id) {
+    return reject_setpoint(Verdict::kWrongJoint);
+  }
+  if (!std::isfinite(s.position_rad()) || !std::isfinite(s.velocity_rad_s()) ||
+      !std::isfinite(s.acceleration_rad_s2())) {
+    return reject_setpoint(Verdict::kNonFinite);
+  }
+  if (s.position_rad() < config_.min_position_rad || s.position_rad() > config_.max_position_rad ||
+      std::abs(s.velocity_rad_s()) > config_.max_setpoint_velocity_rad_s) {
+    return reject_setpoint(Verdict::kOutOfLimits);
+  }
+  const auto max_age = static_cast<std::int64_t>(config_.max_sample_age_s * 1e9);
+  if (const Verdict v = check_stamp(s.stamp_ns(), realtime_ns(), max_age); v != Verdict::kAccept) {
+    return reject_setpoint(v);
+  }
+  if (const Verdict v = setpoint_guard_.check(meta.writer_id, s.seq()); v != Verdict::kAccept) {
+    return reject_setpoint(v);
+  }
+  SetpointSlot slot{s.seq(), s.position_rad(), s.velocity_rad_s(), s.acceleration_rad_s2(), true};
+  ring_[s.seq() % kRing].store(slot);
+  latest_setpoint_seq_.store(s.seq(), std::memory_order_release);
+  try_answer();
+}
+
+void JointNode::try_answer() noexcept {
+  // One thread at a time runs the law; a caller that finds it busy leaves a note instead of
+  // waiting, and the owner runs once more.
+  if (busy_.exchange(true, std::memory_order_acquire)) {
+    pending_.store(true, std::memory_order_release);
+    return;
+  }
+  while (true) {
+    pending_.store(false, std::memory_order_relaxed);
+    answer_parked();
+    busy_.store(false, std::memory_order_release);
+    if (!pending_.load(std::memory_order_acquire) ||
+        busy_.exchange(true, std::memory_order_acquire)) {
+      return;
+    }
+  }
+}
+
+bool JointNode::find_setpoint(std::uint64_t seq, SetpointSlot& out) const noexcept {
+  const SetpointSlot exact = ring_[seq % kRing].load();
+  if (exact.valid && exact.seq == seq) {
+    out = exact;
+    return true;
+  }
+  // The newest setpoint at or before `seq` (the planner may also be ahead).
+  for (std::uint64_t back = 1; back < kRing && back <= seq; ++back) {
+    const SetpointSlot s = ring_[(seq - back) % kRing].load();
+    if (s.valid && s.seq == seq - back) {
+      out = s;
+      return false;
+    }
+  }
+  out.valid = false;
+  return false;
+}
+
+void JointNode::answer_parked() noexcept {
+  const ParkedState st = parked_.load();
+  if (!st.valid || st.seq <= answered_seq_) {
+    return;
+  }
+  SetpointSlot sp;
+  const bool exact = find_setpoint(st.seq, sp);
+  if (!exact && config_.lockstep) {
+    return;  // wait for the setpoint of this very cycle
+  }
+  std::uint16_t bits = input_flags_.exchange(0, std::memory_order_relaxed);
+  if (!exact) {
+    missing_setpoints_.fetch_add(1, std::memory_order_relaxed);
+    bits |= kBitSetpointHeld;
+    if (sp.valid) {
+      last_setpoint_ = sp;
+    } else if (!last_setpoint_.valid) {
+      // Nothing from the planner yet: hold where the joint is.
+      last_setpoint_ = {st.seq, st.position_rad, 0.0, 0.0, true};
+    }
+  } else {
+    last_setpoint_ = sp;
+  }
+
+  const bool own_enabled = st.drive_state == kOperationEnabled;
+  if (!active_ && own_enabled && (st.flags & kAllEnabledFlag) != 0) {
+    active_ = true;
+    law_.reset();  // gains start from their configured initial values
+  } else if (active_ && !own_enabled) {
+    active_ = false;
+  }
+
+  double voltage_v = 0.0;
+  if (active_) {
+    const control::JointMeasurement meas{deg_from_rad(st.position_rad),
+                                         deg_from_rad(st.velocity_rad_s)};
+    const control::JointSetpoint target{deg_from_rad(last_setpoint_.position_rad),
+                                        deg_from_rad(last_setpoint_.velocity_rad_s),
+                                        deg_from_rad(last_setpoint_.acceleration_rad_s2)};
+    const std::int64_t t0 = monotonic_ns();
+    const control::LawOutput out = law_.step(meas, target, period_s_);
+    const std::int64_t step_ns = monotonic_ns() - t0;
+    step_time_ns_.store(step_ns, std::memory_order_relaxed);
+    store_max(step_time_max_ns_, step_ns);
+    voltage_v = round_to_millivolt(out.voltage_v);
+    if (out.saturated) {
+      bits |= kBitSaturated;
+    }
+  }
+
+  command_.seq(st.seq);
+  command_.state_received_ns(st.received_ns);
+  command_.writer_seq(++writer_seq_);
+  command_.voltage_v(voltage_v);
+  command_.status_bits(bits);
+  command_.stamp_ns(realtime_ns());
+  command_pub_->write(command_);
+  commands_sent_.fetch_add(1, std::memory_order_relaxed);
+  answered_seq_ = st.seq;
+  store_max(path_time_max_ns_, command_.stamp_ns() - st.received_ns);
+  if (writer_seq_ % status_every_ == 0) {
+    publish_status(st, last_setpoint_);
+  }
+}
+
+void JointNode::publish_status(const ParkedState& st, const SetpointSlot& sp) noexcept {
+  const control::LawDiagnostics d = law_.diagnostics();
+  const auto state_stats = state_sub_->stats();
+  status_.seq(st.seq);
+  status_.stamp_ns(realtime_ns());
+  status_.writer_seq(++status_writer_seq_);
+  status_.status_bits(command_.status_bits());
+  status_.k1(d.k1);
+  status_.k2(d.k2);
+  status_.phi(d.phi);
+  status_.disturbance_estimate_v(d.disturbance_estimate);
+  status_.reference_position_rad(rad_from_deg(d.reference_position_deg));
+  status_.reference_velocity_rad_s(rad_from_deg(d.reference_velocity_deg_s));
+  status_.setpoint_position_rad(sp.position_rad);
+  status_.tracking_error_rad(st.position_rad - sp.position_rad);
+  status_.voltage_v(command_.voltage_v());
+  status_.step_time_ns(step_time_ns_.load(std::memory_order_relaxed));
+  status_.step_time_max_ns(step_time_max_ns_.load(std::memory_order_relaxed));
+  status_.sample_path_time_max_ns(path_time_max_ns_.load(std::memory_order_relaxed));
+  status_.commands_sent(commands_sent_.load(std::memory_order_relaxed));
+  status_.rejected_states(rejected_states_.load(std::memory_order_relaxed));
+  status_.rejected_setpoints(rejected_setpoints_.load(std::memory_order_relaxed));
+  status_.missing_setpoints(missing_setpoints_.load(std::memory_order_relaxed));
+  status_.deadline_missed_raw(state_stats.deadline_missed_raw);
+  status_.deadline_missed_events(state_stats.deadline_missed_events);
+  status_pub_->write(status_);
+}
+
+JointNodeCounters JointNode::counters() const noexcept {
+  return {commands_sent_.load(), rejected_states_.load(), rejected_setpoints_.load(),
+          missing_setpoints_.load(), step_time_max_ns_.load(), path_time_max_ns_.load()};
+}
+
+int JointNode::run() {
+  std::uint64_t reported_states = 0;
+  std::uint64_t reported_setpoints = 0;
+  while (!service::stop_requested()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    const auto c = counters();
+    if (c.rejected_states != reported_states) {
+      spdlog::warn("rejected {} JointState samples so far (last: {})", c.rejected_states,
+                   to_string(static_cast<Verdict>(last_state_verdict_.load())));
+      reported_states = c.rejected_states;
+    }
+    if (c.rejected_setpoints != reported_setpoints) {
+      spdlog::warn("rejected {} JointSetpoint samples so far (last: {})", c.rejected_setpoints,
+                   to_string(static_cast<Verdict>(last_setpoint_verdict_.load())));
+      reported_setpoints = c.rejected_setpoints;
+    }
+  }
+  const auto c = counters();
+  spdlog::info(
+      "joint {}: {} commands, {} states and {} setpoints rejected, {} held setpoints, step max "
+      "{} ns, sample path max {} us",
+      config_.joint_id, c.commands_sent, c.rejected_states, c.rejected_setpoints,
+      c.missing_setpoints, c.step_time_max_ns, c.sample_path_max_ns / 1000);
+  return 0;
+}
+
+}  // namespace mrac::joint

@@ -1,0 +1,115 @@
+#pragma once
+/// mrac-joint: one joint's controller. Answers JointState k with exactly one JointCommand
+/// seq k, computed with the setpoint for cycle k (docs/topics.md, "Cycle pairing").
+/// The sample path runs on the DDS listener threads: no locks, no allocation.
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <memory>
+
+#include "input_checks.hpp"
+#include "mrac/control/joint_law.hpp"
+#include "mrac/dds/publisher.hpp"
+#include "mrac/dds/subscriber.hpp"
+#include "mrac/rt/seqlock.hpp"
+
+namespace mrac::joint {
+
+struct JointNodeConfig {
+  int joint_id = 1;  ///< 1-4
+  double rate_hz = 100.0;
+  bool lockstep = false;  ///< wait for the exact setpoint of each cycle instead of holding
+  double min_position_rad = -3.2;  ///< setpoints outside the joint limits are rejected
+  double max_position_rad = 3.2;
+  double max_setpoint_velocity_rad_s = 10.0;
+  double max_sample_age_s = 0.5;  ///< stale/future stamps are rejected
+  double status_rate_hz = 20.0;
+};
+
+struct JointNodeCounters {
+  std::uint64_t commands_sent = 0;
+  std::uint64_t rejected_states = 0;
+  std::uint64_t rejected_setpoints = 0;
+  std::uint64_t missing_setpoints = 0;
+  std::int64_t step_time_max_ns = 0;
+  std::int64_t sample_path_max_ns = 0;
+};
+
+class JointNode {
+ public:
+  JointNode(dds::Participant& participant, const JointNodeConfig& config, control::JointLaw law);
+  Result<void> configure();
+  /// Blocks until a stop signal; returns the exit code.
+  int run();
+  JointNodeCounters counters() const noexcept;
+
+  /// Real-time: no allocation, locks or I/O.
+  void on_state(const msg::JointState& state, const dds::SampleMeta& meta) noexcept;
+  /// Real-time: no allocation, locks or I/O.
+  void on_setpoint(const msg::JointSetpoint& setpoint, const dds::SampleMeta& meta) noexcept;
+
+ private:
+  struct ParkedState {
+    std::uint64_t seq = 0;
+    std::int64_t received_ns = 0;
+    double position_rad = 0.0, velocity_rad_s = 0.0;
+    std::uint8_t drive_state = 255, flags = 0;
+    bool valid = false;
+  };
+  struct SetpointSlot {
+    std::uint64_t seq = 0;
+    double position_rad = 0.0, velocity_rad_s = 0.0, acceleration_rad_s2 = 0.0;
+    bool valid = false;
+  };
+  static constexpr std::size_t kRing = 32;
+
+  void try_answer() noexcept;
+  void answer_parked() noexcept;
+  bool find_setpoint(std::uint64_t seq, SetpointSlot& out) const noexcept;
+  void publish_status(const ParkedState& state, const SetpointSlot& setpoint) noexcept;
+  void reject_state(Verdict verdict) noexcept;
+  void reject_setpoint(Verdict verdict) noexcept;
+
+  dds::Participant& participant_;
+  JointNodeConfig config_;
+  control::JointLaw law_;
+  double period_s_;
+  std::uint64_t status_every_;
+
+  rt::Seqlock<ParkedState> parked_;
+  std::array<rt::Seqlock<SetpointSlot>, kRing> ring_{};
+  std::atomic<std::uint64_t> latest_setpoint_seq_{0};
+  std::atomic<bool> busy_{false};
+  std::atomic<bool> pending_{false};
+
+  // Touched only by the thread that holds `busy_` (the claim).
+  std::uint64_t answered_seq_ = 0;
+  bool active_ = false;
+  std::uint64_t writer_seq_ = 0;
+  std::uint64_t status_writer_seq_ = 0;
+  SetpointSlot last_setpoint_{};
+  msg::JointCommand command_;
+  msg::ControllerStatus status_;
+
+  // Touched only by the state (resp. setpoint) listener.
+  SequenceGuard state_guard_;
+  SequenceGuard setpoint_guard_;
+
+  std::atomic<std::uint64_t> commands_sent_{0};
+  std::atomic<std::uint64_t> rejected_states_{0};
+  std::atomic<std::uint64_t> rejected_setpoints_{0};
+  std::atomic<std::uint64_t> missing_setpoints_{0};
+  std::atomic<std::uint16_t> input_flags_{0};
+  std::atomic<std::int64_t> step_time_ns_{0};
+  std::atomic<std::int64_t> step_time_max_ns_{0};
+  std::atomic<std::int64_t> path_time_max_ns_{0};
+  std::atomic<std::uint8_t> last_state_verdict_{0};
+  std::atomic<std::uint8_t> last_setpoint_verdict_{0};
+
+  std::unique_ptr<dds::Publisher<msg::JointCommand>> command_pub_;
+  std::unique_ptr<dds::Publisher<msg::ControllerStatus>> status_pub_;
+  std::unique_ptr<dds::Subscriber<msg::JointState>> state_sub_;
+  std::unique_ptr<dds::Subscriber<msg::JointSetpoint>> setpoint_sub_;
+};
+
+}  // namespace mrac::joint

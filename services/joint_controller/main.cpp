@@ -1,0 +1,83 @@
+// mrac-joint: one joint's controller process (issue 5).
+#include <spdlog/spdlog.h>
+
+#include "joint_node.hpp"
+#include "mrac/common/units.hpp"
+#include "mrac/config/arm_config.hpp"
+#include "mrac/config/control_config.hpp"
+#include "mrac/service/dds_setup.hpp"
+#include "mrac/service/paths.hpp"
+#include "mrac/service/rt_cli.hpp"
+#include "mrac/service/signals.hpp"
+
+int main(int argc, char** argv) {
+  using namespace mrac;
+  CLI::App app{"mrac-joint: one joint's controller (MRAC, MRAC-DR, PID or TDE-NTSM)"};
+  service::CommonOptions common;
+  service::add_common_options(app, common);
+  rt::RtOptions rt_options;
+  service::add_rt_options(app, rt_options);
+  joint::JointNodeConfig config;
+  std::string law_name = "mrac";
+  std::string control_file = "deploy/control/paper.yaml";
+  std::string robot = "deploy/robots/arm4.yaml";
+  app.add_option("--joint", config.joint_id, "Joint id, 1-4")->required()->check(CLI::Range(1, 4));
+  app.add_option("--law", law_name, "Control law")
+      ->check(CLI::IsMember({"mrac", "mrac_dr", "pid", "tde_ntsm"}));
+  app.add_option("--rate", config.rate_hz, "Control rate, Hz")->check(CLI::Range(1.0, 5000.0));
+  app.add_option("--control", control_file, "Controller gains YAML");
+  app.add_option("--robot", robot, "Robot YAML (joint limits for setpoint checks)");
+  app.add_flag("--lockstep", config.lockstep, "Wait for the exact setpoint of every cycle");
+  app.add_option("--max-sample-age-s", config.max_sample_age_s, "Reject samples stamped older")
+      ->check(CLI::Range(0.001, 60.0));
+  if (const int code = service::parse_cli(app, argc, argv); code >= 0) {
+    return code;
+  }
+  const std::string process = "mrac-joint-" + std::to_string(config.joint_id);
+  if (const int code = service::init_logging(process, common); code >= 0) {
+    return code;
+  }
+  auto paths = service::resolve_paths(common);
+  if (!paths) {
+    spdlog::error("{}", paths.error().message);
+    return 1;
+  }
+  auto arm = config::load_arm_model_file(service::resolve(paths->root, robot).string());
+  if (!arm) {
+    spdlog::error("{}", arm.error().message);
+    return 1;
+  }
+  const auto& limits = arm->joints[static_cast<std::size_t>(config.joint_id - 1)];
+  config.min_position_rad = rad_from_deg(limits.min_position_deg);
+  config.max_position_rad = rad_from_deg(limits.max_position_deg);
+  config.max_setpoint_velocity_rad_s = rad_from_deg(limits.velocity_limit_deg_s);
+
+  auto gains = config::load_control_config_file(service::resolve(paths->root, control_file).string());
+  if (!gains) {
+    spdlog::error("{}", gains.error().message);
+    return 1;
+  }
+  const auto law_id = control::parse_law_id(law_name);
+  auto law = control::JointLaw::create(
+      *law_id, gains->joints[static_cast<std::size_t>(config.joint_id - 1)], 1.0 / config.rate_hz);
+  if (!law) {
+    spdlog::error("{}: joint {}: {}", control_file, config.joint_id, law.error().message);
+    return 1;
+  }
+
+  service::install_stop_handlers();
+  auto participant = service::make_participant(common, process);
+  if (!participant) {
+    spdlog::error("{}", participant.error().message);
+    return 1;
+  }
+  joint::JointNode node(**participant, config, std::move(*law));
+  if (auto ok = node.configure(); !ok) {
+    spdlog::error("{}", ok.error().message);
+    return 1;
+  }
+  service::apply_and_log_rt_options(rt_options);
+  spdlog::info("joint {} running {} at {} Hz{} on domain {}", config.joint_id, law_name,
+               config.rate_hz, config.lockstep ? " (lock-step)" : "", common.domain_id);
+  return node.run();
+}
