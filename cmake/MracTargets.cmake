@@ -2,7 +2,10 @@
 add_library(mrac_warnings INTERFACE)
 target_compile_options(mrac_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wsign-conversion -Wnon-virtual-dtor
-  $<$<BOOL:${MRAC_STRICT}>:-Werror>)
+  $<$<BOOL:${MRAC_STRICT}>:-Werror>
+  # GCC 12 reports -Wrestrict falsely on `"literal" + std::string` in optimised builds
+  # (GCC bug 105651); it stays a warning, not an error.
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-error=restrict>)
 
 if(MRAC_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
