@@ -1,0 +1,328 @@
+#include "arm_sim_node.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cinttypes>
+#include <cstdio>
+
+#include "mrac/can/bus_log.hpp"
+#include "mrac/can/bus_uri.hpp"
+#include "mrac/common/clock.hpp"
+#include "mrac/drive/cia402.hpp"
+#include "mrac/service/signals.hpp"
+
+namespace mrac::arm_sim {
+namespace {
+
+constexpr std::int64_t kNsPerS = 1'000'000'000;
+/// The drives' timers run at least this often (heartbeats, consumer timeout, ramps).
+constexpr std::int64_t kTickInterval_ns = 1'000'000;
+/// At most this many frames are taken off the bus before the timers run again.
+constexpr int kMaxFramesPerBurst = 64;
+/// Free-running further behind than this (a stalled process) drops the backlog.
+constexpr std::int64_t kMaxFreeRunBacklog_ns = kNsPerS;
+/// Drive state changes logged per second at most; the rest are counted.
+constexpr int kMaxChangeLinesPerSecond = 20;
+
+std::int64_t ns_from_s(double s) { return static_cast<std::int64_t>(s * 1e9); }
+
+const char* nmt_name(drive::NmtState state) {
+  switch (state) {
+    case drive::NmtState::kBootUp:
+      return "boot-up";
+    case drive::NmtState::kStopped:
+      return "stopped";
+    case drive::NmtState::kOperational:
+      return "operational";
+    case drive::NmtState::kPreOperational:
+      return "pre-operational";
+  }
+  return "?";
+}
+
+bool is_tpdo(const drive::CanFrame& frame) {
+  const drive::CobType type = drive::classify(frame.id).type;
+  return type == drive::CobType::kTpdo1 || type == drive::CobType::kTpdo2;
+}
+
+std::string iface_for(const std::string& uri) {
+  auto parsed = can::parse_bus_uri(uri);
+  if (parsed && std::holds_alternative<can::SocketCanUri>(*parsed)) {
+    return std::get<can::SocketCanUri>(*parsed).ifname;
+  }
+  return "caneth0";
+}
+
+}  // namespace
+
+ArmSimNode::ArmSimNode(NodeConfig config) : config_(std::move(config)), rng_(config_.faults.seed) {}
+
+Result<void> ArmSimNode::configure() {
+  auto core = ArmSimCore::create(config_.core);
+  if (!core) {
+    return std::unexpected(core.error());
+  }
+  core_.emplace(std::move(*core));
+  period_ns_ = std::max<std::int64_t>(1, ns_from_s(config_.core.period_s));
+  auto bus = can::open_bus(config_.bus_uri);
+  if (!bus) {
+    return std::unexpected(bus.error());
+  }
+  bus_ = std::move(*bus);
+  if (!config_.bus_log.empty()) {
+    auto writer = can::BusLogWriter::open(config_.bus_log, iface_for(config_.bus_uri));
+    if (!writer) {
+      return std::unexpected(writer.error());
+    }
+    bus_ = std::make_unique<can::BusLoggingBus>(std::move(bus_), std::move(*writer));
+  }
+  if (config_.faults.tx_faults) {
+    auto faulty = can::FaultyBus::create(std::move(bus_), *config_.faults.tx_faults);
+    if (!faulty) {
+      return std::unexpected(faulty.error());
+    }
+    faulty_bus_ = faulty->get();
+    bus_ = std::move(*faulty);
+  }
+  return {};
+}
+
+std::int64_t ArmSimNode::wait_budget_ns(std::int64_t now_ns) const noexcept {
+  std::int64_t budget = kTickInterval_ns;
+  if (free_running_) {
+    budget = std::min(budget, physics_ns_ + period_ns_ - now_ns);
+  } else {
+    budget = std::min(budget, last_sync_ns_ + config_.sync_timeout_ns - now_ns);
+  }
+  return std::max<std::int64_t>(budget, 0);
+}
+
+int ArmSimNode::run() {
+  start_ns_ = monotonic_ns();
+  last_sync_ns_ = start_ns_;
+  physics_ns_ = start_ns_;
+  const std::int64_t deadline_ns =
+      config_.timeout_s > 0.0 ? start_ns_ + ns_from_s(config_.timeout_s) : INT64_MAX;
+  next_stats_ns_ = start_ns_ + ns_from_s(config_.stats_interval_s);
+  spdlog::info("simulating 4 drives on {} at a control period of {:.3f} ms (sync timeout {} ms)",
+               bus_->uri(), static_cast<double>(period_ns_) / 1e6,
+               config_.sync_timeout_ns / 1'000'000);
+  core_->tick(start_ns_);  // boot: every drive sends its boot-up heartbeat
+  flush(false);
+  log_drive_changes();
+  const char* reason = "stop signal";
+  while (true) {
+    if (service::stop_requested()) {
+      break;
+    }
+    std::int64_t now = monotonic_ns();
+    if (now >= deadline_ns) {
+      reason = "--timeout";
+      break;
+    }
+    if (max_cycles_reached()) {
+      reason = "--max-cycles";
+      break;
+    }
+    can::ReceivedFrame received;
+    if (bus_->receive(received, std::chrono::nanoseconds(wait_budget_ns(now))) ==
+        can::BusStatus::kOk) {
+      process(received);
+      for (int i = 1; i < kMaxFramesPerBurst && !max_cycles_reached(); ++i) {
+        if (bus_->receive(received, std::chrono::nanoseconds(0)) != can::BusStatus::kOk) {
+          break;
+        }
+        process(received);
+      }
+    }
+    now = monotonic_ns();
+    core_->tick(now);
+    inject_faults(now);
+    free_run_if_due(now);
+    flush(false);
+    log_drive_changes();
+    log_stats_if_due(now);
+  }
+  flush(false);
+  spdlog::info("stopping ({}) after {:.3f} s", reason,
+               static_cast<double>(monotonic_ns() - start_ns_) / 1e9);
+  spdlog::info("summary: {}", summary());
+  std::printf("mrac-arm-sim summary: %s\n", summary().c_str());
+  std::fflush(stdout);
+  return 0;
+}
+
+void ArmSimNode::log_stats_if_due(std::int64_t now_ns) {
+  if (config_.stats_interval_s <= 0.0 || now_ns < next_stats_ns_) {
+    return;
+  }
+  next_stats_ns_ = now_ns + ns_from_s(config_.stats_interval_s);
+  const std::uint64_t bad = core_->counts().bad() + bus_->stats().malformed_datagrams;
+  if (core_->counts().frames == logged_frames_ && bad == logged_bad_) {
+    return;  // nothing new
+  }
+  spdlog::log(bad != logged_bad_ ? spdlog::level::warn : spdlog::level::info, "stats: {}",
+              summary());
+  logged_frames_ = core_->counts().frames;
+  logged_bad_ = bad;
+}
+
+void ArmSimNode::process(const can::ReceivedFrame& received) noexcept {
+  const std::int64_t now = monotonic_ns();
+  if (core_->handle(received.frame, now) == FrameOutcome::kSync) {
+    run_sync_cycle(now);
+  }
+}
+
+void ArmSimNode::run_sync_cycle(std::int64_t now_ns) noexcept {
+  if (free_running_) {
+    free_running_ = false;
+    spdlog::info("SYNC is back after {:.1f} ms: the physics follows SYNC again",
+                 static_cast<double>(now_ns - last_sync_ns_) / 1e6);
+  }
+  seen_sync_ = true;
+  last_sync_ns_ = now_ns;
+  // The frames the timers and the received frames queued go first, so that the TPDOs of all
+  // four drives (and any EMCY the samples raise) fit one datagram.
+  core_->tick(now_ns);
+  flush(false);
+  core_->sync(now_ns);
+  flush(true);
+}
+
+void ArmSimNode::free_run_if_due(std::int64_t now_ns) noexcept {
+  if (!free_running_) {
+    if (now_ns - last_sync_ns_ < config_.sync_timeout_ns) {
+      return;
+    }
+    free_running_ = true;
+    ++counts_.free_run_episodes;
+    physics_ns_ = last_sync_ns_;  // the physics stands at the last SYNC (or at start)
+    if (seen_sync_) {
+      spdlog::warn(
+          "no SYNC for {} ms: free-running the physics in real time on the drives' "
+          "outputs",
+          (now_ns - last_sync_ns_) / 1'000'000);
+    } else {
+      spdlog::info("no SYNC yet: free-running the physics in real time");
+    }
+  }
+  if (now_ns - physics_ns_ > kMaxFreeRunBacklog_ns) {
+    const std::int64_t behind = (now_ns - physics_ns_) / period_ns_;
+    counts_.skipped_periods += static_cast<std::uint64_t>(behind);
+    physics_ns_ += behind * period_ns_;
+    spdlog::warn("the simulator stalled: {} free-run periods skipped", behind);
+  }
+  while (now_ns - physics_ns_ >= period_ns_) {
+    physics_ns_ += period_ns_;
+    core_->free_run(now_ns);
+  }
+}
+
+void ArmSimNode::inject_faults(std::int64_t now_ns) noexcept {
+  const double elapsed_s = static_cast<double>(now_ns - start_ns_) / 1e9;
+  const FaultInjection& f = config_.faults;
+  if (f.emcy_at_s && !emcy_injected_ && elapsed_s >= *f.emcy_at_s &&
+      core_->inject_pdo_fault(f.emcy_node, now_ns)) {
+    emcy_injected_ = true;
+    spdlog::warn("fault injection: drive {} faults (EMCY 0x8210) at {:.3f} s", f.emcy_node,
+                 elapsed_s);
+  }
+  if (f.stop_after_s && !muted_ && elapsed_s >= *f.stop_after_s) {
+    muted_ = true;
+    spdlog::warn("fault injection: the drives fall silent at {:.3f} s (the physics goes on)",
+                 elapsed_s);
+  }
+}
+
+void ArmSimNode::flush(bool drop_tpdos) noexcept {
+  std::size_t count = core_->take_tx(tx_);
+  if (count == 0) {
+    return;
+  }
+  if (muted_) {
+    counts_.muted_frames += count;
+    return;
+  }
+  if (drop_tpdos && config_.faults.drop_tpdo_percent > 0.0) {
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < count; ++i) {
+      if (is_tpdo(tx_[i]) && percent_(rng_) < config_.faults.drop_tpdo_percent) {
+        ++counts_.tpdo_dropped;
+        continue;
+      }
+      tx_[kept++] = tx_[i];
+    }
+    count = kept;
+  }
+  if (count > 0) {
+    bus_->send_batch(std::span<const drive::CanFrame>(tx_.data(), count));  // errors: stats()
+  }
+}
+
+void ArmSimNode::log_drive_changes() noexcept {
+  for (int j = 0; j < kDriveCount; ++j) {
+    const auto& d = core_->drive(j);
+    SeenDrive& seen = seen_[static_cast<std::size_t>(j)];
+    const bool changed = d.nmt_state() != seen.nmt || d.state() != seen.state ||
+                         d.last_emcy_code() != seen.emcy ||
+                         d.error_register() != seen.error_register;
+    if (!changed) {
+      continue;
+    }
+    seen = {d.nmt_state(), d.state(), d.last_emcy_code(), d.error_register()};
+    const std::int64_t now = monotonic_ns();
+    if (now - change_window_start_ns_ >= kNsPerS) {
+      if (changes_not_logged_ > 0) {
+        spdlog::info("({} more drive state changes not logged)", changes_not_logged_);
+      }
+      change_window_start_ns_ = now;
+      changes_logged_in_window_ = 0;
+      changes_not_logged_ = 0;
+    }
+    if (++changes_logged_in_window_ > kMaxChangeLinesPerSecond) {
+      ++changes_not_logged_;
+      continue;
+    }
+    const bool faulted = d.state() == drive::DriveState::kFault ||
+                         d.state() == drive::DriveState::kFaultReactionActive;
+    const auto level =
+        faulted || d.error_register() != 0 ? spdlog::level::warn : spdlog::level::info;
+    spdlog::log(level,
+                "drive {}: NMT {}, {}, statusword 0x{:04X}, last EMCY 0x{:04X}, error "
+                "register 0x{:02X}, brake {}",
+                j + 1, nmt_name(d.nmt_state()), drive::to_string(d.state()), d.statusword(),
+                d.last_emcy_code(), d.error_register(), d.brake_engaged() ? "engaged" : "released");
+  }
+}
+
+std::string ArmSimNode::summary() const {
+  const FrameCounts& c = core_->counts();
+  const can::BusStats s = bus_->stats();
+  char line[1024];
+  std::snprintf(
+      line, sizeof(line),
+      "cycles=%" PRIu64 " free_run_periods=%" PRIu64 " free_run_episodes=%" PRIu64
+      " skipped_periods=%" PRIu64 " datagrams_in=%" PRIu64 " frames_in=%" PRIu64 " syncs=%" PRIu64
+      " accepted=%" PRIu64 " ignored=%" PRIu64 " bad_frames=%" PRIu64 " (not_classic=%" PRIu64
+      " wrong_dlc=%" PRIu64 " bad_content=%" PRIu64 ") malformed_datagrams=%" PRIu64
+      " kernel_drops=%" PRIu64 " receive_errors=%" PRIu64 " frames_out=%" PRIu64
+      " datagrams_out=%" PRIu64 " send_errors=%" PRIu64 " invalid_out=%" PRIu64
+      " tx_overflows=%" PRIu64 " tpdo_dropped=%" PRIu64 " muted_frames=%" PRIu64
+      " tx_faults=%" PRIu64,
+      core_->sync_periods(), core_->free_run_periods(), counts_.free_run_episodes,
+      counts_.skipped_periods, s.datagrams_received, c.frames, c.syncs, c.accepted, c.ignored,
+      c.bad(), c.not_classic, c.wrong_dlc, c.bad_content, s.malformed_datagrams, s.queue_overflows,
+      s.receive_errors, s.frames_sent, s.datagrams_sent, s.send_errors, s.invalid_frames,
+      core_->tx_overflows(), counts_.tpdo_dropped, counts_.muted_frames,
+      faulty_bus_ == nullptr
+          ? 0
+          : faulty_bus_->sent_faults().dropped + faulty_bus_->sent_faults().corrupted +
+                faulty_bus_->sent_faults().dlc_changed + faulty_bus_->sent_faults().injected +
+                faulty_bus_->sent_faults().duplicated + faulty_bus_->sent_faults().delayed);
+  return line;
+}
+
+}  // namespace mrac::arm_sim

@@ -1,0 +1,180 @@
+// mrac-arm-sim: the reference arm behind four simulated CiA 402 drives on a CAN bus (issue 4).
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <optional>
+#include <string>
+
+#include "arm_sim_node.hpp"
+#include "mrac/can/bus_uri.hpp"
+#include "mrac/common/logging.hpp"
+#include "mrac/config/arm_config.hpp"
+#include "mrac/config/config_node.hpp"
+#include "mrac/config/drive_config.hpp"
+#include "mrac/service/paths.hpp"
+#include "mrac/service/rt_cli.hpp"
+#include "mrac/service/signals.hpp"
+
+namespace {
+
+using namespace mrac;
+
+constexpr const char* kProcess = "mrac-arm-sim";
+
+/// Percentages of the FaultyBus on the send side.
+struct TxFaultPercents {
+  double drop = 0.0;
+  double corrupt = 0.0;
+  double wrong_dlc = 0.0;
+  double unknown_id = 0.0;
+  double duplicate = 0.0;
+  double delay = 0.0;
+  double delay_ms = 5.0;
+
+  bool any() const {
+    return drop > 0 || corrupt > 0 || wrong_dlc > 0 || unknown_id > 0 || duplicate > 0 || delay > 0;
+  }
+};
+
+void add_fault_options(CLI::App& app, arm_sim::FaultInjection& f, TxFaultPercents& tx,
+                       std::optional<double>& emcy_at_s, std::optional<double>& stop_after_s) {
+  const auto percent = CLI::Range(0.0, 100.0);
+  app.add_option("--fault-seed", f.seed, "Seed of every injected random fault");
+  app.add_option("--drop-tpdo-percent", f.drop_tpdo_percent, "Drop this % of the TPDOs")
+      ->check(percent);
+  app.add_option("--emcy-at-s", emcy_at_s,
+                 "Drive --emcy-node faults at this time (EMCY 0x8210 and Fault, as after a "
+                 "malformed RPDO), once it is NMT operational")
+      ->check(CLI::Range(0.0, 1e6));
+  app.add_option("--emcy-node", f.emcy_node, "Drive (1-4) of --emcy-at-s")->check(CLI::Range(1, 4));
+  app.add_option("--stop-after-s", stop_after_s,
+                 "The drives fall silent (send nothing) after this time; the physics goes on")
+      ->check(CLI::Range(0.0, 1e6));
+  app.add_option("--tx-drop-percent", tx.drop, "Drop this % of every frame sent")->check(percent);
+  app.add_option("--tx-corrupt-percent", tx.corrupt, "Flip a data bit in this % of the frames")
+      ->check(percent);
+  app.add_option("--tx-wrong-dlc-percent", tx.wrong_dlc, "Change the DLC of this % of the frames")
+      ->check(percent);
+  app.add_option("--tx-unknown-id-percent", tx.unknown_id,
+                 "Follow this % of the frames with a frame of unknown id (0x7F0)")
+      ->check(percent);
+  app.add_option("--tx-duplicate-percent", tx.duplicate, "Send this % of the frames twice")
+      ->check(percent);
+  app.add_option("--tx-delay-percent", tx.delay, "Delay this % of the frames by --tx-delay-ms")
+      ->check(percent);
+  app.add_option("--tx-delay-ms", tx.delay_ms, "Hold time of a delayed frame, ms")
+      ->check(CLI::Range(0.0, 10000.0));
+}
+
+std::optional<can::FaultConfig> tx_fault_config(const TxFaultPercents& tx, std::uint64_t seed) {
+  if (!tx.any()) {
+    return std::nullopt;
+  }
+  can::FaultConfig config;
+  config.seed = seed;
+  config.send = {tx.drop / 100.0,       tx.corrupt / 100.0,   tx.wrong_dlc / 100.0,
+                 tx.unknown_id / 100.0, tx.duplicate / 100.0, tx.delay / 100.0};
+  config.delay = std::chrono::nanoseconds(static_cast<std::int64_t>(tx.delay_ms * 1e6));
+  return config;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "mrac-arm-sim: the reference arm behind four simulated CiA 402 drives (nodes 1-4) on a "
+      "CAN bus; one SYNC is one control period"};
+  std::string root;
+  std::string robot = "deploy/robots/arm4.yaml";
+  arm_sim::NodeConfig config;
+  double rate_hz = 100.0;
+  std::string log_file;
+  std::string log_level = "info";
+  unsigned domain = 0;
+  rt::RtOptions rt_options;
+  TxFaultPercents tx;
+  std::optional<double> emcy_at_s;
+  std::optional<double> stop_after_s;
+  app.add_option("--root", root, "Repository root (default: found from the executable)");
+  app.add_option("--robot", robot, "Robot YAML: arm:, drives: and bus: sections");
+  app.add_option("--bus", config.bus_uri, std::string("CAN bus: ") + std::string(can::kBusUriForms))
+      ->check([](const std::string& uri) {
+        auto parsed = can::parse_bus_uri(uri);
+        return parsed ? std::string() : parsed.error().message;
+      });
+  app.add_option("--rate", rate_hz, "Control rate, Hz: the physics per SYNC is 1/rate")
+      ->check(CLI::Range(1.0, 10000.0));
+  app.add_option("--max-cycles", config.max_cycles, "Stop after this many SYNC periods (0: never)");
+  app.add_option("--timeout", config.timeout_s, "Stop after this many seconds (0: never)")
+      ->check(CLI::Range(0.0, 1e7));
+  app.add_option("--bus-log", config.bus_log, "Write every frame to this candump -L file");
+  app.add_option("--stats-interval-s", config.stats_interval_s,
+                 "Log the frame counts this often, s (0: only at exit)")
+      ->check(CLI::Range(0.0, 3600.0));
+  app.add_option("--log-file", log_file, "Also log to this file");
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
+  app.add_option("--domain", domain, "Accepted for uniform launch files; the simulator uses no DDS")
+      ->check(CLI::Range(0, 232));
+  service::add_rt_options(app, rt_options);
+  add_fault_options(app, config.faults, tx, emcy_at_s, stop_after_s);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  if (auto ok = setup_logging(kProcess, log_file, log_level); !ok) {
+    std::fprintf(stderr, "%s: %s\n", kProcess, ok.error().message.c_str());
+    return 2;
+  }
+  auto project = service::project_root(root);
+  if (!project) {
+    spdlog::error("{}", project.error().message);
+    return 2;
+  }
+  const std::string robot_path = service::resolve(*project, robot).string();
+  auto arm = config::load_arm_model_file(robot_path);
+  if (!arm) {
+    spdlog::error("{}", arm.error().message);
+    return 1;
+  }
+  auto yaml = config::ConfigNode::load_file(robot_path);
+  if (!yaml) {
+    spdlog::error("{}", yaml.error().message);
+    return 1;
+  }
+  auto drives = config::load_drive_config(*yaml);
+  if (!drives) {
+    spdlog::error("{}", drives.error().message);
+    return 1;
+  }
+  auto core = arm_sim::make_core_config(*arm, drives->drives, drives->bus.mapping, rate_hz);
+  if (!core) {
+    spdlog::error("{}: {}", robot_path, core.error().message);
+    return 1;
+  }
+  config.core = *core;
+  config.sync_timeout_ns = static_cast<std::int64_t>(drives->drives.sync_timeout_ms) * 1'000'000;
+  if (static_cast<double>(config.sync_timeout_ns) <= 1e9 / rate_hz) {
+    spdlog::error(
+        "--rate {} Hz: the control period must be shorter than drives.sync_timeout_ms "
+        "({} ms) in {}",
+        rate_hz, drives->drives.sync_timeout_ms, robot_path);
+    return 2;
+  }
+  config.faults.emcy_at_s = emcy_at_s;
+  config.faults.stop_after_s = stop_after_s;
+  config.faults.tx_faults = tx_fault_config(tx, config.faults.seed);
+
+  service::install_stop_handlers();
+  arm_sim::ArmSimNode node(std::move(config));
+  if (auto ok = node.configure(); !ok) {
+    spdlog::error("{}", ok.error().message);
+    return 1;
+  }
+  service::apply_and_log_rt_options(rt_options);
+  spdlog::info("robot {}, mapping {}", robot_path,
+               drives->bus.mapping == drive::Mapping::kPacked ? "packed" : "default");
+  return node.run();
+}
