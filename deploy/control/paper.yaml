@@ -3,8 +3,10 @@
 # mrac::config::load_control_config_file(); unknown keys are errors.
 #
 # Nominal joint models θ̈ = −a·θ̇ + K·u at q = 0 (arm straight up), from issue 3's motor table:
-#   K = η·N·kt·4.8/(R·J)·(180/π),  a = (η·N²·kt²/R + viscous)/J,  J = N²·Jm + link inertia.
-# Joint 1 uses the placeholder K = 6600, a = 77 (the formula gives 6770 and 80).
+#   K = η·N·kt·4.8/(R·J)·(180/π),  a = (η·N²·kt²/R + viscous)/J,  J = M_ii(0) (rotor included),
+# the values of mrac::sim::nominal_joint_model() for deploy/robots/arm4.yaml (docs/arm.md).
+# The mrac_dr values, tuned on a scratch model, were confirmed on libs/sim by mrac-experiment
+# (docs/experiment.md).
 
 voltage_limit_v: 5.0          # ±5 V drive command, as in the paper
 
@@ -14,8 +16,8 @@ reference_model:              # eq. (6), the paper's values for every joint
 
 joints:
   # ---------------------------------------------------------------- joint 1 (yaw, RE 40)
-  - nominal_gain_deg_s2_per_v: 6600
-    nominal_damping_per_s: 77.0
+  - nominal_gain_deg_s2_per_v: 6770.3
+    nominal_damping_per_s: 79.95
     pid:                      # Table 1 (Ziegler–Nichols, second method)
       kp_v_per_deg: 0.552
       ki_v_per_deg_s: 0.0
@@ -55,8 +57,8 @@ joints:
       adaptation_filter_time_constant_s: 0.02
 
   # ---------------------------------------------------------------- joint 2 (pitch, RE 35)
-  - nominal_gain_deg_s2_per_v: 5015
-    nominal_damping_per_s: 30.6
+  - nominal_gain_deg_s2_per_v: 5015.4
+    nominal_damping_per_s: 30.61
     pid:
       kp_v_per_deg: 0.17
       ki_v_per_deg_s: 0.0
@@ -88,16 +90,16 @@ joints:
       sigma_leakage: 0.0
       freeze_on_saturation: true
       projection:
-        k1_v_per_deg: [-0.218, -0.0135]
-        k2_v_s_per_deg: [-0.0239, 0.0241]
-        phi_v_per_deg: [0.0135, 0.218]
+        k1_v_per_deg: [-0.217, -0.0136]
+        k2_v_s_per_deg: [-0.0238, 0.0240]
+        phi_v_per_deg: [0.0136, 0.217]
       disturbance_bandwidth_rad_s: 150.0
       disturbance_limit_v: 3.0
       adaptation_filter_time_constant_s: 0.02
 
   # ---------------------------------------------------------------- joint 3 (pitch, RE 30)
-  - nominal_gain_deg_s2_per_v: 9776
-    nominal_damping_per_s: 98.9
+  - nominal_gain_deg_s2_per_v: 9775.7
+    nominal_damping_per_s: 98.93
     pid:
       kp_v_per_deg: 0.15
       ki_v_per_deg_s: 0.0
@@ -129,16 +131,16 @@ joints:
       sigma_leakage: 0.0
       freeze_on_saturation: true
       projection:
-        k1_v_per_deg: [-0.112, -0.00696]
-        k2_v_s_per_deg: [-0.00523, 0.0194]
-        phi_v_per_deg: [0.00696, 0.112]
+        k1_v_per_deg: [-0.111, -0.00696]
+        k2_v_s_per_deg: [-0.00523, 0.0193]
+        phi_v_per_deg: [0.00696, 0.111]
       disturbance_bandwidth_rad_s: 150.0
       disturbance_limit_v: 3.0
       adaptation_filter_time_constant_s: 0.02
 
   # ---------------------------------------------------------------- joint 4 (pitch, RE 25)
-  - nominal_gain_deg_s2_per_v: 20518
-    nominal_damping_per_s: 112.5
+  - nominal_gain_deg_s2_per_v: 20517.9
+    nominal_damping_per_s: 112.51
     pid:
       kp_v_per_deg: 0.122
       ki_v_per_deg_s: 0.0

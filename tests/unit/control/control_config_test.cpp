@@ -48,7 +48,7 @@ TEST(ControlConfig, LoadsThePaperParameters) {
   EXPECT_EQ(j1.tde_ntsm.exponent_a, 19);
   EXPECT_EQ(j1.tde_ntsm.exponent_b, 15);
   EXPECT_DOUBLE_EQ(j1.mrac.adaptation.gamma1, 5e-3);
-  EXPECT_DOUBLE_EQ(j1.mrac.nominal.gain_deg_s2_per_v, 6600.0);
+  EXPECT_DOUBLE_EQ(j1.mrac.nominal.gain_deg_s2_per_v, 6770.3);
   EXPECT_EQ(j1.mrac.reference_model.hold, control::InputHold::kZeroOrder);
   EXPECT_FALSE(j1.mrac.adaptation.projection.has_value());
   EXPECT_EQ(j1.mrac_dr.mrac.reference_model.hold, control::InputHold::kFirstOrder);
