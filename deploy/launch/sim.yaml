@@ -17,6 +17,7 @@ defaults:
   can_port_gw: 11899              # CAN-ETH UDP port of the gateway (127.0.0.1)
   robot: deploy/robots/arm4.yaml
   control: deploy/control/paper.yaml
+  following_error_deg: 10         # supervisor: |theta - theta_d| limit (the paper-gain laws need room)
 
 # Two cores: the bus side (arm simulator, gateway) on CPU 0, the controllers on CPU 1.
 # SCHED_FIFO is optional (`priority: 1-99`); on this shared VM pinning helped and SCHED_FIFO
@@ -30,7 +31,8 @@ processes:
   - name: supervisor
     exec: mrac-supervisor
     args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
-           --robot, "${robot}", --rate, "${rate_hz}"]
+           --robot, "${robot}", --rate, "${rate_hz}",
+           --following-error-deg, "${following_error_deg}"]
 
   - name: arm_sim
     exec: mrac-arm-sim
@@ -43,7 +45,8 @@ processes:
     exec: mrac-gateway
     args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
            --robot, "${robot}", --rate, "${rate_hz}", "${lockstep_flag}",
-           --bus, "caneth:${can_port_gw}@127.0.0.1:${can_port_sim}"]
+           --bus, "caneth:${can_port_gw}@127.0.0.1:${can_port_sim}",
+           --stats-json, "${out}/gateway_stats.json"]
     cpu: [0]
 
   - name: joint1

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <ctime>
 #include <fstream>
+#include <thread>
 
 #include "mrac/common/clock.hpp"
 #include "mrac/common/units.hpp"
@@ -121,8 +122,39 @@ void GatewayNode::publish_states(std::uint64_t seq, std::int64_t sync_stamp_ns) 
   }
 }
 
+void GatewayNode::wait_for_peers() {
+  // A best-effort JointState published before a controller matched is lost for good; in
+  // lock-step that would stall the first cycle.
+  const std::int64_t deadline =
+      monotonic_ns() + static_cast<std::int64_t>(config_.peer_timeout_s * 1e9);
+  while (command_sub_->stats().matched < config_.expected_controllers ||
+         state_pub_->matched() < config_.expected_controllers) {
+    if (service::stop_requested()) {
+      return;
+    }
+    if (monotonic_ns() > deadline) {
+      spdlog::warn("only {} JointCommand writers and {} JointState readers matched after {} s; "
+                   "cycling anyway",
+                   command_sub_->stats().matched, state_pub_->matched(), config_.peer_timeout_s);
+      return;
+    }
+    bus_.poll();
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // let the readers match us too
+  spdlog::info("{} controllers matched; starting the cycle", command_sub_->stats().matched);
+}
+
 bool GatewayNode::wait_for_commands(std::uint64_t seq, std::int64_t deadline_ns) noexcept {
+  std::int64_t next_resend = monotonic_ns() + 100'000'000;
   while (!inbox_.complete(seq)) {
+    if (config_.lockstep && monotonic_ns() >= next_resend) {
+      // Best effort may lose a sample; the same JointState again is not a substitute command.
+      for (const auto& state : states_) {
+        state_pub_->write(state);
+      }
+      next_resend += 100'000'000;
+    }
     const std::uint32_t seen = inbox_.signal().count();
     if (inbox_.complete(seq)) {
       break;
@@ -286,6 +318,7 @@ void GatewayNode::shutdown_drives() noexcept {
 }
 
 int GatewayNode::run() {
+  wait_for_peers();
   rt::PeriodicClock clock(period_ns_, monotonic_ns());
   std::uint64_t seq = 0;
   std::int64_t next_sync_stamp = 0;  // lock-step: SYNC already sent with the last RPDOs

@@ -29,6 +29,8 @@ struct GatewayConfig {
   double still_velocity_rad_s = 0.01;
   std::uint64_t max_cycles = 0;    ///< 0 = until a signal
   std::string stats_json;          ///< write cycle statistics here at exit
+  int expected_controllers = 4;    ///< cycling starts once this many JointCommand writers matched
+  double peer_timeout_s = 30.0;    ///< ... or after this long (a warning)
 };
 
 class GatewayNode {
@@ -49,6 +51,7 @@ class GatewayNode {
 
   void publish_states(std::uint64_t seq, std::int64_t sync_stamp_ns) noexcept;
   bool wait_for_commands(std::uint64_t seq, std::int64_t deadline_ns) noexcept;
+  void wait_for_peers();
   Mode safety_mode(std::int64_t now_ns) noexcept;
   void decide(std::uint64_t seq, Mode mode, std::array<std::uint16_t, kDriveCount>& controlwords,
               std::array<std::int16_t, kDriveCount>& voltages_mv) noexcept;

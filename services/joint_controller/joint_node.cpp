@@ -61,13 +61,15 @@ Result<void> JointNode::configure() {
   }
   status_pub_ = std::move(*status_pub);
 
-  // Only this joint's instances (the callbacks still check joint_id).
-  const dds::ContentFilter own_joint{"joint_id = %0", {std::to_string(config_.joint_id)}};
+  // Only this joint's instances are used: KEEP_LAST 1 is per instance (joint_id is the key),
+  // so the other joints never displace ours, and the callbacks drop them first thing. A DDS
+  // content filter would do it earlier, but Fast DDS 2.9 needs the TypeObject for that, and
+  // generating it (-typeobject) breaks the match with other DDS implementations.
   dds::SubscriberCallbacks<msg::JointState> on_state;
   on_state.on_sample = [this](const msg::JointState& s, const dds::SampleMeta& m) {
     this->on_state(s, m);
   };
-  auto state_sub = dds::Subscriber<msg::JointState>::create(participant_, loop, on_state, own_joint);
+  auto state_sub = dds::Subscriber<msg::JointState>::create(participant_, loop, on_state);
   if (!state_sub) {
     return std::unexpected(state_sub.error());
   }
@@ -77,7 +79,7 @@ Result<void> JointNode::configure() {
     this->on_setpoint(s, m);
   };
   auto setpoint_sub =
-      dds::Subscriber<msg::JointSetpoint>::create(participant_, loop, on_setpoint, own_joint);
+      dds::Subscriber<msg::JointSetpoint>::create(participant_, loop, on_setpoint);
   if (!setpoint_sub) {
     return std::unexpected(setpoint_sub.error());
   }
@@ -99,8 +101,11 @@ void JointNode::reject_setpoint(Verdict verdict) noexcept {
 
 void JointNode::on_state(const msg::JointState& s, const dds::SampleMeta& meta) noexcept {
   const std::int64_t received = realtime_ns();
-  if (static_cast<int>(s.joint_id()) != config_.joint_id) {
+  if (s.joint_id() < 1 || s.joint_id() > 4) {
     return reject_state(Verdict::kWrongJoint);
+  }
+  if (static_cast<int>(s.joint_id()) != config_.joint_id) {
+    return;  // another joint's instance
   }
   if (!std::isfinite(s.position_rad()) || !std::isfinite(s.velocity_rad_s())) {
     return reject_state(Verdict::kNonFinite);
@@ -125,8 +130,11 @@ void JointNode::on_state(const msg::JointState& s, const dds::SampleMeta& meta) 
 }
 
 void JointNode::on_setpoint(const msg::JointSetpoint& s, const dds::SampleMeta& meta) noexcept {
-  if (static_cast<int>(s.joint_id()) != config_.joint_id) {
+  if (s.joint_id() < 1 || s.joint_id() > 4) {
     return reject_setpoint(Verdict::kWrongJoint);
+  }
+  if (static_cast<int>(s.joint_id()) != config_.joint_id) {
+    return;  // another joint's instance
   }
   if (!std::isfinite(s.position_rad()) || !std::isfinite(s.velocity_rad_s()) ||
       !std::isfinite(s.acceleration_rad_s2())) {

@@ -1,0 +1,46 @@
+#pragma once
+/// Runs the whole system with mrac-launch for a test, on its own DDS domain and CAN-ETH ports,
+/// and reads back what it wrote (recording CSVs, gateway statistics, launch summary).
+#include <chrono>
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "process.hpp"
+
+namespace mrac::test {
+
+struct SystemOptions {
+  std::string name;                    ///< scratch folder name
+  std::vector<std::string> launch_args;  ///< e.g. {"--law", "mrac", "--duration", "20"}
+  unsigned salt = 0;                   ///< separates domains/ports of tests in one process
+};
+
+class SystemRun {
+ public:
+  explicit SystemRun(const SystemOptions& options);
+  ChildProcess& launcher() { return launcher_; }
+  const std::string& out() const { return out_; }
+  unsigned domain() const { return domain_; }
+  /// A DDS tool from build/bin with this run's domain appended to `args`.
+  RunResult tool(const std::string& name, std::vector<std::string> args,
+                 std::chrono::milliseconds timeout) const;
+  /// Polls mrac-monitor --once until `safety: <state>` or the timeout.
+  bool wait_for_safety(const std::string& state, std::chrono::seconds timeout) const;
+  std::string launch_log() const;
+
+ private:
+  std::string out_;
+  unsigned domain_;
+  ChildProcess launcher_;
+};
+
+/// A numeric field `"key": value` of a flat JSON file (nullopt when absent).
+std::optional<double> json_number(const std::string& json, const std::string& key);
+
+/// Rows of a recorded topic CSV, as column name -> value.
+std::vector<std::map<std::string, double>> read_csv(const std::string& path);
+
+}  // namespace mrac::test
