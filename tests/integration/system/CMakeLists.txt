@@ -5,4 +5,4 @@ target_compile_definitions(mrac_system_test_support PRIVATE
   MRAC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" MRAC_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 target_link_libraries(mrac_system_test_support PUBLIC mrac_test_support PRIVATE mrac_warnings)
 mrac_add_test(system_test SOURCES system_test.cpp
-  DEPS mrac_system_test_support LABELS integration system TIMEOUT 300 RUN_SERIAL)
+  DEPS mrac_system_test_support mrac_common LABELS integration system TIMEOUT 300 RUN_SERIAL)

@@ -26,6 +26,55 @@ std::array<std::vector<std::map<std::string, double>>, 4> states_by_joint(const 
   return by_joint;
 }
 
+// The array after `"rms_deg": ` in a JSON text, from `from` on.
+std::vector<double> rms_after(const std::string& json, std::size_t from) {
+  std::vector<double> out;
+  auto pos = json.find("\"rms_deg\": [", from);
+  if (pos == std::string::npos) {
+    return out;
+  }
+  const char* p = json.c_str() + pos + std::string("\"rms_deg\": [").size();
+  for (int i = 0; i < 4; ++i) {
+    char* end = nullptr;
+    out.push_back(std::strtod(p, &end));
+    p = end + 1;
+  }
+  return out;
+}
+
+TEST(System, LockStepRunAgreesWithTheInProcessExperimentWithinOnePercent) {
+  const std::string dir = scratch_dir("system_lockstep_experiment");
+  const auto experiment =
+      run({std::string(MRAC_BIN_DIR) + "/mrac-experiment", "--scenario", "paper", "--laws", "mrac",
+           "--no-figures", "--out", dir, "--json", dir + "/experiment.json", "--root",
+           MRAC_SOURCE_DIR},
+          120s, dir + "/experiment.log");
+  ASSERT_EQ(experiment.exit_code, 0) << experiment.output;
+  const std::string expected_json = read_file(dir + "/experiment.json");
+  const auto slow = expected_json.find("\"speed\": \"slow\"");
+  ASSERT_NE(slow, std::string::npos) << expected_json;
+  const auto expected = rms_after(expected_json, expected_json.rfind("{", slow));
+
+  SystemRun system({"system_lockstep", {"--lockstep", "--law", "mrac", "--trajectory", "sine:T=20",
+                                        "--duration", "40", "--timeout", "200"},
+                    4});
+  const auto code = system.launcher().wait_for(240s);
+  ASSERT_TRUE(code.has_value()) << system.launch_log();
+  ASSERT_EQ(*code, 0) << system.launch_log();
+  const auto direct = run({std::string(MRAC_BIN_DIR) + "/mrac-report", system.out(), "--law",
+                           "mrac", "--duration", "40", "--json", system.out() + "/report.json"},
+                          60s, system.out() + "/report.log");
+  ASSERT_EQ(direct.exit_code, 0) << direct.output;
+  const auto measured = rms_after(read_file(system.out() + "/report.json"), 0);
+  ASSERT_EQ(expected.size(), 4u);
+  ASSERT_EQ(measured.size(), 4u);
+  for (std::size_t j = 0; j < 4; ++j) {
+    std::printf("joint %zu: distributed %.6f deg, in-process %.6f deg\n", j + 1, measured[j],
+                expected[j]);
+    EXPECT_NEAR(measured[j], expected[j], 0.01 * expected[j]) << "joint " << j + 1;
+  }
+}
+
 TEST(System, RealTime100HzHasAlmostNoLateCommandsAndEveryProcessExitsCleanly) {
   SystemRun run({"system_rt100", {"--law", "mrac", "--duration", "20", "--rate", "100"}, 1});
   const auto code = run.launcher().wait_for(90s);
