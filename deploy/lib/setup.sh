@@ -37,11 +37,15 @@ mrac_install_packages() {
   DEBIAN_FRONTEND=noninteractive apt-get install -y $missing
 }
 
-# Configures (once) and builds the release preset incrementally in build/.
+# Configures and builds the release preset incrementally in build/. MRAC_STRICT=1 or 0 sets
+# warnings-as-errors; unset, the build keeps what it was configured with (a fresh one: off),
+# so that demo.sh after a strict test.sh does not rebuild everything.
 mrac_build() {
   local root=$1
-  local strict=OFF
-  [[ "${MRAC_STRICT:-0}" == 1 ]] && strict=ON
-  cmake --preset release -S "$root" -DMRAC_STRICT="$strict" >/dev/null
-  cmake --build --preset release
+  local args=()
+  if [[ -n "${MRAC_STRICT:-}" ]]; then
+    args+=("-DMRAC_STRICT=$([[ "$MRAC_STRICT" == 1 ]] && echo ON || echo OFF)")
+  fi
+  (cd "$root" && cmake --preset release "${args[@]}" >/dev/null)
+  (cd "$root" && cmake --build --preset release)
 }
