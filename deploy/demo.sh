@@ -11,7 +11,7 @@ mrac_build "$root"
 bin="$root/build/bin"
 out="$root/out"
 py=/usr/bin/python3
-mkdir -p "$out"
+mkdir -p "$out/distributed"
 domain=$(( 100 + $$ % 100 ))
 port=$(( 30000 + ($$ % 5000) * 2 ))
 failed=0
