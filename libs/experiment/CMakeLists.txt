@@ -2,5 +2,5 @@
 # quantised exactly as the distributed system's wire. Pure: no files, no clocks, no logging.
 # The target is mrac_experiment_core because mrac_experiment is the executable.
 mrac_add_library(experiment_core
-  SOURCES src/run_loop.cpp src/run_summary.cpp src/run_format.cpp
+  SOURCES src/run_loop.cpp src/run_summary.cpp src/run_format.cpp src/zn_tuning.cpp
   DEPS mrac_control mrac_sim)

@@ -2,3 +2,7 @@
 mrac_add_executable(mrac_experiment OUTPUT mrac-experiment
   SOURCES main.cpp scenario.cpp rms_table.cpp
   DEPS mrac_experiment_core mrac_control mrac_sim mrac_config_control mrac_config_arm mrac_service)
+
+mrac_add_executable(mrac_zn_tune OUTPUT mrac-zn-tune
+  SOURCES zn_tune_main.cpp
+  DEPS mrac_experiment_core mrac_control mrac_sim mrac_config_arm mrac_service)
