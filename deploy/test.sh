@@ -12,4 +12,5 @@ start=$(date +%s)
 mrac_build "$root"
 echo "mrac-arm: build took $(( $(date +%s) - start )) s"
 cd "$root/build"
-ctest --output-on-failure -j2 --timeout 600 "$@"
+# One test at a time: the integration tests run real-time loops that must not share the cores.
+ctest --output-on-failure --timeout 600 "$@"

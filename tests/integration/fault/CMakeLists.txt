@@ -1,0 +1,23 @@
+# Faults and bad input (issue 6): real processes on loopback, killed, stopped and fed bad data.
+# Every test carries the label `fault`; tools/fault_report.sh runs them and tabulates the
+# FAULT_MEASURE lines they print.
+add_library(mrac_fault_test_support STATIC fault_run.cpp)
+target_include_directories(mrac_fault_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(mrac_fault_test_support PRIVATE
+  MRAC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" MRAC_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+target_link_libraries(mrac_fault_test_support PUBLIC mrac_test_support
+  PRIVATE mrac_system_test_support mrac_warnings)
+
+mrac_add_test(process_kill_test SOURCES process_kill_test.cpp
+  DEPS mrac_fault_test_support mrac_common LABELS integration fault fault_system TIMEOUT 300 RUN_SERIAL)
+mrac_add_test(restart_test SOURCES restart_test.cpp
+  DEPS mrac_fault_test_support mrac_common LABELS integration fault fault_system TIMEOUT 300 RUN_SERIAL)
+mrac_add_test(bad_bus_test SOURCES bad_bus_test.cpp
+  DEPS mrac_fault_test_support mrac_common LABELS integration fault fault_system TIMEOUT 300 RUN_SERIAL)
+
+# The bad-data publisher (a copy of tools_topic_pub's approach, one bad case at a time).
+mrac_add_executable(fault_pub SOURCES fault_pub.cpp DEPS mrac_service_dds)
+mrac_add_test(bad_data_test SOURCES bad_data_test.cpp
+  DEPS mrac_fault_test_support mrac_common LABELS integration fault fault_system TIMEOUT 300 RUN_SERIAL)
+add_dependencies(bad_data_test fault_pub)
+

@@ -1,0 +1,166 @@
+#include "fault_run.hpp"
+
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <thread>
+
+#include "system_run.hpp"
+
+namespace mrac::test {
+namespace {
+
+std::string bin(const std::string& name) { return std::string(MRAC_BIN_DIR) + "/" + name; }
+
+// deploy/launch/sim.yaml, or a copy of it without the planner's `ends_run` (so that a test can
+// kill the planner and watch the others react) and with extra arm simulator options.
+std::string launch_file(const FaultRunOptions& options, const std::string& out) {
+  const std::string original = std::string(MRAC_SOURCE_DIR) + "/deploy/launch/sim.yaml";
+  if (options.planner_ends_run && options.arm_sim_args.empty()) {
+    return original;
+  }
+  std::string extra;
+  for (const auto& a : options.arm_sim_args) {
+    extra += ", \"" + a + "\"";
+  }
+  const std::string arm_sim_bus = "--bus, \"caneth:${can_port_sim}@127.0.0.1:${can_port_gw}\"";
+  std::ifstream in(original);
+  const std::string path = out + "/sim_fault.yaml";
+  std::ofstream copy(path);
+  for (std::string line; std::getline(in, line);) {
+    if (!options.planner_ends_run && line.find("ends_run: true") != std::string::npos) {
+      continue;
+    }
+    const auto bus = line.find(arm_sim_bus + "]");
+    if (bus != std::string::npos) {
+      line = line.substr(0, bus) + arm_sim_bus + extra + "]";
+    }
+    copy << line << "\n";
+  }
+  return path;
+}
+
+}  // namespace
+
+FaultRun::FaultRun(const FaultRunOptions& options)
+    : out_(scratch_dir(options.name)),
+      domain_(test_domain_id(options.salt * 13 + 101)),
+      launcher_([&] {
+        const unsigned port =
+            21000U + (static_cast<unsigned>(getpid()) * 37U + options.salt * 2U) % 20000U;
+        std::vector<std::string> argv = {bin("mrac-launch"),
+                                         launch_file(options, out_),
+                                         "--domain",
+                                         std::to_string(domain_),
+                                         "--out",
+                                         out_,
+                                         "--set",
+                                         "can_port_sim=" + std::to_string(port),
+                                         "--set",
+                                         "can_port_gw=" + std::to_string(port + 1),
+                                         "--root",
+                                         MRAC_SOURCE_DIR};
+        argv.insert(argv.end(), options.launch_args.begin(), options.launch_args.end());
+        return ChildProcess::start(argv, out_ + "/launch_stdout.log");
+      }()) {}
+
+std::string FaultRun::log(const std::string& process) const {
+  return read_file(out_ + "/logs/" + process + ".log");
+}
+
+pid_t FaultRun::pid(const std::string& process) const {
+  const std::regex start("--- mrac-launch: " + process + " start [0-9]+, pid ([0-9]+)");
+  pid_t found = -1;
+  std::istringstream in(log(process));
+  for (std::string line; std::getline(in, line);) {
+    std::smatch m;
+    if (std::regex_search(line, m, start)) {
+      found = static_cast<pid_t>(std::stol(m[1]));
+    }
+  }
+  return found;
+}
+
+int FaultRun::starts(const std::string& process) const {
+  int n = 0;
+  std::istringstream in(log(process));
+  for (std::string line; std::getline(in, line);) {
+    n += line.rfind("--- mrac-launch: " + process + " start ", 0) == 0 ? 1 : 0;
+  }
+  return n;
+}
+
+bool FaultRun::wait_for_state(int state, std::chrono::seconds timeout,
+                              std::int64_t after_ns) const {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < end) {
+    for (const auto& r : rows("SafetyState")) {
+      if (static_cast<int>(r.at("state")) == state &&
+          r.at("stamp_ns") >= static_cast<double>(after_ns)) {
+        return true;
+      }
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  return false;
+}
+
+std::optional<int> FaultRun::finish() {
+  launcher_.signal(SIGTERM);
+  return launcher_.wait_for(std::chrono::seconds(40));
+}
+
+RunResult FaultRun::tool(const std::string& name, std::vector<std::string> args,
+                         std::chrono::milliseconds timeout) const {
+  std::vector<std::string> argv = {bin(name)};
+  argv.insert(argv.end(), args.begin(), args.end());
+  argv.push_back("--domain");
+  argv.push_back(std::to_string(domain_));
+  return run(argv, timeout, out_ + "/" + name + ".log");
+}
+
+std::vector<Row> FaultRun::rows(const std::string& topic) const {
+  return read_csv(out_ + "/recording/" + topic + ".csv");
+}
+
+void report_ms(const std::string& fault_case, const std::string& what, double value_ms) {
+  report(fault_case, what, value_ms, "ms");
+}
+
+void report(const std::string& fault_case, const std::string& what, double value,
+            const std::string& unit) {
+  std::printf("FAULT_MEASURE %s %s %.3f %s\n", fault_case.c_str(), what.c_str(), value,
+              unit.c_str());
+  std::fflush(stdout);
+}
+
+std::vector<Row> of_joint(const std::vector<Row>& rows, int joint_id) {
+  std::vector<Row> out;
+  for (const auto& r : rows) {
+    const auto it = r.find("joint_id");
+    if (it != r.end() && static_cast<int>(it->second) == joint_id) {
+      out.push_back(r);
+    }
+  }
+  return out;
+}
+
+std::optional<std::int64_t> log_line_time_ns(const std::string& line) {
+  std::tm tm{};
+  int ms = 0;
+  if (std::sscanf(line.c_str(), "%4d-%2d-%2dT%2d:%2d:%2d.%3d", &tm.tm_year, &tm.tm_mon, &tm.tm_mday,
+                  &tm.tm_hour, &tm.tm_min, &tm.tm_sec, &ms) != 7) {
+    return std::nullopt;
+  }
+  tm.tm_year -= 1900;
+  tm.tm_mon -= 1;
+  return static_cast<std::int64_t>(timegm(&tm)) * 1'000'000'000 +
+         static_cast<std::int64_t>(ms) * 1'000'000;
+}
+
+}  // namespace mrac::test
