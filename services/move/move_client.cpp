@@ -1,5 +1,7 @@
 #include "move_client.hpp"
 
+#include <thread>
+
 #include "mrac/common/clock.hpp"
 #include "mrac/dds/publisher.hpp"
 
@@ -23,6 +25,21 @@ Result<void> publish(dds::Participant& participant, const T& sample, std::chrono
     return fail("nothing subscribes to " + topic + " on DDS domain " + domain + " (waited " +
                 std::to_string(wait.count()) + " ms; is " + expected_subscriber +
                 " running on that domain?)");
+  }
+  // The command is VOLATILE: a reader matched after the write never gets it. Besides the
+  // expected subscriber, the recorder (and monitors) subscribe too, and may match first; so
+  // wait until no further reader matched for kSettle (bounded by `wait`).
+  constexpr auto kSettle = std::chrono::milliseconds(300);
+  const auto deadline = std::chrono::steady_clock::now() + wait;
+  auto quiet_since = std::chrono::steady_clock::now();
+  std::int32_t seen = (*writer)->matched();
+  while (std::chrono::steady_clock::now() < deadline &&
+         std::chrono::steady_clock::now() - quiet_since < kSettle) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    if ((*writer)->matched() != seen) {
+      seen = (*writer)->matched();
+      quiet_since = std::chrono::steady_clock::now();
+    }
   }
   if (!(*writer)->write(sample)) {
     return fail("the DDS write on " + topic + " failed");

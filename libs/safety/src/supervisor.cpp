@@ -7,6 +7,7 @@ namespace mrac::safety {
 namespace {
 
 constexpr std::uint8_t kOperationEnabled = 4;
+constexpr std::uint8_t kQuickStopActive = 5;
 constexpr std::uint8_t kFaultReactionActive = 6;
 constexpr std::uint8_t kFault = 7;
 constexpr std::uint8_t kUnknown = 255;  // the gateway lost the drive (TPDO gap, heartbeat)
@@ -60,6 +61,14 @@ void Supervisor::on_joint_state(const JointStateInput& in, std::int64_t now_ns) 
       w.drive_fault = true;
       raise(Reason::kDriveFault, in.joint_id, joint_text(in.joint_id, "drive in fault"), now_ns);
     }
+    return;
+  }
+  // In RUNNING only the gateway's late-command policy quick-stops a drive (a controller missed
+  // more than --max-late-cycles commands in a row, docs/safety.md). An outage shorter than the
+  // silence timeout would otherwise leave that drive stopped under a RUNNING verdict.
+  if (verdict_.state == SafetyStateId::kRunning && in.drive_state == kQuickStopActive) {
+    raise(Reason::kControllerSilent, in.joint_id,
+          joint_text(in.joint_id, "quick-stopped by the gateway (late commands)"), now_ns);
     return;
   }
   if (in.position_rad < lim.min_position_rad || in.position_rad > lim.max_position_rad) {
