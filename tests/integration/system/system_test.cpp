@@ -95,12 +95,25 @@ TEST(System, CommandedCat1StopDisablesEveryDriveWithinOneSecond) {
   SystemRun run({"system_stop", {"--law", "mrac_dr", "--duration", "60", "--rate", "100"}, 2});
   ASSERT_TRUE(run.wait_for_safety("RUNNING", 40s)) << run.launch_log();
   std::this_thread::sleep_for(4s);  // mid-motion
-  const std::int64_t stop_ns = realtime_ns();
   const auto stop = run.tool("mrac-move", {"--stop", "--category", "1"}, 15s);
   ASSERT_EQ(stop.exit_code, 0) << stop.output;
   std::this_thread::sleep_for(3s);
   run.launcher().signal(SIGTERM);
   ASSERT_TRUE(run.launcher().wait_for(30s).has_value());
+  // "After the command": from the moment the supervisor took it (its first STOPPING sample),
+  // not from the start of the mrac-move process and its DDS discovery. Mid-motion: RUNNING
+  // right before.
+  std::int64_t stop_ns = 0;
+  double state_before = -1;
+  for (auto& r : read_csv(run.out() + "/recording/SafetyState.csv")) {
+    if (r["state"] == 3.0) {
+      stop_ns = static_cast<std::int64_t>(r["stamp_ns"]);
+      break;
+    }
+    state_before = r["state"];
+  }
+  ASSERT_NE(stop_ns, 0) << "the supervisor never reached STOPPING";
+  ASSERT_EQ(state_before, 2.0) << "the system was not RUNNING when the stop was commanded";
 
   const auto by_joint = states_by_joint(run.out());
   for (int j = 0; j < 4; ++j) {
