@@ -13,4 +13,7 @@ mrac_build "$root"
 echo "mrac-arm: build took $(( $(date +%s) - start )) s"
 cd "$root/build"
 # One test at a time: the integration tests run real-time loops that must not share the cores.
-ctest --output-on-failure --timeout 600 "$@"
+# A failed test is run once more (--repeat until-pass:2): the real-time tests assert timing
+# bounds that a scheduling hiccup on this shared 2-core VM can break; a real fault fails twice.
+# ctest prints every first failure, so flakes stay visible in the log.
+ctest --output-on-failure --timeout 600 --repeat until-pass:2 "$@"

@@ -66,7 +66,7 @@ class ArmSimCore {
   FrameOutcome handle(const drive::CanFrame& frame, std::int64_t now_ns) noexcept;
 
   /// The drives' CANopen timers (boot, heartbeats, consumer timeout, quick-stop ramp). Call it
-  /// often on the wall clock (every millisecond or so), SYNC or not.
+  /// often on the wall clock (every few milliseconds), SYNC or not.
   /// Real-time: no allocation, locks or I/O.
   void tick(std::int64_t now_ns) noexcept;
 

@@ -57,6 +57,8 @@ Result<void> GatewayNode::configure() {
   dds::SubscriberCallbacks<msg::JointCommand> on_command;
   on_command.on_sample = [this](const msg::JointCommand& c, const dds::SampleMeta& meta) {
     inbox_.offer(c.joint_id(), c.seq(), c.voltage_v(), meta.writer_id, monotonic_ns());
+    // Fast DDS calls one reader's listener from one thread at a time.
+    command_transit_.add(realtime_ns() - c.stamp_ns());
   };
   auto command_sub = dds::Subscriber<msg::JointCommand>::create(participant_, loop, on_command);
   if (!command_sub) {
@@ -317,74 +319,89 @@ void GatewayNode::shutdown_drives() noexcept {
   bus_.send_commands(controlwords, voltages, false);
 }
 
-int GatewayNode::run() {
+void GatewayNode::start() {
   wait_for_peers();
-  rt::PeriodicClock clock(period_ns_, monotonic_ns());
-  std::uint64_t seq = 0;
-  std::int64_t next_sync_stamp = 0;  // lock-step: SYNC already sent with the last RPDOs
-  int exit_code = 0;
-  std::array<std::uint16_t, kDriveCount> controlwords{};
-  std::array<std::int16_t, kDriveCount> voltages{};
-  while (!service::stop_requested() && (config_.max_cycles == 0 || seq < config_.max_cycles)) {
-    if (!config_.lockstep) {
-      const std::int64_t late = clock.wait_next();
-      jitter_.add(late);
-      window_jitter_max_ns_ = std::max(window_jitter_max_ns_, late);
-    }
-    const std::int64_t cpu0 = thread_cpu_ns();
-    ++seq;
-    inbox_.open_cycle(seq);
-    const std::int64_t sync_stamp = next_sync_stamp != 0 ? next_sync_stamp : bus_.send_sync();
-    const std::int64_t sync_mono = bus_.last_sync_monotonic_ns();
-    const std::int64_t rx_window =
-        config_.lockstep ? 200'000'000 : static_cast<std::int64_t>(0.5 * static_cast<double>(period_ns_));
-    bus_.collect_tpdos(sync_mono + rx_window);
-    const std::int64_t pub0 = thread_cpu_ns();
-    publish_states(seq, sync_stamp);
-    publish_cpu_.add(thread_cpu_ns() - pub0);
-    const std::int64_t cpu_before_wait = thread_cpu_ns();
+  clock_.emplace(period_ns_, monotonic_ns());
+}
 
-    const std::int64_t deadline =
-        config_.lockstep ? sync_mono + static_cast<std::int64_t>(config_.lockstep_timeout_s * 1e9)
-                         : sync_mono + static_cast<std::int64_t>(config_.budget_fraction *
-                                                                 static_cast<double>(period_ns_));
-    const bool complete = wait_for_commands(seq, deadline);
-    const std::int64_t cpu_after_wait = thread_cpu_ns();
-    if (!complete && config_.lockstep && !service::stop_requested()) {
-      std::string missing;
-      std::int16_t mv = 0;
-      for (int i = 0; i < kDriveCount; ++i) {
-        if (!inbox_.take(i, seq, mv)) {
-          missing += (missing.empty() ? "" : ", ") + std::to_string(i + 1);
-        }
-      }
-      spdlog::error("lock-step timeout: no command for cycle {} from joint(s) {} within {} s",
-                    seq, missing, config_.lockstep_timeout_s);
-      ++missed_cycles_;
-      exit_code = 3;
-      break;
-    }
-    bus_.poll();
-    decide(seq, safety_mode(monotonic_ns()), controlwords, voltages);
-    const bool continue_lockstep = config_.lockstep && !service::stop_requested() &&
-                                   (config_.max_cycles == 0 || seq < config_.max_cycles);
-    next_sync_stamp = bus_.send_commands(controlwords, voltages, continue_lockstep);
-    latency_.add(monotonic_ns() - sync_mono);
-    ++cycles_;
-    const std::int64_t cycle_cpu = (thread_cpu_ns() - cpu0) - (cpu_after_wait - cpu_before_wait);
-    cycle_cpu_.add(cycle_cpu);
-    window_cycle_cpu_max_ns_ = std::max(window_cycle_cpu_max_ns_, cycle_cpu);
-    const std::int64_t now = monotonic_ns();
-    if (now >= next_status_ns_) {
-      publish_status(seq);
-      next_status_ns_ = now + 100'000'000;
+bool GatewayNode::cycle() {
+  if (service::stop_requested() || (config_.max_cycles != 0 && seq_ >= config_.max_cycles)) {
+    return false;
+  }
+  if (!config_.lockstep) {
+    const std::int64_t late = clock_->wait_next();
+    jitter_.add(late);
+    window_jitter_max_ns_ = std::max(window_jitter_max_ns_, late);
+  }
+  const std::int64_t cpu0 = thread_cpu_ns();
+  const std::uint64_t seq = ++seq_;
+  inbox_.open_cycle(seq);
+  const std::int64_t sync_stamp = next_sync_stamp_ != 0 ? next_sync_stamp_ : bus_.send_sync();
+  const std::int64_t sync_mono = bus_.last_sync_monotonic_ns();
+  const std::int64_t rx_window =
+      config_.lockstep ? 200'000'000 : static_cast<std::int64_t>(0.5 * static_cast<double>(period_ns_));
+  bus_.collect_tpdos(sync_mono + rx_window);
+  const std::int64_t pub0 = thread_cpu_ns();
+  publish_states(seq, sync_stamp);
+  publish_cpu_.add(thread_cpu_ns() - pub0);
+  const std::int64_t cpu_before_wait = thread_cpu_ns();
+
+  const std::int64_t deadline =
+      config_.lockstep ? sync_mono + static_cast<std::int64_t>(config_.lockstep_timeout_s * 1e9)
+                       : sync_mono + static_cast<std::int64_t>(config_.budget_fraction *
+                                                               static_cast<double>(period_ns_));
+  const bool complete = wait_for_commands(seq, deadline);
+  const std::int64_t cpu_after_wait = thread_cpu_ns();
+  if (!complete && config_.lockstep && !service::stop_requested()) {
+    report_lockstep_timeout(seq);
+    return false;
+  }
+  bus_.poll();
+  decide(seq, safety_mode(monotonic_ns()), controlwords_, voltages_);
+  const bool continue_lockstep = config_.lockstep && !service::stop_requested() &&
+                                 (config_.max_cycles == 0 || seq < config_.max_cycles);
+  next_sync_stamp_ = bus_.send_commands(controlwords_, voltages_, continue_lockstep);
+  latency_.add(monotonic_ns() - sync_mono);
+  ++cycles_;
+  const std::int64_t cycle_cpu = (thread_cpu_ns() - cpu0) - (cpu_after_wait - cpu_before_wait);
+  cycle_cpu_.add(cycle_cpu);
+  window_cycle_cpu_max_ns_ = std::max(window_cycle_cpu_max_ns_, cycle_cpu);
+  const std::int64_t now = monotonic_ns();
+  if (now >= next_status_ns_) {
+    publish_status(seq);
+    next_status_ns_ = now + 100'000'000;
+  }
+  return true;
+}
+
+void GatewayNode::report_lockstep_timeout(std::uint64_t seq) {
+  std::string missing;
+  std::int16_t mv = 0;
+  for (int i = 0; i < kDriveCount; ++i) {
+    if (!inbox_.take(i, seq, mv)) {
+      missing += (missing.empty() ? "" : ", ") + std::to_string(i + 1);
     }
   }
+  spdlog::error("lock-step timeout: no command for cycle {} from joint(s) {} within {} s", seq,
+                missing, config_.lockstep_timeout_s);
+  ++missed_cycles_;
+  exit_code_ = 3;
+}
+
+int GatewayNode::finish() {
   shutdown_drives();
+  command_sub_.reset();  // no more command_transit_ samples while the stats are written
   write_stats();
   spdlog::info("stopped after {} cycles: {} late commands, {} missed cycles, {} skipped periods",
-               cycles_, late_commands_, missed_cycles_, clock.skipped_cycles());
-  return exit_code;
+               cycles_, late_commands_, missed_cycles_, clock_ ? clock_->skipped_cycles() : 0);
+  return exit_code_;
+}
+
+int GatewayNode::run() {
+  start();
+  while (cycle()) {
+  }
+  return finish();
 }
 
 void GatewayNode::write_stats() const {
@@ -405,7 +422,8 @@ void GatewayNode::write_stats() const {
   dump("latency_us", latency_, false);
   dump("jitter_us", jitter_, false);
   dump("cycle_cpu_us", cycle_cpu_, false);
-  dump("publish_cpu_us", publish_cpu_, true);
+  dump("publish_cpu_us", publish_cpu_, false);
+  dump("command_transit_us", command_transit_, true);
   out << "}\n";
 }
 

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "bus_master.hpp"
@@ -13,6 +14,7 @@
 #include "mrac/dds/publisher.hpp"
 #include "mrac/dds/subscriber.hpp"
 #include "mrac/rt/latency_stats.hpp"
+#include "mrac/rt/periodic_clock.hpp"
 
 namespace mrac::gateway {
 
@@ -38,7 +40,19 @@ class GatewayNode {
   GatewayNode(dds::Participant& participant, BusMaster& bus, const GatewayConfig& config);
   Result<void> configure();
   /// Runs the cycle loop until a signal or max_cycles. Returns the exit code.
+  /// The same as start(), cycle() while true, finish().
   int run();
+
+  /// Waits for the controllers, then arms the period clock. Set-up.
+  void start();
+  /// One cycle: wait for its start (real time), SYNC, TPDOs, JointState, the commands, RPDOs.
+  /// False when the run is over (a signal, max_cycles, a lock-step timeout).
+  /// Real-time: no allocation, locks or logging, except on a lock-step timeout.
+  bool cycle();
+  /// Disables the drives and writes the statistics. Returns the exit code.
+  int finish();
+  std::uint64_t cycles() const noexcept { return cycles_; }
+  std::uint64_t late_commands() const noexcept { return late_commands_; }
 
  private:
   enum class Mode : std::uint8_t { kHold, kRun, kStopCat0, kStopCat1, kStopCat2, kNoSafety };
@@ -60,6 +74,7 @@ class GatewayNode {
   void publish_status(std::uint64_t seq) noexcept;
   void shutdown_drives() noexcept;
   void write_stats() const;
+  void report_lockstep_timeout(std::uint64_t seq);
 
   dds::Participant& participant_;
   BusMaster& bus_;
@@ -84,6 +99,14 @@ class GatewayNode {
   rt::LatencyStats jitter_{1 << 20};      ///< cycle start lateness
   rt::LatencyStats cycle_cpu_{1 << 20};   ///< the gateway thread's own CPU time per cycle
   rt::LatencyStats publish_cpu_{1 << 20}; ///< of which in JointState writes
+  rt::LatencyStats command_transit_{1 << 20};  ///< JointCommand stamp_ns -> gateway receive
+
+  std::optional<rt::PeriodicClock> clock_;
+  std::uint64_t seq_ = 0;
+  std::int64_t next_sync_stamp_ = 0;  ///< lock-step: SYNC already sent with the last RPDOs
+  int exit_code_ = 0;
+  std::array<std::uint16_t, kDriveCount> controlwords_{};
+  std::array<std::int16_t, kDriveCount> voltages_{};
 
   std::unique_ptr<dds::Publisher<msg::JointState>> state_pub_;
   std::unique_ptr<dds::Publisher<msg::GatewayStatus>> status_pub_;

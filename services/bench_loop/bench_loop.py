@@ -1,0 +1,358 @@
+#!/usr/bin/env python3
+"""mrac-bench-loop: the distributed loop in real time (sine, MRAC on all joints) at 100, 500
+and 1000 Hz, measured from the samples, next to the raw IPC round trips of the same run
+(issue 7). Standard library only. Normally started through build/bin/mrac-bench-loop.
+
+usage: mrac-bench-loop [--rate HZ] [--duration S] [--json FILE] [--out DIR] [--domain N]
+                       [--set NAME=VALUE]... [--no-rt] [--priority P] [--service-args ARGS]
+                       [--dds-profile FILE] [--no-baseline] [--baseline-s S]
+"""
+import argparse
+import csv
+import json
+import os
+import subprocess
+import sys
+import time
+
+DEFAULT_RATES = (100, 500, 1000)
+CLK_TCK = os.sysconf("SC_CLK_TCK")
+
+
+def percentiles(values):
+    v = sorted(values)
+    if not v:
+        return {"count": 0, "p50": 0, "p90": 0, "p99": 0, "p999": 0, "max": 0, "mean": 0}
+
+    def at(q):
+        return v[min(len(v) - 1, max(0, int(-(-q * len(v) // 1)) - 1))]
+
+    return {"count": len(v), "p50": at(0.5), "p90": at(0.9), "p99": at(0.99),
+            "p999": at(0.999), "max": v[-1], "mean": sum(v) / len(v)}
+
+
+def proc_sample(pid):
+    """(utime+stime seconds, VmHWM kB) of a process, or None once it is gone."""
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            fields = f.read().rsplit(")", 1)[1].split()
+        cpu_s = (int(fields[11]) + int(fields[12])) / CLK_TCK
+        hwm = 0
+        with open(f"/proc/{pid}/status") as f:
+            for line in f:
+                if line.startswith("VmHWM:"):
+                    hwm = int(line.split()[1])
+        return cpu_s, hwm
+    except (OSError, IndexError, ValueError):
+        return None
+
+
+def children_of(ppid):
+    kids = []
+    for entry in os.listdir("/proc"):
+        if not entry.isdigit():
+            continue
+        try:
+            with open(f"/proc/{entry}/stat") as f:
+                fields = f.read().rsplit(")", 1)[1].split()
+            if int(fields[1]) == ppid:
+                kids.append(int(entry))
+        except (OSError, IndexError, ValueError):
+            pass
+    return kids
+
+
+def run_baseline(args, rate):
+    count = max(500, min(10000, int(rate * args.baseline_s)))
+    out = os.path.join(args.out, f"rate{rate}", "baseline.json")
+    os.makedirs(os.path.dirname(out), exist_ok=True)
+    base = [os.path.join(args.bin, "mrac-ipc-baseline"), "--root", args.root,
+            "--domain", str(args.domain + 1), "--rate", str(rate), "--count", str(count),
+            "--log-level", "warn"]
+    if args.dds_profile:
+        base += ["--dds-profile", os.path.abspath(args.dds_profile)]
+    cmd = base + ["--json", out]
+    # Unpinned: the scheduler may put both on one CPU, the fastest case (the limit). Pinned
+    # to CPUs 0 and 1, as the bus side and the controllers are, for reference.
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+    with open(out) as f:
+        result = json.load(f)
+    cross = out.replace(".json", "_cross_cpu.json")
+    subprocess.run(base + ["--json", cross, "--transport", "uds", "--ping-cpu", "0", "--pong-cpu", "1"],
+                   check=True, stdout=subprocess.DEVNULL)
+    with open(cross) as f:
+        result["uds_cross_cpu_rtt_us"] = json.load(f)["uds_rtt_us"]
+    return result
+
+
+def launch_variant(args, out):
+    """The launch file, with --dds-profile / --service-args added to every process and
+    `priority:` set when asked; the file itself when nothing is changed."""
+    if not (args.dds_profile or args.service_args or args.priority):
+        return args.launch
+    profile = ["--dds-profile", os.path.abspath(args.dds_profile)] if args.dds_profile else []
+    service_args = args.service_args.split() if args.service_args else []
+    lines = []
+    exec_name = ""
+    with open(args.launch) as f:
+        for line in f:
+            if line.startswith("    exec: "):
+                exec_name = line.split(":", 1)[1].strip()
+            # mrac-arm-sim has no DDS; mrac-record has no real-time options.
+            these = ([] if exec_name == "mrac-arm-sim" else profile) + \
+                ([] if exec_name == "mrac-record" else service_args)
+            if these and '--root, "${root}",' in line:
+                line = line.replace('--root, "${root}",',
+                                    '--root, "${root}", ' + ", ".join(f'"{a}"' for a in these) + ",")
+            lines.append(line)
+            if args.priority and line.startswith("    exec: "):
+                lines.append(f"    priority: {args.priority}\n")
+    os.makedirs(out, exist_ok=True)
+    path = os.path.join(out, "launch_variant.yaml")
+    with open(path, "w") as f:
+        f.writelines(lines)
+    return path
+
+
+def run_system(args, rate, duration):
+    out = os.path.join(args.out, f"rate{rate}")
+    cmd = [os.path.join(args.bin, "mrac-launch"), launch_variant(args, out), "--root", args.root,
+           "--rate", str(rate), "--duration", str(duration), "--law", "mrac",
+           "--trajectory", args.trajectory, "--domain", str(args.domain), "--out", out,
+           "--log-level", "warn"]
+    for s in args.set:
+        cmd += ["--set", s]
+    if args.no_rt:
+        cmd.append("--no-rt")
+    launcher = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    first, last, hwm = {}, {}, {}
+    start = time.monotonic()
+    while launcher.poll() is None:
+        now = time.monotonic()
+        steady = now - start >= args.warmup_s
+        for pid in children_of(launcher.pid):
+            s = proc_sample(pid)
+            if s is None:
+                continue
+            hwm[pid] = max(hwm.get(pid, 0), s[1])
+            if steady:
+                first.setdefault(pid, (now, s[0]))
+                last[pid] = (now, s[0])
+        time.sleep(0.5)
+    with open(os.path.join(out, "launch_summary.json")) as f:
+        summary = json.load(f)
+    names = {}
+    for p in summary["processes"]:
+        for pid in p["pids"]:
+            names[pid] = p["name"]
+    cpu, rss = {}, {}
+    for pid, (t1, c1) in last.items():
+        t0, c0 = first[pid]
+        name = names.get(pid, str(pid))
+        if t1 - t0 > 1.0:
+            cpu[name] = round(100.0 * (c1 - c0) / (t1 - t0), 2)
+        rss[name] = hwm.get(pid, 0)
+    return out, summary, cpu, rss
+
+
+def read_csv(path):
+    try:
+        with open(path) as f:
+            return list(csv.DictReader(f))
+    except FileNotFoundError:
+        return []
+
+
+def hops(out):
+    """Per-sample hops in us from the recorded stamps (CLOCK_REALTIME, one host)."""
+    states = read_csv(os.path.join(out, "recording", "JointState.csv"))
+    commands = read_csv(os.path.join(out, "recording", "JointCommand.csv"))
+    published = {}
+    sync_to_publish = []
+    for r in states:
+        published[(r["joint_id"], r["seq"])] = int(r["stamp_ns"])
+        sync_to_publish.append((int(r["stamp_ns"]) - int(r["sync_stamp_ns"])) / 1000)
+    state_transit, compute = [], []
+    for r in commands:
+        recv = int(r["state_received_ns"])
+        compute.append((int(r["stamp_ns"]) - recv) / 1000)
+        pub = published.get((r["joint_id"], r["seq"]))
+        if pub is not None:
+            state_transit.append((recv - pub) / 1000)
+    return {
+        "sync_to_state_publish": percentiles(sync_to_publish),
+        "state_publish_to_controller_receive": percentiles(state_transit),
+        "controller_receive_to_publish": percentiles(compute),
+    }, len(states), len(commands)
+
+
+def deadline_misses(out):
+    last = {}
+    for r in read_csv(os.path.join(out, "recording", "ControllerStatus.csv")):
+        last[r["joint_id"]] = r
+    return {f"joint{j}": {"debounced": int(r["deadline_missed_events"]),
+                          "raw": int(r["deadline_missed_raw"]),
+                          "held_setpoints": int(r["missing_setpoints"]),
+                          "step_time_max_us": int(r["step_time_max_ns"]) / 1000}
+            for j, r in sorted(last.items())}
+
+
+def bench(args, rate, duration):
+    baseline = {} if args.no_baseline else run_baseline(args, rate)
+    out, summary, cpu, rss = run_system(args, rate, duration)
+    try:
+        with open(os.path.join(out, "gateway_stats.json")) as f:
+            gw = json.load(f)
+    except FileNotFoundError:
+        sys.exit(f"mrac-bench-loop: {rate} Hz: the run failed ({summary.get('end_reason')}; "
+                 f"failed: {', '.join(summary.get('failed', []))}); logs in {out}/logs")
+    hop, n_states, n_commands = hops(out)
+    hop["controller_publish_to_gateway_receive"] = gw.get("command_transit_us", {})
+    total = round(sum(cpu.values()), 2)
+    result = {
+        "rate_hz": rate, "duration_s": duration, "cycles": gw["cycles"],
+        "late_commands": gw["late_commands"], "missed_cycles": gw["missed_cycles"],
+        "late_fraction": gw["late_commands"] / max(1, 4 * gw["cycles"]),
+        "latency_us": gw["latency_us"], "hops_us": hop, "jitter_us": gw["jitter_us"],
+        "gateway_cycle_cpu_us": gw["cycle_cpu_us"], "gateway_publish_cpu_us": gw["publish_cpu_us"],
+        "deadline_missed": deadline_misses(out), "cpu_percent": cpu,
+        "cpu_percent_total": total,
+        "cpu_percent_total_without_recorder": round(total - cpu.get("recorder", 0.0), 2),
+        "peak_rss_kb": rss, "recorded_samples": {"JointState": n_states, "JointCommand": n_commands},
+        "launch_exit_code": summary.get("exit_code"), "end_reason": summary.get("end_reason"),
+        "out_dir": out,
+        "variant": {"no_rt": args.no_rt, "priority": args.priority,
+                    "service_args": args.service_args, "dds_profile": args.dds_profile},
+    }
+    if baseline:
+        result["baseline"] = {k: baseline[k] for k in ("uds_rtt_us", "dds_rtt_us", "dds_plain_rtt_us",
+                                                       "uds_cross_cpu_rtt_us") if k in baseline}
+        uds = baseline["uds_rtt_us"]["p50"]
+        plain = baseline.get("dds_plain_rtt_us", baseline["dds_rtt_us"])["p50"]
+        p50 = gw["latency_us"]["p50"]
+        result["ratios"] = {
+            "latency_p50_over_uds_plus_dds_p50": p50 / max(1e-9, uds + plain),
+            "latency_p50_over_uds_plus_dds_loop_qos_p50": p50 / max(1e-9, uds + baseline["dds_rtt_us"]["p50"]),
+            "latency_p50_over_two_uds_p50": p50 / max(1e-9, 2 * uds),
+        }
+    return result
+
+
+def print_report(r):
+    lat, jit = r["latency_us"], r["jitter_us"]
+    print(f"== {r['rate_hz']} Hz, {r['duration_s']} s: {r['cycles']} cycles, late commands "
+          f"{r['late_commands']} ({100 * r['late_fraction']:.3f}%), missed cycles {r['missed_cycles']}")
+    print(f"  SYNC -> last RPDO, us: p50 {lat['p50']:.0f}  p90 {lat['p90']:.0f}  p99 {lat['p99']:.0f}"
+          f"  p99.9 {lat['p999']:.0f}  max {lat['max']:.0f}")
+    for name, h in r["hops_us"].items():
+        if h:
+            print(f"  hop {name}, us: p50 {h['p50']:.0f}  p99 {h['p99']:.0f}  max {h['max']:.0f}")
+    print(f"  cycle start jitter, us: p50 {jit['p50']:.0f}  p99 {jit['p99']:.0f}  max {jit['max']:.0f}")
+    c, pc = r["gateway_cycle_cpu_us"], r["gateway_publish_cpu_us"]
+    print(f"  gateway cycle CPU, us: p50 {c['p50']:.0f}  p99 {c['p99']:.0f} (DDS writes p50 "
+          f"{pc['p50']:.0f}  p99 {pc['p99']:.0f})")
+    for j, d in r["deadline_missed"].items():
+        print(f"  {j}: deadline missed {d['debounced']} (raw {d['raw']}), held setpoints "
+              f"{d['held_setpoints']}, step max {d['step_time_max_us']:.1f} us")
+    print("  CPU % of one core: " + ", ".join(f"{k} {v:.1f}" for k, v in r["cpu_percent"].items())
+          + f"; total {r['cpu_percent_total']:.1f} (without recorder "
+          f"{r['cpu_percent_total_without_recorder']:.1f})")
+    print("  peak RSS MB: " + ", ".join(f"{k} {v / 1024:.0f}" for k, v in r["peak_rss_kb"].items()))
+    if "baseline" in r:
+        b = r["baseline"]
+        print("  baseline RTT, us: " + ", ".join(
+            f"{k[:-7]} p50 {v['p50']:.0f} p99 {v['p99']:.0f}" for k, v in b.items()))
+        q = r["ratios"]
+        print(f"  latency p50 / (uds + dds p50) = {q['latency_p50_over_uds_plus_dds_p50']:.2f} "
+              f"(target <= 1.5), / (2 x uds p50) = {q['latency_p50_over_two_uds_p50']:.2f}")
+    if r["rate_hz"] == 100:
+        ok = r["late_commands"] == 0 and r["missed_cycles"] == 0 and r["cpu_percent_total"] < 5
+        print(f"  target at 100 Hz (0 late/missed, < 5% CPU): {'met' if ok else 'NOT met'}")
+    if r["rate_hz"] == 1000:
+        ok = r["late_fraction"] <= 0.001 and lat["p99"] < 1000
+        print(f"  target at 1 kHz (<= 0.1% late, p99 < 1 ms): {'met' if ok else 'NOT met'}")
+
+
+def markdown(results):
+    """The performance table of docs/performance.md, one column per rate."""
+    def row(name, f):
+        return f"| {name} | " + " | ".join(f(r) for r in results) + " |"
+
+    def pct(d):
+        return f"{d['p50']:.0f} / {d['p99']:.0f} / {d['max']:.0f}"
+
+    lines = ["| | " + " | ".join(f"{r['rate_hz']} Hz" for r in results) + " |",
+             "|---|" + "---|" * len(results),
+             row("cycles", lambda r: str(r["cycles"])),
+             row("late commands (fraction)", lambda r: f"{r['late_commands']} ({100 * r['late_fraction']:.3f} %)"),
+             row("missed cycles", lambda r: str(r["missed_cycles"])),
+             row("SYNC → last RPDO p50 / p90 / p99 / p99.9 / max, µs", lambda r: "{p50:.0f} / {p90:.0f} / {p99:.0f} / {p999:.0f} / {max:.0f}".format(**r["latency_us"]))]
+    for hop in ("sync_to_state_publish", "state_publish_to_controller_receive",
+                "controller_receive_to_publish", "controller_publish_to_gateway_receive"):
+        lines.append(row(f"hop {hop.replace('_', ' ')} p50 / p99 / max, µs",
+                         lambda r, h=hop: pct(r["hops_us"][h]) if r["hops_us"].get(h) else "-"))
+    lines += [
+        row("cycle start jitter p50 / p99 / max, µs", lambda r: pct(r["jitter_us"])),
+        row("gateway cycle CPU p50 / p99, µs (of which DDS writes)", lambda r: f"{r['gateway_cycle_cpu_us']['p50']:.0f} / {r['gateway_cycle_cpu_us']['p99']:.0f} ({r['gateway_publish_cpu_us']['p50']:.0f} / {r['gateway_publish_cpu_us']['p99']:.0f})"),
+        row("deadline missed, debounced / raw (sum of 4 joints)", lambda r: f"{sum(d['debounced'] for d in r['deadline_missed'].values())} / {sum(d['raw'] for d in r['deadline_missed'].values())}"),
+        row("held setpoints (sum of 4 joints)", lambda r: str(sum(d["held_setpoints"] for d in r["deadline_missed"].values()))),
+        row("step() max, µs (worst joint)", lambda r: f"{max((d['step_time_max_us'] for d in r['deadline_missed'].values()), default=0):.1f}"),
+    ]
+    names = []
+    for r in results:
+        names += [n for n in r["cpu_percent"] if n not in names]
+    for n in names:
+        lines.append(row(f"CPU % {n}", lambda r, n=n: f"{r['cpu_percent'].get(n, 0):.1f}"))
+    lines += [row("CPU % total (without recorder)", lambda r: f"{r['cpu_percent_total']:.1f} ({r['cpu_percent_total_without_recorder']:.1f})"),
+              row("peak RSS MB gateway / joint1 / arm_sim", lambda r: " / ".join(f"{r['peak_rss_kb'].get(n, 0) / 1024:.0f}" for n in ("gateway", "joint1", "arm_sim")))]
+    if all("baseline" in r for r in results):
+        for k in ("uds_rtt_us", "dds_rtt_us", "dds_plain_rtt_us", "uds_cross_cpu_rtt_us"):
+            lines.append(row(f"baseline {k[:-7]} RTT p50 / p99, µs", lambda r, k=k: f"{r['baseline'][k]['p50']:.0f} / {r['baseline'][k]['p99']:.0f}"))
+        lines.append(row("latency p50 / (uds + plain DDS p50) (target ≤ 1.5)", lambda r: f"{r['ratios']['latency_p50_over_uds_plus_dds_p50']:.2f}"))
+        lines.append(row("latency p50 / (2 × uds p50)", lambda r: f"{r['ratios']['latency_p50_over_two_uds_p50']:.2f}"))
+    return "\n".join(lines) + "\n"
+
+
+def main():
+    p = argparse.ArgumentParser(prog="mrac-bench-loop", description=__doc__.split("\n\n")[0])
+    p.add_argument("--bin", required=True, help="folder of mrac-launch (set by the wrapper)")
+    p.add_argument("--root", required=True, help="repository root (set by the wrapper)")
+    p.add_argument("--rate", type=int, help="one rate, Hz (default: 100, 500 and 1000)")
+    p.add_argument("--duration", type=float, help="seconds per rate (default 60)")
+    p.add_argument("--json", help="write the results here")
+    p.add_argument("--markdown", help="write the table of docs/performance.md here")
+    p.add_argument("--out", default="out/bench", help="run folders (default out/bench)")
+    p.add_argument("--launch", help="launch file (default deploy/launch/sim.yaml)")
+    p.add_argument("--trajectory", default="sine:T=20")
+    p.add_argument("--domain", type=int, default=47, help="DDS domain (baselines use +1)")
+    p.add_argument("--set", action="append", default=[], help="launch variable NAME=VALUE")
+    p.add_argument("--no-rt", action="store_true", help="ignore the launch file's cpu/priority")
+    p.add_argument("--dds-profile", help="DDS XML profile for every process and the baseline")
+    p.add_argument("--service-args", default="", help='extra service options, e.g. "--mlock"')
+    p.add_argument("--priority", type=int, help="SCHED_FIFO priority of every process")
+    p.add_argument("--no-baseline", action="store_true")
+    p.add_argument("--baseline-s", type=float, default=5.0, help="seconds per baseline")
+    p.add_argument("--warmup-s", type=float, default=6.0, help="CPU counted after this")
+    args = p.parse_args()
+    args.launch = args.launch or os.path.join(args.root, "deploy/launch/sim.yaml")
+    args.out = os.path.abspath(args.out)
+    if not any(s.startswith("can_port_sim=") for s in args.set):
+        args.set += ["can_port_sim=12898", "can_port_gw=12899"]
+    rates = [args.rate] if args.rate else list(DEFAULT_RATES)
+    duration = args.duration if args.duration else 60.0
+    results = []
+    for rate in rates:
+        r = bench(args, rate, duration)
+        print_report(r)
+        results.append(r)
+    if args.markdown:
+        with open(args.markdown, "w") as f:
+            f.write(markdown(results))
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(results[0] if len(results) == 1 else {"runs": results}, f, indent=2)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,28 @@
+// mrac-bench-loop: execs /usr/bin/python3 bench_loop.py --bin <this folder> --root <repo> ...
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+int main(int argc, char** argv) {
+  std::error_code error;
+  const auto self = std::filesystem::read_symlink("/proc/self/exe", error);
+  const std::string bin = error ? std::string(".") : self.parent_path().string();
+  std::vector<std::string> args = {"/usr/bin/python3", MRAC_BENCH_SCRIPT, "--bin", bin,
+                                   "--root",           MRAC_SOURCE_DIR};
+  for (int i = 1; i < argc; ++i) {
+    args.emplace_back(argv[i]);
+  }
+  std::vector<char*> c_args;
+  for (auto& a : args) {
+    c_args.push_back(a.data());
+  }
+  c_args.push_back(nullptr);
+  execv(c_args[0], c_args.data());
+  std::fprintf(stderr, "mrac-bench-loop: cannot run /usr/bin/python3: %s\n", std::strerror(errno));
+  return 1;
+}
