@@ -186,15 +186,12 @@ Result<std::uint32_t> BusMaster::sdo_transfer(int index, bool write, std::uint16
       return write ? value : client.value();
     }
     if (client.status() == drive::SdoClientStatus::kAborted) {
-      char code[16];
-      std::snprintf(code, sizeof(code), "0x%08X", static_cast<unsigned>(client.abort_code()));
-      return fail("node " + std::to_string(index + 1) + " aborted the SDO transfer of object 0x" +
-                  [&] {
-                    char buf[8];
-                    std::snprintf(buf, sizeof(buf), "%04X", object);
-                    return std::string(buf);
-                  }() +
-                  " with abort code " + code);
+      char text[96];
+      std::snprintf(text, sizeof(text),
+                    "node %d aborted the SDO transfer of object 0x%04X with abort code 0x%08X",
+                    index + 1, static_cast<unsigned>(object),
+                    static_cast<unsigned>(client.abort_code()));
+      return fail(text);
     }
     spdlog::warn("SDO to node {} timed out (attempt {} of 3)", index + 1, attempt);
   }
