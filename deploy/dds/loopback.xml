@@ -15,6 +15,9 @@
         <transport_id>mrac_shm</transport_id>
         <type>SHM</type>
         <segment_size>2097152</segment_size>
+        <!-- Messages a reader's port holds before the writer drops (default 512): at 1 kHz
+             the recorder gets about 15 per millisecond, so 512 is a 35 ms stall. -->
+        <port_queue_capacity>4096</port_queue_capacity>
         <maxInitialPeersRange>64</maxInitialPeersRange>
       </transport_descriptor>
       <transport_descriptor>

@@ -19,20 +19,25 @@ defaults:
   control: deploy/control/paper.yaml
   following_error_deg: 10         # supervisor: |theta - theta_d| limit (the paper-gain laws need room)
 
-# Two cores: the bus side (arm simulator, gateway) on CPU 0, the controllers on CPU 1.
-# SCHED_FIFO is optional (`priority: 1-99`); on this shared VM pinning helped and SCHED_FIFO
-# made the raw round trip worse (issue 7), so no priority is set here. `--no-rt` ignores both.
+# Two cores: the bus side (arm simulator, gateway) on CPU 0 at SCHED_FIFO 60, the controllers on
+# CPU 1 at SCHED_FIFO 55, the planner and the supervisor unpinned at SCHED_FIFO 50, the recorder
+# unpinned at SCHED_FIFO 40 (the lowest: it must not lose samples, but yields to the loop). Measured (docs/performance.md): with two busy loops competing for both
+# cores, 28 late commands in 20 s at 100 Hz without FIFO, 0 with it. Where the OS refuses FIFO
+# the child warns and runs on. `--no-rt` ignores `cpu` and `priority`; `--lockstep` ignores
+# `priority` (a flat-out FIFO run would starve the recorder).
 processes:
   - name: recorder
     exec: mrac-record
     args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
            --out, "${out}/recording"]
+    priority: 40
 
   - name: supervisor
     exec: mrac-supervisor
     args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
            --robot, "${robot}", --rate, "${rate_hz}",
            --following-error-deg, "${following_error_deg}"]
+    priority: 50
 
   - name: arm_sim
     exec: mrac-arm-sim
@@ -40,6 +45,7 @@ processes:
            --robot, "${robot}", --rate, "${rate_hz}",
            --bus, "caneth:${can_port_sim}@127.0.0.1:${can_port_gw}"]
     cpu: [0]
+    priority: 60
 
   - name: gateway
     exec: mrac-gateway
@@ -48,6 +54,7 @@ processes:
            --bus, "caneth:${can_port_gw}@127.0.0.1:${can_port_sim}",
            --stats-json, "${out}/gateway_stats.json"]
     cpu: [0]
+    priority: 60
 
   - name: joint1
     exec: mrac-joint
@@ -55,6 +62,7 @@ processes:
            --joint, 1, --law, "${law}", --rate, "${rate_hz}", "${lockstep_flag}",
            --control, "${control}", --robot, "${robot}"]
     cpu: [1]
+    priority: 55
     restart: on-failure
     max_restarts: 3
     backoff_s: 0.5
@@ -65,6 +73,7 @@ processes:
            --joint, 2, --law, "${law}", --rate, "${rate_hz}", "${lockstep_flag}",
            --control, "${control}", --robot, "${robot}"]
     cpu: [1]
+    priority: 55
     restart: on-failure
     max_restarts: 3
     backoff_s: 0.5
@@ -75,6 +84,7 @@ processes:
            --joint, 3, --law, "${law}", --rate, "${rate_hz}", "${lockstep_flag}",
            --control, "${control}", --robot, "${robot}"]
     cpu: [1]
+    priority: 55
     restart: on-failure
     max_restarts: 3
     backoff_s: 0.5
@@ -85,6 +95,7 @@ processes:
            --joint, 4, --law, "${law}", --rate, "${rate_hz}", "${lockstep_flag}",
            --control, "${control}", --robot, "${robot}"]
     cpu: [1]
+    priority: 55
     restart: on-failure
     max_restarts: 3
     backoff_s: 0.5
@@ -94,4 +105,5 @@ processes:
     args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
            --trajectory, "${trajectory}", --duration, "${duration_s}", --rate, "${rate_hz}",
            --robot, "${robot}"]
+    priority: 50
     ends_run: true

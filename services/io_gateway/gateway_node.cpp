@@ -352,7 +352,10 @@ bool GatewayNode::cycle() {
                                                                static_cast<double>(period_ns_));
   const bool complete = wait_for_commands(seq, deadline);
   const std::int64_t cpu_after_wait = thread_cpu_ns();
-  if (!complete && config_.lockstep && !service::stop_requested()) {
+  if (!complete && service::stop_requested()) {
+    return false;  // interrupted by shutdown: not a late command; finish() stops the drives
+  }
+  if (!complete && config_.lockstep) {
     report_lockstep_timeout(seq);
     return false;
   }

@@ -61,15 +61,16 @@ Result<void> JointNode::configure() {
   }
   status_pub_ = std::move(*status_pub);
 
-  // Only this joint's instances are used: KEEP_LAST 1 is per instance (joint_id is the key),
-  // so the other joints never displace ours, and the callbacks drop them first thing. A DDS
-  // content filter would do it earlier, but Fast DDS 2.9 needs the TypeObject for that, and
-  // generating it (-typeobject) breaks the match with other DDS implementations.
+  // Only this joint's instances are used. The joint filter (libs/dds/joint_filter.hpp) lets
+  // our writers send this reader only them, plus any sample with a joint_id outside 1-4 so
+  // that it is rejected and counted here; a writer without the filter (another DDS
+  // implementation) still sends all four, and the callbacks drop the other joints first thing.
+  const auto mine = dds::joint_filter(config_.joint_id);
   dds::SubscriberCallbacks<msg::JointState> on_state;
   on_state.on_sample = [this](const msg::JointState& s, const dds::SampleMeta& m) {
     this->on_state(s, m);
   };
-  auto state_sub = dds::Subscriber<msg::JointState>::create(participant_, loop, on_state);
+  auto state_sub = dds::Subscriber<msg::JointState>::create(participant_, loop, on_state, mine);
   if (!state_sub) {
     return std::unexpected(state_sub.error());
   }
@@ -79,7 +80,7 @@ Result<void> JointNode::configure() {
     this->on_setpoint(s, m);
   };
   auto setpoint_sub =
-      dds::Subscriber<msg::JointSetpoint>::create(participant_, loop, on_setpoint);
+      dds::Subscriber<msg::JointSetpoint>::create(participant_, loop, on_setpoint, mine);
   if (!setpoint_sub) {
     return std::unexpected(setpoint_sub.error());
   }

@@ -133,6 +133,7 @@ Result<std::unique_ptr<Launcher>> Launcher::configure(const LauncherOptions& opt
   vars["root"] = root->string();
   vars["bin"] = service::executable_dir().string();
   launch::derive_variables(vars);
+  self->lockstep_ = vars.contains("lockstep") && vars["lockstep"] == "true";
   self->out_dir_ = vars["out"];
   self->logs_dir_ = self->out_dir_ + "/logs";
 
@@ -195,6 +196,10 @@ int Launcher::run() {
                                : std::string("none"));
   if (options_.no_rt) {
     spdlog::info("--no-rt: CPU affinity and SCHED_FIFO priorities of the launch file ignored");
+  } else if (lockstep_) {
+    // Lock-step runs flat out: a SCHED_FIFO process that never sleeps starves every normal
+    // one (measured: the recorder lost 84 % of the JointState samples).
+    spdlog::info("lock-step run: SCHED_FIFO priorities of the launch file ignored");
   }
   for (auto& child : children_) {
     start(child, start_ns);
@@ -245,7 +250,7 @@ void Launcher::start(Child& child, std::int64_t now_ns) {
   request.start_number = static_cast<int>(child.record.pids.size()) + 1;
   if (!options_.no_rt) {
     request.cpus = child.spec.cpus;
-    request.priority = child.spec.priority;
+    request.priority = lockstep_ ? 0 : child.spec.priority;
   }
   auto spawned = spawn(request);
   if (!spawned) {

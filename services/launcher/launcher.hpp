@@ -82,6 +82,7 @@ class Launcher {
   std::string out_dir_;
   std::string logs_dir_;
   std::int64_t timeout_ns_ = 0;  // 0: no bound
+  bool lockstep_ = false;        // variable lockstep is true: no SCHED_FIFO
   std::int64_t run_start_ns_ = 0;
   std::vector<Child> children_;
   std::string end_reason_;

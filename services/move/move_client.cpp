@@ -26,9 +26,16 @@ Result<void> publish(dds::Participant& participant, const T& sample, std::chrono
                 std::to_string(wait.count()) + " ms; is " + expected_subscriber +
                 " running on that domain?)");
   }
-  // The command is VOLATILE: a reader matched after the write never gets it. Besides the
-  // expected subscriber, the recorder (and monitors) subscribe too, and may match first; so
-  // wait until no further reader matched for kSettle (bounded by `wait`).
+  // The command is VOLATILE: a reader matched after the write never gets it. The recorder
+  // (and monitors) subscribe too and may match first, and an acknowledgment from them alone
+  // would report a lost request as delivered (seen under load: a reset that never reached the
+  // supervisor). So wait for the expected subscriber's participant by name, then until no
+  // further reader matched for kSettle (bounded by `wait`).
+  if (!(*writer)->wait_for_reader_of(expected_subscriber, wait)) {
+    return fail(std::string(expected_subscriber) + " does not subscribe to " + topic +
+                " on DDS domain " + domain + " (waited " + std::to_string(wait.count()) +
+                " ms; other readers matched: " + std::to_string((*writer)->matched()) + ")");
+  }
   constexpr auto kSettle = std::chrono::milliseconds(300);
   const auto deadline = std::chrono::steady_clock::now() + wait;
   auto quiet_since = std::chrono::steady_clock::now();

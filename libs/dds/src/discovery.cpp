@@ -1,5 +1,7 @@
 #include "mrac/dds/discovery.hpp"
 
+#include <algorithm>
+
 #include <sstream>
 
 #include <fastdds/rtps/participant/ParticipantDiscoveryInfo.h>
@@ -60,6 +62,8 @@ void DiscoveryListener::on_participant_discovery(
   std::ostringstream guid;
   guid << info.info.m_guid.guidPrefix;
   out.guid_prefix = guid.str();
+  std::copy(std::begin(info.info.m_guid.guidPrefix.value), std::end(info.info.m_guid.guidPrefix.value),
+            out.guid_prefix_bytes.begin());
   out.alive = info.status == Status::DISCOVERED_PARTICIPANT ||
               info.status == Status::CHANGED_QOS_PARTICIPANT;
   for (const auto& l : info.info.metatraffic_locators.unicast) {

@@ -6,6 +6,8 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 
+#include "mrac/dds/joint_filter.hpp"
+
 namespace mrac::dds {
 
 namespace fdds = eprosima::fastdds::dds;
@@ -58,7 +60,20 @@ Result<std::unique_ptr<Participant>> Participant::create(ParticipantConfig confi
   qos.name(config.name);
 
   std::unique_ptr<Participant> self(new Participant(std::move(config)));
-  self->listener_ = std::make_unique<DiscoveryListener>(self->config_.on_participant_discovered);
+  Participant* raw = self.get();
+  self->listener_ = std::make_unique<DiscoveryListener>([raw](const DiscoveredParticipant& p) {
+    {
+      std::lock_guard lock(raw->names_mutex_);
+      if (p.alive) {
+        raw->names_[p.guid_prefix_bytes] = p.name;
+      } else {
+        raw->names_.erase(p.guid_prefix_bytes);
+      }
+    }
+    if (raw->config_.on_participant_discovered) {
+      raw->config_.on_participant_discovered(p);
+    }
+  });
   self->participant_ = factory->create_participant(
       static_cast<fdds::DomainId_t>(self->config_.domain_id), qos, self->listener_.get(),
       fdds::StatusMask::none());
@@ -66,6 +81,11 @@ Result<std::unique_ptr<Participant>> Participant::create(ParticipantConfig confi
     return fail("cannot create a DDS participant on domain " +
                 std::to_string(self->config_.domain_id) + " with profile '" +
                 self->config_.profile_file + "'");
+  }
+  // On every participant, so that writers filter for the readers that use it.
+  if (self->participant_->register_content_filter_factory(
+          kJointFilterClass, &JointFilterFactory::instance()) != ReturnCode_t::RETCODE_OK) {
+    return fail(std::string("cannot register the DDS content filter ") + kJointFilterClass);
   }
   self->publisher_ = self->participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   self->subscriber_ = self->participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
@@ -78,6 +98,7 @@ Result<std::unique_ptr<Participant>> Participant::create(ParticipantConfig confi
 Participant::~Participant() {
   if (participant_ != nullptr) {
     participant_->delete_contained_entities();
+    participant_->unregister_content_filter_factory(kJointFilterClass);
     fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
   }
 }
@@ -100,12 +121,12 @@ Result<fdds::Topic*> Participant::topic(const std::string& name, fdds::TypeSuppo
 
 Result<fdds::TopicDescription*> Participant::filtered_topic(
     const std::string& topic_name, fdds::TypeSupport type, const std::string& expression,
-    const std::vector<std::string>& parameters) {
+    const std::vector<std::string>& parameters, const std::string& filter_class) {
   auto base = topic(topic_name, std::move(type));
   if (!base) {
     return std::unexpected(base.error());
   }
-  std::string name = topic_name + "|" + expression;
+  std::string name = topic_name + "|" + filter_class + "|" + expression;
   for (const auto& p : parameters) {
     name += "|" + p;
   }
@@ -115,7 +136,7 @@ Result<fdds::TopicDescription*> Participant::filtered_topic(
   }
   auto* filtered = participant_->create_contentfilteredtopic(
       "mrac_filtered_" + std::to_string(filtered_.size()) + "_" + topic_name, *base, expression,
-      parameters);
+      parameters, filter_class.empty() ? FASTDDS_SQLFILTER_NAME : filter_class.c_str());
   if (filtered == nullptr) {
     return fail("cannot create a content filter '" + expression + "' on topic '" + topic_name +
                 "'");
@@ -144,6 +165,12 @@ Result<fdds::DataReaderQos> Participant::reader_qos(const TopicQos& qos) const {
   }
   apply(qos, out);
   return out;
+}
+
+std::string Participant::participant_name(const std::array<std::uint8_t, 12>& guid_prefix) const {
+  std::lock_guard lock(names_mutex_);
+  const auto it = names_.find(guid_prefix);
+  return it == names_.end() ? std::string() : it->second;
 }
 
 std::vector<AnnouncedLocator> Participant::announced_locators() const {

@@ -122,6 +122,7 @@ TEST(BadBus, DrivesFallingSilentStopTheArmWithABusFault) {
   const auto fault = first_after(
       run.rows("SafetyState"), from, [](const Row& r) { return r.at("state") == 5.0; }, "stamp_ns");
   ASSERT_TRUE(fault.has_value());
+  EXPECT_EQ(recording_gaps(run, from, fault->at("stamp_ns")), "") << "nothing lost up to the fault";
   report_ms(name, "supervisor_fault", (fault->at("stamp_ns") - from) * 1e-6);
   EXPECT_EQ(fault->at("reason_code"), 11.0);
   EXPECT_LE((fault->at("stamp_ns") - from) * 1e-6, 5 * 100.0);
@@ -155,6 +156,7 @@ TEST(BadBus, AnEmcyFromADriveFaultsTheArmNamingTheJoint) {
       run.rows("SafetyState"), from - 5e6, [](const Row& r) { return r.at("state") == 5.0; },
       "stamp_ns");
   ASSERT_TRUE(fault.has_value());
+  EXPECT_EQ(recording_gaps(run, from - 5e6, fault->at("stamp_ns")), "") << "nothing lost";
   const double fault_ms = (fault->at("stamp_ns") - from) * 1e-6;
   report_ms(name, "supervisor_fault", fault_ms);
   EXPECT_EQ(fault->at("reason_code"), 10.0);

@@ -150,6 +150,61 @@ std::vector<Row> of_joint(const std::vector<Row>& rows, int joint_id) {
   return out;
 }
 
+namespace {
+// Appends to `out` every jump of more than one in `key` per (joint, writer) up to `until_ns`.
+void seq_gaps(const std::vector<Row>& rows, const std::string& topic, const std::string& key,
+              double since_ns, double until_ns, std::string& out) {
+  std::map<std::pair<double, double>, double> last;  // (joint_id, writer_id) -> last value
+  for (const auto& r : rows) {
+    if (r.at("receive_ns") < since_ns || r.at("receive_ns") > until_ns) {
+      continue;
+    }
+    const auto joint = r.find("joint_id");
+    const std::pair<double, double> id{joint == r.end() ? 0.0 : joint->second, r.at("writer_id")};
+    const double value = r.at(key);
+    const auto it = last.find(id);
+    if (it != last.end() && value > it->second + 1.0) {
+      out += topic + " joint " + std::to_string(static_cast<int>(id.first)) + ": " + key + " " +
+             std::to_string(static_cast<long long>(it->second)) + " -> " +
+             std::to_string(static_cast<long long>(value)) + "; ";
+    }
+    if (it == last.end() || value > it->second) {
+      last[id] = value;
+    }
+  }
+  if (last.empty()) {
+    out += topic + ": no samples; ";
+  }
+}
+}  // namespace
+
+std::string recording_gaps(const FaultRun& run, double from_ns, double until_ns,
+                           bool expect_fault) {
+  // From the first RUNNING on: before it, processes are still matching (a late-joining
+  // reader of the TRANSIENT_LOCAL SafetyState gets only the latest sample, by design).
+  std::string out;
+  const auto safety = run.rows("SafetyState");
+  double since_ns = until_ns;
+  for (const auto& r : safety) {
+    if (static_cast<int>(r.at("state")) == 2) {
+      since_ns = r.at("receive_ns");
+      break;
+    }
+  }
+  seq_gaps(run.rows("JointState"), "JointState", "seq", since_ns, until_ns, out);
+  seq_gaps(safety, "SafetyState", "counter", since_ns, until_ns, out);
+  bool fault = false;
+  for (const auto& r : safety) {
+    fault = fault || (r.at("stamp_ns") >= from_ns && static_cast<int>(r.at("state")) == 5 &&
+                      r.at("reason_code") != 0.0);
+  }
+  const std::string csv = read_file(run.out() + "/recording/SafetyState.csv");
+  if (expect_fault && (!fault || csv.find(",\"\"\n") != std::string::npos)) {
+    out += "no FAULT SafetyState with a reason after the fault, or an empty reason text; ";
+  }
+  return out;
+}
+
 std::optional<std::int64_t> log_line_time_ns(const std::string& line) {
   std::tm tm{};
   int ms = 0;

@@ -81,6 +81,13 @@ std::optional<Row> first_after(const std::vector<Row>& rows, double from_ns, Pre
   return std::nullopt;
 }
 
+/// "Nothing lost": empty when the recording holds every sample from the first RUNNING up to
+/// `until_ns` (receive time) — each joint's JointState seq from each gateway writer and the SafetyState counter
+/// without a gap — and, with `expect_fault`, a FAULT SafetyState with a reason code and text
+/// after `from_ns`. Otherwise a description of what is missing.
+std::string recording_gaps(const FaultRun& run, double from_ns, double until_ns,
+                           bool expect_fault = true);
+
 /// CLOCK_REALTIME ns of an spdlog line `2026-12-13T13:54:01.655 ...` (UTC), or nullopt.
 std::optional<std::int64_t> log_line_time_ns(const std::string& line);
 

@@ -108,16 +108,22 @@ TEST(RestartFault, AKilledControllerRejoinsAloneAndMotionResumesOnlyAfterAReset)
   }
   ASSERT_TRUE(initial && last_before_kill && restarted);
   EXPECT_GE(restarted->at("receive_ns"), reset_ns) << "the new law stepped before the reset";
-  const std::map<std::string, double> tolerance = {{"k1", 1e-4}, {"k2", 2e-2}, {"phi", 1e-4}};
-  for (const auto& [gain, relative] : tolerance) {
+  // Status samples come at 20 Hz, so each writer's first one is a few adaptation steps in. The
+  // restarted controller must be near the configured start, not near the adapted gains: its
+  // distance from the first controller's start is at most a tenth of how far that controller
+  // had adapted before the kill.
+  for (const char* gain : {"k1", "k2", "phi"}) {
     const double q0 = initial->at(gain);
-    std::printf("joint 2 %s: initial %.9g, before the kill %.9g, after the restart %.9g\n",
-                gain.c_str(), q0, last_before_kill->at(gain), restarted->at(gain));
-    EXPECT_NEAR(restarted->at(gain), q0, relative * std::abs(q0)) << gain;
+    const double adapted = std::abs(last_before_kill->at(gain) - q0);
+    const double restart_offset = std::abs(restarted->at(gain) - q0);
+    std::printf("joint 2 %s: initial %.9g, before the kill %.9g, after the restart %.9g\n", gain,
+                q0, last_before_kill->at(gain), restarted->at(gain));
+    report("fault_restart_joint", std::string(gain) + "_restart_offset_over_adaptation",
+           restart_offset / adapted, "ratio");
+    EXPECT_GT(adapted, 1e-4 * std::abs(q0))
+        << gain << " did not adapt before the kill, so the comparison shows nothing";
+    EXPECT_LE(restart_offset, 0.1 * adapted) << gain;
   }
-  EXPECT_GT(std::abs(last_before_kill->at("k1") - initial->at("k1")),
-            1e-4 * std::abs(initial->at("k1")))
-      << "k1 did not adapt before the kill, so the comparison shows nothing";
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <type_traits>
 
 #include "mrac/dds/subscriber.hpp"
 #include "mrac/service/dds_setup.hpp"
@@ -22,11 +23,12 @@ const std::string kMove = kBin + "/mrac-move";
 template <class T>
 class Probe {
  public:
-  explicit Probe(unsigned domain) {
+  // Named like the process it stands in for: mrac-move waits for a reader of that participant.
+  explicit Probe(unsigned domain, const char* participant_name = default_name()) {
     service::CommonOptions common;
     common.root = MRAC_SOURCE_DIR;
     common.domain_id = domain;
-    auto participant = service::make_participant(common, "move_test");
+    auto participant = service::make_participant(common, participant_name);
     EXPECT_TRUE(participant.has_value()) << participant.error().message;
     participant_ = std::move(*participant);
     dds::SubscriberCallbacks<T> callbacks;
@@ -52,6 +54,9 @@ class Probe {
   }
 
  private:
+  static const char* default_name() {
+    return std::is_same_v<T, msg::SafetyCommand> ? "mrac-supervisor" : "mrac-planner";
+  }
   std::unique_ptr<dds::Participant> participant_;
   std::mutex mutex_;
   std::optional<T> received_;
@@ -134,6 +139,21 @@ TEST(Move, NothingListeningFailsClearlyWithinTheWait) {
   EXPECT_EQ(result.exit_code, 1);
   EXPECT_TRUE(
       contains(result.output, "nothing subscribes to SafetyCommand on DDS domain " + domain))
+      << result.output;
+}
+
+TEST(Move, AnotherSubscriberAloneIsNotADelivery) {
+  // Only a recorder-like reader: the request would be acknowledged, but the supervisor never
+  // got it. mrac-move fails and names the process it waited for.
+  const std::string dir = fresh_dir("tools_move_recorder_only");
+  const unsigned domain = test_domain_id(36);
+  Probe<msg::SafetyCommand> recorder(domain, "mrac-record");
+
+  const auto result = run({kMove, "--reset", "--wait", "1", "--domain", std::to_string(domain)},
+                          20s, dir + "/move.log");
+
+  EXPECT_EQ(result.exit_code, 1) << result.output;
+  EXPECT_TRUE(contains(result.output, "mrac-supervisor does not subscribe to SafetyCommand"))
       << result.output;
 }
 

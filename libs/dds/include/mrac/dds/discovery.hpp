@@ -1,5 +1,7 @@
 #pragma once
 /// What discovery tells about other participants, in plain types.
+#include <array>
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -21,6 +23,8 @@ struct AnnouncedLocator {
 struct DiscoveredParticipant {
   std::string name;
   std::string guid_prefix;
+  std::array<std::uint8_t, 12> guid_prefix_bytes{};  ///< also the first 12 bytes of its readers'
+                                                     ///< and writers' instance handles
   bool alive = true;  ///< false when it left or its lease expired
   std::vector<AnnouncedLocator> locators;
 };

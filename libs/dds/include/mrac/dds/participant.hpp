@@ -2,6 +2,7 @@
 /// One DDS participant per process, created from the project's XML profile.
 /// A missing, unreadable or invalid profile is a hard error: Fast DDS would otherwise fall
 /// back silently to its builtin transports, multicast included.
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -45,11 +46,13 @@ class Participant {
   Result<eprosima::fastdds::dds::Topic*> topic(const std::string& name,
                                                 eprosima::fastdds::dds::TypeSupport type);
 
-  /// A content-filtered view of `topic_name` (e.g. "joint_id = %0" with {"2"}): the reader
-  /// then sees only the matching instances.
+  /// A content-filtered view of `topic_name`: the reader then sees only the matching samples.
+  /// `filter_class` empty is Fast DDS's SQL filter (needs a TypeObject, which our types do not
+  /// have); kJointFilterClass is ours (joint_filter.hpp), registered on every participant.
   Result<eprosima::fastdds::dds::TopicDescription*> filtered_topic(
       const std::string& topic_name, eprosima::fastdds::dds::TypeSupport type,
-      const std::string& expression, const std::vector<std::string>& parameters);
+      const std::string& expression, const std::vector<std::string>& parameters,
+      const std::string& filter_class = {});
 
   /// Writer/reader QoS of a preset from the profile, with the deadline and lease applied.
   Result<eprosima::fastdds::dds::DataWriterQos> writer_qos(const TopicQos& qos) const;
@@ -59,6 +62,9 @@ class Participant {
   eprosima::fastdds::dds::Subscriber* subscriber() { return subscriber_; }
   eprosima::fastdds::dds::DomainParticipant* native() { return participant_; }
   const ParticipantConfig& config() const { return config_; }
+  /// The name of a discovered (alive) participant by its GUID prefix, or "" when unknown.
+  std::string participant_name(const std::array<std::uint8_t, 12>& guid_prefix) const;
+
   /// Locators this participant announces (metatraffic and default, unicast and multicast).
   std::vector<AnnouncedLocator> announced_locators() const;
 
@@ -73,6 +79,8 @@ class Participant {
   std::mutex topics_mutex_;  // set-up only
   std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
   std::map<std::string, eprosima::fastdds::dds::ContentFilteredTopic*> filtered_;
+  mutable std::mutex names_mutex_;  // discovery thread vs. set-up/CLI readers
+  std::map<std::array<std::uint8_t, 12>, std::string> names_;
 };
 
 }  // namespace mrac::dds

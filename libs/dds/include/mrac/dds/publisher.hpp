@@ -1,11 +1,16 @@
 #pragma once
 /// A typed DDS writer on one topic with a named QoS preset.
+#include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
-#include <thread>
 #include <cstdint>
+#include <cstring>
 #include <memory>
+#include <mutex>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
@@ -80,6 +85,26 @@ class Publisher {
     return true;
   }
 
+  /// Set-up/CLI use: waits until a reader of a participant named `participant_name` matched.
+  bool wait_for_reader_of(const std::string& participant_name,
+                          std::chrono::milliseconds timeout) const {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    for (;;) {
+      {
+        std::lock_guard lock(listener_.readers_mutex);
+        for (const auto& prefix : listener_.reader_prefixes) {
+          if (participant_.participant_name(prefix) == participant_name) {
+            return true;
+          }
+        }
+      }
+      if (std::chrono::steady_clock::now() >= end) {
+        return false;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+  }
+
   /// RELIABLE topics: waits until every matched reader acknowledged what was written.
   bool wait_for_acknowledgments(std::chrono::milliseconds timeout) {
     const auto sec = std::chrono::duration_cast<std::chrono::seconds>(timeout);
@@ -95,8 +120,21 @@ class Publisher {
     void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
                                 const eprosima::fastdds::dds::PublicationMatchedStatus& s) override {
       matched.store(s.current_count);
+      std::array<std::uint8_t, 12> prefix{};
+      std::memcpy(prefix.data(), s.last_subscription_handle.value, prefix.size());
+      std::lock_guard lock(readers_mutex);
+      if (s.current_count_change > 0) {
+        reader_prefixes.push_back(prefix);
+      } else if (s.current_count_change < 0) {
+        const auto it = std::find(reader_prefixes.begin(), reader_prefixes.end(), prefix);
+        if (it != reader_prefixes.end()) {
+          reader_prefixes.erase(it);
+        }
+      }
     }
     std::atomic<std::int32_t> matched{0};
+    mutable std::mutex readers_mutex;  // set-up only: matching, never the write path
+    std::vector<std::array<std::uint8_t, 12>> reader_prefixes;  ///< one entry per matched reader
   };
 
   explicit Publisher(Participant& participant) : participant_(participant) {}

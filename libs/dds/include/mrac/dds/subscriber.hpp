@@ -13,6 +13,7 @@
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
+#include "mrac/dds/joint_filter.hpp"
 #include "mrac/dds/participant.hpp"
 #include "mrac/dds/topics.hpp"
 
@@ -45,11 +46,18 @@ struct SubscriberCallbacks {
   std::function<void(std::int32_t alive, std::int32_t not_alive)> on_liveliness_changed;
 };
 
-/// A reader-side content filter, e.g. {"joint_id = %0", {"2"}}.
+/// A content filter, e.g. joint_filter(2). `filter_class` empty: Fast DDS's SQL filter.
 struct ContentFilter {
   std::string expression;
   std::vector<std::string> parameters;
+  std::string filter_class;
 };
+
+/// Only joint `joint_id`'s samples (plus any with a joint_id outside 1-4, to be rejected and
+/// counted by the reader), filtered on the writing side where the writer is ours.
+inline ContentFilter joint_filter(int joint_id) {
+  return {kJointFilterExpression, {std::to_string(joint_id)}, kJointFilterClass};
+}
 
 template <class T>
 class Subscriber {
@@ -68,7 +76,8 @@ class Subscriber {
         topic = std::unexpected(plain.error());
       }
     } else {
-      topic = participant.filtered_topic(topic_name, type, filter.expression, filter.parameters);
+      topic = participant.filtered_topic(topic_name, type, filter.expression, filter.parameters,
+                                         filter.filter_class);
     }
     if (!topic) {
       return std::unexpected(topic.error());
