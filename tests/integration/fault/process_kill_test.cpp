@@ -119,7 +119,11 @@ KilledRun kill_mid_motion(FaultRunOptions options, const std::string& victim,
   KilledRun out;
   const unsigned salt = options.salt;
   for (int attempt = 1; attempt <= 3; ++attempt) {
-    options.salt = salt + 50U * static_cast<unsigned>(attempt - 1);
+    // A new DDS domain and new ports per run: 17 keeps the domains apart (FaultRun maps the
+    // salt to a domain modulo 100). A step of 50 gave run 3 run 1's domain, and once in CI that
+    // run 3 never reached RUNNING; the suspect, not proven, is what run 1's SIGKILLed process
+    // left on that domain.
+    options.salt = salt + 17U * static_cast<unsigned>(attempt - 1);
     out.run = std::make_unique<FaultRun>(options);
     FaultRun& run = *out.run;
     if (!run.wait_for_state(kRunning, 60s)) {

@@ -87,8 +87,11 @@ TEST(System, RealTime100HzHasAlmostNoLateCommandsAndEveryProcessExitsCleanly) {
   const auto late = json_number(stats, "late_commands");
   ASSERT_TRUE(cycles && late) << stats;
   EXPECT_GE(*cycles, 2000.0);
-  EXPECT_LE(*late, 0.001 * *cycles) << stats;
-  std::printf("real time 100 Hz: %.0f cycles, %.0f late commands\n", *cycles, *late);
+  // 0.1 % of the commands: four per cycle, one per joint (as mrac-bench-loop counts them).
+  const double commands = 4.0 * *cycles;
+  EXPECT_LE(*late, 0.001 * commands) << stats;
+  std::printf("real time 100 Hz: %.0f cycles, %.0f commands, %.0f late (%.3f %%)\n", *cycles,
+              commands, *late, 100.0 * *late / commands);
 }
 
 TEST(System, CommandedCat1StopDisablesEveryDriveWithinOneSecond) {
