@@ -61,10 +61,10 @@ Result<void> JointNode::configure() {
   }
   status_pub_ = std::move(*status_pub);
 
-  // Only this joint's instances are used. The joint filter (libs/dds/joint_filter.hpp) lets
-  // our writers send this reader only them, plus any sample with a joint_id outside 1-4 so
-  // that it is rejected and counted here; a writer without the filter (another DDS
-  // implementation) still sends all four, and the callbacks drop the other joints first thing.
+  // Only this joint's instances are used. The joint filter (libs/dds/joint_filter.hpp) drops
+  // the other joints' samples on arrival, before deserialisation, and passes any joint_id
+  // outside 1-4 so that it is rejected and counted here. The callbacks still drop other joints
+  // first thing, should a sample get past the filter.
   const auto mine = dds::joint_filter(config_.joint_id);
   dds::SubscriberCallbacks<msg::JointState> on_state;
   on_state.on_sample = [this](const msg::JointState& s, const dds::SampleMeta& m) {

@@ -1,7 +1,6 @@
 #include "mrac/dds/discovery.hpp"
 
 #include <algorithm>
-
 #include <sstream>
 
 #include <fastdds/rtps/participant/ParticipantDiscoveryInfo.h>
@@ -62,8 +61,8 @@ void DiscoveryListener::on_participant_discovery(
   std::ostringstream guid;
   guid << info.info.m_guid.guidPrefix;
   out.guid_prefix = guid.str();
-  std::copy(std::begin(info.info.m_guid.guidPrefix.value), std::end(info.info.m_guid.guidPrefix.value),
-            out.guid_prefix_bytes.begin());
+  const auto& prefix = info.info.m_guid.guidPrefix.value;
+  std::copy(std::begin(prefix), std::end(prefix), out.guid_prefix_bytes.begin());
   out.alive = info.status == Status::DISCOVERED_PARTICIPANT ||
               info.status == Status::CHANGED_QOS_PARTICIPANT;
   for (const auto& l : info.info.metatraffic_locators.unicast) {

@@ -82,7 +82,8 @@ Result<std::unique_ptr<Participant>> Participant::create(ParticipantConfig confi
                 std::to_string(self->config_.domain_id) + " with profile '" +
                 self->config_.profile_file + "'");
   }
-  // On every participant, so that writers filter for the readers that use it.
+  // On every participant: a writer can filter for a reader only with the reader's filter
+  // class registered (Fast DDS 2.9.1 also needs an infinite writer lease; see joint_filter.hpp).
   if (self->participant_->register_content_filter_factory(
           kJointFilterClass, &JointFilterFactory::instance()) != ReturnCode_t::RETCODE_OK) {
     return fail(std::string("cannot register the DDS content filter ") + kJointFilterClass);

@@ -5,8 +5,9 @@
 ///
 /// Fast DDS's default SQL filter needs the type's TypeObject, and generating it (`-typeobject`)
 /// breaks the match with other DDS implementations. Every participant of this project registers
-/// this filter class, so the writing side filters too (writer-side filtering): a controller's
-/// reader then receives one joint's samples instead of all four.
+/// this filter class, so that a writer could filter for the reader too. Fast DDS 2.9.1 does that
+/// only for writers with an infinite liveliness lease, which the loop topics do not have: there
+/// the reader filters on arrival, before deserialisation and the listener (docs/performance.md).
 ///
 /// Expression `joint_id = %0` with one parameter 1-4. A sample passes when its joint_id is
 /// that joint, or is outside 1-4 (so that the reader still sees, rejects and counts a wrong

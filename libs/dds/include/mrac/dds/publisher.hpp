@@ -75,34 +75,13 @@ class Publisher {
 
   /// Set-up/CLI use: waits until `count` readers matched, up to `timeout`.
   bool wait_for_matched(std::int32_t count, std::chrono::milliseconds timeout) const {
-    const auto end = std::chrono::steady_clock::now() + timeout;
-    while (matched() < count) {
-      if (std::chrono::steady_clock::now() >= end) {
-        return false;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    return true;
+    return poll_until([&] { return matched() >= count; }, timeout);
   }
 
   /// Set-up/CLI use: waits until a reader of a participant named `participant_name` matched.
   bool wait_for_reader_of(const std::string& participant_name,
                           std::chrono::milliseconds timeout) const {
-    const auto end = std::chrono::steady_clock::now() + timeout;
-    for (;;) {
-      {
-        std::lock_guard lock(listener_.readers_mutex);
-        for (const auto& prefix : listener_.reader_prefixes) {
-          if (participant_.participant_name(prefix) == participant_name) {
-            return true;
-          }
-        }
-      }
-      if (std::chrono::steady_clock::now() >= end) {
-        return false;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
+    return poll_until([&] { return has_reader_of(participant_name); }, timeout);
   }
 
   /// RELIABLE topics: waits until every matched reader acknowledged what was written.
@@ -116,6 +95,26 @@ class Publisher {
   }
 
  private:
+  template <class Done>
+  static bool poll_until(Done done, std::chrono::milliseconds timeout) {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (!done()) {
+      if (std::chrono::steady_clock::now() >= end) {
+        return false;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return true;
+  }
+
+  bool has_reader_of(const std::string& participant_name) const {
+    std::lock_guard lock(listener_.readers_mutex);
+    return std::any_of(listener_.reader_prefixes.begin(), listener_.reader_prefixes.end(),
+                       [&](const auto& prefix) {
+                         return participant_.participant_name(prefix) == participant_name;
+                       });
+  }
+
   struct Listener : eprosima::fastdds::dds::DataWriterListener {
     void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
                                 const eprosima::fastdds::dds::PublicationMatchedStatus& s) override {

@@ -54,7 +54,7 @@ struct ContentFilter {
 };
 
 /// Only joint `joint_id`'s samples (plus any with a joint_id outside 1-4, to be rejected and
-/// counted by the reader), filtered on the writing side where the writer is ours.
+/// counted by the reader); see joint_filter.hpp for where the filtering happens.
 inline ContentFilter joint_filter(int joint_id) {
   return {kJointFilterExpression, {std::to_string(joint_id)}, kJointFilterClass};
 }
