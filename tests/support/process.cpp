@@ -100,6 +100,17 @@ std::string read_file(const std::string& path) {
   return ss.str();
 }
 
+std::string bin_path(const std::string& name) { return std::string(MRAC_BIN_DIR) + "/" + name; }
+
+RunResult run_tool(const std::string& name, std::vector<std::string> args, unsigned domain,
+                   const std::string& log_dir, std::chrono::milliseconds timeout) {
+  std::vector<std::string> argv = {bin_path(name)};
+  argv.insert(argv.end(), args.begin(), args.end());
+  argv.push_back("--domain");
+  argv.push_back(std::to_string(domain));
+  return run(argv, timeout, log_dir + "/" + name + ".log");
+}
+
 std::string scratch_dir(const std::string& test_name) {
   // Fresh for every run, so that logs of earlier runs never mix in.
   const auto dir = std::filesystem::path(MRAC_BIN_DIR).parent_path() / "test-out" / test_name;

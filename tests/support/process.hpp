@@ -41,6 +41,14 @@ struct RunResult {
 RunResult run(const std::vector<std::string>& argv, std::chrono::milliseconds timeout,
               const std::string& log_path);
 
+/// The path of an executable in the build's bin folder.
+std::string bin_path(const std::string& name);
+
+/// Runs the tool `name` from the bin folder with `--domain <domain>` appended to `args`
+/// (bounded); its output also goes to `<log_dir>/<name>.log`.
+RunResult run_tool(const std::string& name, std::vector<std::string> args, unsigned domain,
+                   const std::string& log_dir, std::chrono::milliseconds timeout);
+
 /// Reads a whole file ("" if missing).
 std::string read_file(const std::string& path);
 

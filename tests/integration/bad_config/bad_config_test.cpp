@@ -42,7 +42,7 @@ TEST_P(BadConfigTest, IsRefusedWithAMessageNamingFileKeyValueAndRange) {
     file = dir + "/" + c.name + ".yaml";
     std::ofstream(file) << text;
   }
-  std::vector<std::string> argv = {std::string(MRAC_BIN_DIR) + "/" + c.argv.front()};
+  std::vector<std::string> argv = {bin_path(c.argv.front())};
   for (std::size_t i = 1; i < c.argv.size(); ++i) {
     argv.push_back(c.argv[i] == "{file}" ? file : c.argv[i]);
   }

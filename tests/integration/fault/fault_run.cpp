@@ -9,13 +9,12 @@
 #include <regex>
 #include <sstream>
 #include <thread>
+#include <utility>
 
 #include "system_run.hpp"
 
 namespace mrac::test {
 namespace {
-
-std::string bin(const std::string& name) { return std::string(MRAC_BIN_DIR) + "/" + name; }
 
 // deploy/launch/sim.yaml, or a copy of it without the planner's `ends_run` (so that a test can
 // kill the planner and watch the others react) and with extra arm simulator options.
@@ -53,7 +52,7 @@ FaultRun::FaultRun(const FaultRunOptions& options)
       launcher_([&] {
         const unsigned port =
             21000U + (static_cast<unsigned>(getpid()) * 37U + options.salt * 2U) % 20000U;
-        std::vector<std::string> argv = {bin("mrac-launch"),
+        std::vector<std::string> argv = {bin_path("mrac-launch"),
                                          launch_file(options, out_),
                                          "--domain",
                                          std::to_string(domain_),
@@ -117,11 +116,7 @@ std::optional<int> FaultRun::finish() {
 
 RunResult FaultRun::tool(const std::string& name, std::vector<std::string> args,
                          std::chrono::milliseconds timeout) const {
-  std::vector<std::string> argv = {bin(name)};
-  argv.insert(argv.end(), args.begin(), args.end());
-  argv.push_back("--domain");
-  argv.push_back(std::to_string(domain_));
-  return run(argv, timeout, out_ + "/" + name + ".log");
+  return run_tool(name, std::move(args), domain_, out_, timeout);
 }
 
 std::vector<Row> FaultRun::rows(const std::string& topic) const {

@@ -6,20 +6,16 @@
 #include <fstream>
 #include <sstream>
 #include <thread>
+#include <utility>
 
 namespace mrac::test {
-namespace {
-
-std::string bin(const std::string& name) { return std::string(MRAC_BIN_DIR) + "/" + name; }
-
-}  // namespace
 
 SystemRun::SystemRun(const SystemOptions& options)
     : out_(scratch_dir(options.name)),
       domain_(test_domain_id(options.salt * 17 + 3)),
       launcher_([&] {
         const unsigned port = 20000U + (static_cast<unsigned>(getpid()) * 31U + options.salt * 2U) % 20000U;
-        std::vector<std::string> argv = {bin("mrac-launch"),
+        std::vector<std::string> argv = {bin_path("mrac-launch"),
                                          std::string(MRAC_SOURCE_DIR) + "/deploy/launch/sim.yaml",
                                          "--domain", std::to_string(domain_), "--out", out_,
                                          "--set", "can_port_sim=" + std::to_string(port),
@@ -31,11 +27,7 @@ SystemRun::SystemRun(const SystemOptions& options)
 
 RunResult SystemRun::tool(const std::string& name, std::vector<std::string> args,
                           std::chrono::milliseconds timeout) const {
-  std::vector<std::string> argv = {bin(name)};
-  argv.insert(argv.end(), args.begin(), args.end());
-  argv.push_back("--domain");
-  argv.push_back(std::to_string(domain_));
-  return run(argv, timeout, out_ + "/" + name + ".log");
+  return run_tool(name, std::move(args), domain_, out_, timeout);
 }
 
 bool SystemRun::wait_for_safety(const std::string& state, std::chrono::seconds timeout) const {
