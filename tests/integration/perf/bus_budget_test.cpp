@@ -2,6 +2,7 @@
 // load and refuses to start above 100 %; without a bitrate (CAN-ETH on loopback) nothing is
 // checked. Runs the real mrac-gateway; the bring-up then fails fast (no drives answer).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <fstream>
 #include <string>
@@ -38,15 +39,20 @@ std::string robot_yaml(const std::string& dir, const std::string& mapping,
 RunResult run_gateway(const std::string& robot, const std::string& rate_hz) {
   const std::string dir = robot.substr(0, robot.rfind('/'));
   const unsigned domain = test_domain_id(3);
+  // Ports of this test process only: ctest runs the cases side by side.
+  const unsigned port = 30000 + (static_cast<unsigned>(getpid()) % 5000) * 2;
   return run({kGateway, "--root", MRAC_SOURCE_DIR, "--domain", std::to_string(domain), "--robot",
-              robot, "--rate", rate_hz, "--bus", "caneth:13898@127.0.0.1:13899",
+              robot, "--rate", rate_hz, "--bus",
+              "caneth:" + std::to_string(port) + "@127.0.0.1:" + std::to_string(port + 1),
               "--bring-up-timeout-s", "0.3", "--log-level", "info"},
              20s, dir + "/gateway_" + rate_hz + ".log");
 }
 
 class BusBudget : public ::testing::Test {
  protected:
-  std::string dir_ = scratch_dir("perf_bus_budget");
+  // A folder per case: the robot files and gateway logs of cases running side by side.
+  std::string dir_ = scratch_dir(std::string("perf_bus_budget_") +
+                                 ::testing::UnitTest::GetInstance()->current_test_info()->name());
 };
 
 TEST_F(BusBudget, DefaultMappingAt1kHzOn1MbitIsRefused) {
