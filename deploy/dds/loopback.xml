@@ -4,6 +4,8 @@
   - Transports: shared memory, plus UDPv4 whitelisted to 127.0.0.1. No builtin transports.
   - Discovery: unicast only. Metatraffic unicast locator and initial peers on 127.0.0.1;
     no multicast locator anywhere.
+  - User data (samples): shared memory only (property mrac.user_data_transport, read by
+    libs/dds), so that a same-host reader gets each sample once, not once per transport.
   - QoS presets used by libs/dds (deadline and liveliness lease are set per rate in code):
     loop_writer/loop_reader, state_writer/state_reader, command_writer/command_reader,
     status_writer/status_reader, record_reader.
@@ -58,6 +60,18 @@
             </locator>
           </initialPeersList>
         </builtin>
+        <!-- Samples between participants on this host go over shared memory only: without this,
+             Fast DDS 2.9.1 sends every sample over both transports (libs/dds/src/
+             user_data_locator.hpp). Discovery stays on UDPv4 127.0.0.1. A multi-host profile
+             leaves it out. -->
+        <propertiesPolicy>
+          <properties>
+            <property>
+              <name>mrac.user_data_transport</name>
+              <value>shm</value>
+            </property>
+          </properties>
+        </propertiesPolicy>
       </rtps>
     </participant>
 

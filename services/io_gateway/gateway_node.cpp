@@ -10,6 +10,7 @@
 #include "mrac/common/clock.hpp"
 #include "mrac/common/units.hpp"
 #include "mrac/rt/periodic_clock.hpp"
+#include "mrac/service/dds_setup.hpp"
 #include "mrac/service/signals.hpp"
 
 namespace mrac::gateway {
@@ -42,13 +43,17 @@ GatewayNode::GatewayNode(dds::Participant& participant, BusMaster& bus,
 
 Result<void> GatewayNode::configure() {
   const auto loop = dds::loop_qos(std::chrono::nanoseconds(period_ns_));
-  auto state_pub = dds::Publisher<msg::JointState>::create(participant_, loop);
-  if (!state_pub) {
-    return std::unexpected(state_pub.error());
+  for (int i = 0; i < kDriveCount; ++i) {
+    auto joint_loop = loop;
+    joint_loop.partition = dds::joint_partition(i + 1);
+    auto state_pub = dds::Publisher<msg::JointState>::create(participant_, joint_loop);
+    if (!state_pub) {
+      return std::unexpected(state_pub.error());
+    }
+    state_pubs_[static_cast<std::size_t>(i)] = std::move(*state_pub);
   }
-  state_pub_ = std::move(*state_pub);
   auto status_pub = dds::Publisher<msg::GatewayStatus>::create(
-      participant_, {dds::QosPreset::kStatus, {}, {}});
+      participant_, {dds::QosPreset::kStatus, {}, {}, {}});
   if (!status_pub) {
     return std::unexpected(status_pub.error());
   }
@@ -72,7 +77,7 @@ Result<void> GatewayNode::configure() {
     safety_state_.store(s.state(), std::memory_order_relaxed);
     safety_seen_ns_.store(monotonic_ns(), std::memory_order_release);
   };
-  dds::TopicQos safety_qos{dds::QosPreset::kState, {}, {}};
+  dds::TopicQos safety_qos{dds::QosPreset::kState, {}, {}, {}};
   auto safety_sub = dds::Subscriber<msg::SafetyState>::create(participant_, safety_qos, on_safety);
   if (!safety_sub) {
     return std::unexpected(safety_sub.error());
@@ -120,7 +125,7 @@ void GatewayNode::publish_states(std::uint64_t seq, std::int64_t sync_stamp_ns) 
                                          : static_cast<std::uint8_t>(*proxy.state()));
     s.flags(static_cast<std::uint8_t>((bus_.fresh(i) ? 0U : 1U) | (all_enabled ? 2U : 0U)));
     s.stamp_ns(realtime_ns());
-    state_pub_->write(s);
+    state_pubs_[static_cast<std::size_t>(i)]->write(s);
   }
 }
 
@@ -129,15 +134,24 @@ void GatewayNode::wait_for_peers() {
   // lock-step that would stall the first cycle.
   const std::int64_t deadline =
       monotonic_ns() + static_cast<std::int64_t>(config_.peer_timeout_s * 1e9);
+  const auto state_readers = [this] {
+    int joints = 0;
+    for (std::size_t i = 0; i < state_pubs_.size(); ++i) {
+      joints += state_pubs_[i]->has_reader_of(service::joint_process_name(static_cast<int>(i) + 1))
+                    ? 1
+                    : 0;
+    }
+    return joints;
+  };
   while (command_sub_->stats().matched < config_.expected_controllers ||
-         state_pub_->matched() < config_.expected_controllers) {
+         state_readers() < config_.expected_controllers) {
     if (service::stop_requested()) {
       return;
     }
     if (monotonic_ns() > deadline) {
-      spdlog::warn("only {} JointCommand writers and {} JointState readers matched after {} s; "
-                   "cycling anyway",
-                   command_sub_->stats().matched, state_pub_->matched(), config_.peer_timeout_s);
+      spdlog::warn("only {} JointCommand writers and {} controllers' JointState readers matched "
+                   "after {} s; cycling anyway",
+                   command_sub_->stats().matched, state_readers(), config_.peer_timeout_s);
       return;
     }
     bus_.poll();
@@ -152,8 +166,8 @@ bool GatewayNode::wait_for_commands(std::uint64_t seq, std::int64_t deadline_ns)
   while (!inbox_.complete(seq)) {
     if (config_.lockstep && monotonic_ns() >= next_resend) {
       // Best effort may lose a sample; the same JointState again is not a substitute command.
-      for (const auto& state : states_) {
-        state_pub_->write(state);
+      for (std::size_t i = 0; i < states_.size(); ++i) {
+        state_pubs_[i]->write(states_[i]);
       }
       next_resend += 100'000'000;
     }

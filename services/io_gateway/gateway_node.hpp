@@ -108,7 +108,8 @@ class GatewayNode {
   std::array<std::uint16_t, kDriveCount> controlwords_{};
   std::array<std::int16_t, kDriveCount> voltages_{};
 
-  std::unique_ptr<dds::Publisher<msg::JointState>> state_pub_;
+  /// One JointState writer per joint, each in its joint's partition (TopicQos::partition).
+  std::array<std::unique_ptr<dds::Publisher<msg::JointState>>, kDriveCount> state_pubs_;
   std::unique_ptr<dds::Publisher<msg::GatewayStatus>> status_pub_;
   std::unique_ptr<dds::Subscriber<msg::JointCommand>> command_sub_;
   std::unique_ptr<dds::Subscriber<msg::SafetyState>> safety_sub_;

@@ -30,7 +30,7 @@ dds::TopicQos topic_qos(const PingPongConfig& config, bool loop_qos) {
   if (loop_qos) {
     return dds::loop_qos(std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / config.rate_hz)));
   }
-  return {dds::QosPreset::kStatus, {}, {}};
+  return {dds::QosPreset::kStatus, {}, {}, {}};
 }
 
 template <class T>

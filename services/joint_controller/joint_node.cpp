@@ -55,22 +55,25 @@ Result<void> JointNode::configure() {
   }
   command_pub_ = std::move(*command_pub);
   auto status_pub = dds::Publisher<msg::ControllerStatus>::create(
-      participant_, {dds::QosPreset::kStatus, {}, {}});
+      participant_, {dds::QosPreset::kStatus, {}, {}, {}});
   if (!status_pub) {
     return std::unexpected(status_pub.error());
   }
   status_pub_ = std::move(*status_pub);
 
-  // Only this joint's instances are used. The joint filter (libs/dds/joint_filter.hpp) drops
-  // the other joints' samples on arrival, before deserialisation, and passes any joint_id
-  // outside 1-4 so that it is rejected and counted here. The callbacks still drop other joints
-  // first thing, should a sample get past the filter.
+  // Only this joint's samples: the readers are in the joint's partition ("joint2"), so Fast
+  // DDS does not even send this process the other joints' JointState and JointSetpoint. Should
+  // a writer put another joint in the partition, the joint filter (libs/dds/joint_filter.hpp)
+  // drops it on arrival, and passes any joint_id outside 1-4 so that it is rejected and
+  // counted here. The callbacks still drop other joints first thing.
   const auto mine = dds::joint_filter(config_.joint_id);
+  auto loop_in = loop;
+  loop_in.partition = dds::joint_partition(config_.joint_id);
   dds::SubscriberCallbacks<msg::JointState> on_state;
   on_state.on_sample = [this](const msg::JointState& s, const dds::SampleMeta& m) {
     this->on_state(s, m);
   };
-  auto state_sub = dds::Subscriber<msg::JointState>::create(participant_, loop, on_state, mine);
+  auto state_sub = dds::Subscriber<msg::JointState>::create(participant_, loop_in, on_state, mine);
   if (!state_sub) {
     return std::unexpected(state_sub.error());
   }
@@ -80,7 +83,7 @@ Result<void> JointNode::configure() {
     this->on_setpoint(s, m);
   };
   auto setpoint_sub =
-      dds::Subscriber<msg::JointSetpoint>::create(participant_, loop, on_setpoint, mine);
+      dds::Subscriber<msg::JointSetpoint>::create(participant_, loop_in, on_setpoint, mine);
   if (!setpoint_sub) {
     return std::unexpected(setpoint_sub.error());
   }

@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
   if (const int code = service::parse_cli(app, argc, argv); code >= 0) {
     return code;
   }
-  const std::string process = "mrac-joint-" + std::to_string(config.joint_id);
+  const std::string process = service::joint_process_name(config.joint_id);
   if (const int code = service::init_logging(process, common); code >= 0) {
     return code;
   }

@@ -86,9 +86,9 @@ Result<void> SupervisorNode::configure() {
   auto s2 = dds::Subscriber<msg::JointSetpoint>::create(participant_, loop, on_setpoint);
   auto s3 = dds::Subscriber<msg::JointCommand>::create(participant_, loop, on_command);
   auto s4 = dds::Subscriber<msg::GatewayStatus>::create(
-      participant_, {dds::QosPreset::kStatus, {}, {}}, on_gateway);
+      participant_, {dds::QosPreset::kStatus, {}, {}, {}}, on_gateway);
   auto s5 = dds::Subscriber<msg::SafetyCommand>::create(
-      participant_, {dds::QosPreset::kCommand, {}, {}}, on_safety_command);
+      participant_, {dds::QosPreset::kCommand, {}, {}, {}}, on_safety_command);
   for (const Error* e : {s1 ? nullptr : &s1.error(), s2 ? nullptr : &s2.error(),
                          s3 ? nullptr : &s3.error(), s4 ? nullptr : &s4.error(),
                          s5 ? nullptr : &s5.error()}) {

@@ -73,11 +73,15 @@ Result<std::unique_ptr<PlannerNode>> PlannerNode::create(dds::Participant& parti
   PlannerNode* self = node.get();
   const dds::TopicQos loop = dds::loop_qos(config.period);
 
-  auto setpoint_pub = dds::Publisher<msg::JointSetpoint>::create(participant, loop);
-  if (!setpoint_pub) {
-    return std::unexpected(setpoint_pub.error());
+  for (std::size_t i = 0; i < kJointCount; ++i) {
+    auto joint_loop = loop;
+    joint_loop.partition = dds::joint_partition(static_cast<int>(i) + 1);
+    auto setpoint_pub = dds::Publisher<msg::JointSetpoint>::create(participant, joint_loop);
+    if (!setpoint_pub) {
+      return std::unexpected(setpoint_pub.error());
+    }
+    self->setpoint_pubs_[i] = std::move(*setpoint_pub);
   }
-  self->setpoint_pub_ = std::move(*setpoint_pub);
 
   dds::SubscriberCallbacks<msg::SafetyState> on_safety;
   on_safety.on_sample = [self](const msg::SafetyState& s, const dds::SampleMeta&) {
@@ -319,7 +323,7 @@ void PlannerNode::publish(std::uint64_t seq) noexcept {
       setpoint_msg_.acceleration_rad_s2(cycle.joints[i].acceleration_rad_s2);
       setpoint_msg_.mode(static_cast<std::uint8_t>(cycle.mode));
       setpoint_msg_.flags(time_running ? kTrajectoryTimeRunningFlag : std::uint16_t{0});
-      setpoint_pub_->write(setpoint_msg_);
+      setpoint_pubs_[i]->write(setpoint_msg_);
     }
     last_published_seq_ = s;
   }
@@ -401,7 +405,11 @@ int PlannerNode::run() {
   while (events_.pop(event)) {
     log(event);
   }
-  const auto setpoints = setpoint_pub_->stats();
+  dds::PublisherStats setpoints;
+  for (const auto& pub : setpoint_pubs_) {
+    setpoints.written += pub->stats().written;
+    setpoints.write_errors += pub->stats().write_errors;
+  }
   spdlog::info(
       "{}: {} cycles, {} setpoints written ({} write errors), {} rejected JointState samples, "
       "{} incomplete cycles, {} rejected and {} dropped MotionRequests, {} SafetyState "

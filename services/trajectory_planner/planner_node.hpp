@@ -100,7 +100,8 @@ class PlannerNode {
   NodeConfig config_;
   double period_s_;
   planning::Planner planner_;
-  std::unique_ptr<dds::Publisher<msg::JointSetpoint>> setpoint_pub_;
+  /// One JointSetpoint writer per joint, each in its joint's partition (TopicQos::partition).
+  std::array<std::unique_ptr<dds::Publisher<msg::JointSetpoint>>, planning::kJointCount> setpoint_pubs_;
   msg::JointSetpoint setpoint_msg_;
 
   // Cycle thread (the JointState listener) only.

@@ -32,9 +32,15 @@ AnnouncedLocator describe_locator(const std::string& list, const Locator_t& loca
       out.kind = "TCPv6";
       out.address = IPLocator::toIPv6string(locator);
       break;
-    case LOCATOR_KIND_SHM:
+    case LOCATOR_KIND_SHM: {
       out.kind = "SHM";
+      // 'U' (unicast) or 'M' (multicast), then the host id: e.g. "U:78fd".
+      static constexpr char kHex[] = "0123456789abcdef";
+      out.address = {static_cast<char>(locator.address[0]), ':', kHex[locator.address[1] >> 4],
+                     kHex[locator.address[1] & 15], kHex[locator.address[2] >> 4],
+                     kHex[locator.address[2] & 15]};
       break;
+    }
     default:
       out.kind = "other";
       break;

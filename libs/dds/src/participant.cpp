@@ -7,6 +7,7 @@
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 
 #include "mrac/dds/joint_filter.hpp"
+#include "user_data_locator.hpp"
 
 namespace mrac::dds {
 
@@ -57,6 +58,10 @@ Result<std::unique_ptr<Participant>> Participant::create(ParticipantConfig confi
     return fail("DDS profile '" + config.profile_file +
                 "' enables Fast DDS builtin transports (useBuiltinTransports must be false)");
   }
+  auto user_data = user_data_transport(qos, config.profile_file);
+  if (!user_data) {
+    return std::unexpected(user_data.error());
+  }
   qos.name(config.name);
 
   std::unique_ptr<Participant> self(new Participant(std::move(config)));
@@ -74,14 +79,14 @@ Result<std::unique_ptr<Participant>> Participant::create(ParticipantConfig confi
       raw->config_.on_participant_discovered(p);
     }
   });
-  self->participant_ = factory->create_participant(
-      static_cast<fdds::DomainId_t>(self->config_.domain_id), qos, self->listener_.get(),
-      fdds::StatusMask::none());
-  if (self->participant_ == nullptr) {
+  auto created = create_participant(static_cast<fdds::DomainId_t>(self->config_.domain_id), qos,
+                                    *user_data, self->listener_.get());
+  if (!created) {
     return fail("cannot create a DDS participant on domain " +
                 std::to_string(self->config_.domain_id) + " with profile '" +
-                self->config_.profile_file + "'");
+                self->config_.profile_file + "': " + created.error().message);
   }
+  self->participant_ = *created;
   // On every participant: a writer can filter for a reader only with the reader's filter
   // class registered (Fast DDS 2.9.1 also needs an infinite writer lease; see joint_filter.hpp).
   if (self->participant_->register_content_filter_factory(
@@ -144,6 +149,43 @@ Result<fdds::TopicDescription*> Participant::filtered_topic(
   }
   filtered_.emplace(name, filtered);
   return filtered;
+}
+
+Result<fdds::Publisher*> Participant::publisher(const std::string& partition) {
+  if (partition.empty()) {
+    return publisher_;
+  }
+  std::lock_guard lock(topics_mutex_);
+  if (auto it = partition_publishers_.find(partition); it != partition_publishers_.end()) {
+    return it->second;
+  }
+  fdds::PublisherQos qos = fdds::PUBLISHER_QOS_DEFAULT;
+  qos.partition().push_back("");  // the default partition too: see TopicQos::partition
+  qos.partition().push_back(partition.c_str());
+  auto* entity = participant_->create_publisher(qos);
+  if (entity == nullptr) {
+    return fail("cannot create a DDS publisher in partition '" + partition + "'");
+  }
+  partition_publishers_.emplace(partition, entity);
+  return entity;
+}
+
+Result<fdds::Subscriber*> Participant::subscriber(const std::string& partition) {
+  if (partition.empty()) {
+    return subscriber_;
+  }
+  std::lock_guard lock(topics_mutex_);
+  if (auto it = partition_subscribers_.find(partition); it != partition_subscribers_.end()) {
+    return it->second;
+  }
+  fdds::SubscriberQos qos = fdds::SUBSCRIBER_QOS_DEFAULT;
+  qos.partition().push_back(partition.c_str());
+  auto* entity = participant_->create_subscriber(qos);
+  if (entity == nullptr) {
+    return fail("cannot create a DDS subscriber in partition '" + partition + "'");
+  }
+  partition_subscribers_.emplace(partition, entity);
+  return entity;
 }
 
 Result<fdds::DataWriterQos> Participant::writer_qos(const TopicQos& qos) const {

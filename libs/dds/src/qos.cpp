@@ -60,4 +60,6 @@ void apply(const TopicQos& qos, eprosima::fastdds::dds::DataReaderQos& reader) {
   apply_common(qos, reader);
 }
 
+std::string joint_partition(int joint_id) { return "joint" + std::to_string(joint_id); }
+
 }  // namespace mrac::dds

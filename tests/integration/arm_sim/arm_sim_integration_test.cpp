@@ -1,15 +1,10 @@
 // mrac-arm-sim as a real process on CAN-ETH over loopback, driven by arm_sim_client (a plain
 // CANopen master: libs/can + libs/drive codecs, not the gateway). Issue 4.
-#include <arpa/inet.h>
 #include <gtest/gtest.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <csignal>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -22,6 +17,7 @@
 #include "mrac/can/bus_log.hpp"
 #include "mrac/config/arm_config.hpp"
 #include "mrac/sim/arm.hpp"
+#include "capture.hpp"
 #include "process.hpp"
 
 namespace mrac::test {
@@ -192,64 +188,27 @@ TEST(ArmSimEndToEnd, PlainClientEnablesTheDrivesAndConstantVoltageMovesEveryJoin
   EXPECT_EQ(tpdo1, 4 * (enable_cycles + 200));
 }
 
-void send_udp_probe(std::uint16_t port) {
-  const int fd = socket(AF_INET, SOCK_DGRAM, 0);
-  sockaddr_in to{};
-  to.sin_family = AF_INET;
-  to.sin_port = htons(port);
-  to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  const char probe[] = "probe";
-  sendto(fd, probe, sizeof(probe), 0, reinterpret_cast<const sockaddr*>(&to), sizeof(to));
-  close(fd);
-}
-
-bool tshark_installed() { return std::system("command -v tshark > /dev/null 2>&1") == 0; }
-
-std::size_t occurrences(const std::string& text, const std::string& what) {
-  std::size_t n = 0;
-  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) {
-    ++n;
-  }
-  return n;
-}
-
 TEST(ArmSimEndToEnd, TsharkDecodesTheTrafficAsCanEthCarryingCanopen) {
   if (!tshark_installed()) {
     GTEST_SKIP() << "tshark is not installed (deploy/test.sh installs it): no capture check";
   }
   const std::string dir = scratch_dir("arm_sim_tshark");
   const Ports ports = test_ports();
-  const std::string pcap = dir + "/caneth.pcapng";
   const std::string port = std::to_string(ports.sim);
-  // A probe port in the filter, so that the test sees when packets are really captured: tshark
-  // prints "Capturing on" before dumpcap sees the first packet.
   const auto probe_port = static_cast<std::uint16_t>(ports.sim + 2);
-  auto capture = ChildProcess::start(
-      {"/usr/bin/env", "tshark", "-i", "lo", "-f",
-       "udp port " + port + " or udp port " + std::to_string(probe_port), "-l", "-P", "-w", pcap},
-      dir + "/tshark.log");
-  const auto ready_by = std::chrono::steady_clock::now() + 30s;
-  while (read_file(dir + "/tshark.log").find("Len=") == std::string::npos) {
-    ASSERT_TRUE(capture.running()) << read_file(dir + "/tshark.log");
-    ASSERT_LT(std::chrono::steady_clock::now(), ready_by) << "tshark did not start capturing";
-    send_udp_probe(probe_port);
-    std::this_thread::sleep_for(20ms);
-  }
+  std::string error;
+  auto capture = LoopbackCapture::start(
+      dir, "udp port " + port + " or udp port " + std::to_string(probe_port), probe_port, error);
+  ASSERT_TRUE(capture.has_value()) << error;
   const SimRun r = run_against_sim(dir, ports, kE2eSimArgs,
                                    {"--mode", "e2e", "--volts", "1.5", "--cycles", "20"});
-  std::this_thread::sleep_for(300ms);  // let dumpcap write the last packets
-  capture.signal(SIGINT);
-  const auto capture_exit = capture.wait_for(10s);
-  if (!capture_exit) {
-    capture.stop();
-  }
+  capture->stop();
   expect_e2e_client_ok(r);
-  ASSERT_TRUE(std::filesystem::exists(pcap)) << read_file(dir + "/tshark.log");
 
   const RunResult decoded =
-      run({"/usr/bin/env", "tshark", "-r", pcap, "-d", "udp.port==" + port + ",caneth", "-d",
-           "can.subdissector,canopen", "--disable-protocol", "autosar-nm", "-V"},
-          60s, dir + "/decoded.txt");
+      capture->read({"-d", "udp.port==" + port + ",caneth", "-d", "can.subdissector,canopen",
+                     "--disable-protocol", "autosar-nm", "-V"},
+                    "decoded.txt");
   ASSERT_EQ(decoded.exit_code, 0) << decoded.output.substr(0, 2000);
   const std::string& v = decoded.output;
   // CAN-ETH (field names of Wireshark 4.0's caneth dissector) ...

@@ -95,9 +95,12 @@ int main(int argc, char** argv) {
   auto state_sub = mdds::Subscriber<msg::JointState>::create(**participant, loop, on_state);
   auto setpoint_sub =
       mdds::Subscriber<msg::JointSetpoint>::create(**participant, loop, on_setpoint);
-  auto setpoint_pub = mdds::Publisher<msg::JointSetpoint>::create(**participant, loop);
+  // Into the joint's partition, where its controller reads (TopicQos::partition).
+  auto joint_loop = loop;
+  joint_loop.partition = mdds::joint_partition(joint);
+  auto setpoint_pub = mdds::Publisher<msg::JointSetpoint>::create(**participant, joint_loop);
   auto command_pub = mdds::Publisher<msg::JointCommand>::create(**participant, loop);
-  auto state_pub = mdds::Publisher<msg::JointState>::create(**participant, loop);
+  auto state_pub = mdds::Publisher<msg::JointState>::create(**participant, joint_loop);
   if (!state_sub || !setpoint_sub || !setpoint_pub || !command_pub || !state_pub) {
     std::fprintf(stderr, "fault_pub: cannot create the DDS entities\n");
     return 1;

@@ -54,7 +54,7 @@ dds::ParticipantConfig participant_config(const char* name, unsigned domain,
       dds::loop_qos(std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / kRateHz)));
   auto commands = dds::Publisher<msg::JointCommand>::create(**participant, loop);
   auto safety =
-      dds::Publisher<msg::SafetyState>::create(**participant, {dds::QosPreset::kState, {}, {}});
+      dds::Publisher<msg::SafetyState>::create(**participant, {dds::QosPreset::kState, {}, {}, {}});
   if (!commands || !safety) {
     _exit(3);
   }

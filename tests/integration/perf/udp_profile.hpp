@@ -23,6 +23,11 @@ inline std::string udp_loopback_profile(const std::string& dir) {
       text.erase(use, shm.size());
     }
   }
+  // And user data on the remaining transport (mrac.user_data_transport "shm" would refuse).
+  const std::string shm_user_data = "<value>shm</value>";
+  if (const auto at = text.find(shm_user_data); at != std::string::npos) {
+    text.replace(at, shm_user_data.size(), "<value>all</value>");
+  }
   const std::string path = dir + "/loopback_udp_only.xml";
   std::ofstream(path) << text;
   return path;

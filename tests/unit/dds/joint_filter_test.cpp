@@ -82,7 +82,7 @@ TEST(JointFilter, AFilteredReaderGetsItsJointAndOutOfRangeIdsOnly) {
   };
   auto writer_side = make("filter-writer");
   auto reader_side = make("filter-reader");
-  const TopicQos qos{QosPreset::kStatus, {}, {}};
+  const TopicQos qos{QosPreset::kStatus, {}, {}, {}};
   std::mutex mutex;
   std::multiset<std::uint32_t> seen;
   SubscriberCallbacks<msg::JointState> callbacks;

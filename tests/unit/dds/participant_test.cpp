@@ -5,9 +5,11 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <condition_variable>
 #include <mutex>
 #include <thread>
+#include <vector>
 
 namespace mrac::dds {
 namespace {
@@ -79,6 +81,23 @@ TEST(Participant, DiscoveredLocatorsAreLoopbackOrSharedMemoryOnly) {
       << "the observer never discovered the announcer over the loopback profile";
   bool saw_metatraffic_unicast = false;
   bool saw_default_unicast = false;
+  // User data: one shared-memory locator of this host (mrac.user_data_transport = shm), whose
+  // host id Fast DDS also puts in bytes 2-3 of every GUID prefix it makes here. (Fast DDS
+  // filters a same-host participant's default locators down to SHM by itself, but not the
+  // locators of its endpoints: DdsTwoProcess.SamplesGoOverSharedMemory... checks the wire.)
+  std::vector<AnnouncedLocator> user_data;
+  for (const auto& l : seen->locators) {
+    if (l.list == "default_unicast") {
+      user_data.push_back(l);
+    }
+  }
+  ASSERT_EQ(user_data.size(), 1U) << "one user-data locator, not one per transport";
+  EXPECT_EQ(user_data[0].kind, "SHM");
+  char host_id[8];
+  std::snprintf(host_id, sizeof(host_id), "U:%02x%02x", seen->guid_prefix_bytes[2],
+                seen->guid_prefix_bytes[3]);
+  EXPECT_EQ(user_data[0].address, host_id);
+  EXPECT_GT(user_data[0].port, 0U) << "Fast DDS filled in the well-known port";
   for (const auto& l : seen->locators) {
     EXPECT_EQ(l.list.find("multicast"), std::string::npos)
         << "multicast locator announced: " << l.kind << " " << l.address << ":" << l.port;

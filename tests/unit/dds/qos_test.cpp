@@ -22,7 +22,7 @@ TEST(Qos, LoopQosAt1kHzKeepsDeadlineAboveTimerResolution) {
 
 TEST(Qos, ApplySetsDeadlineAndLease) {
   eprosima::fastdds::dds::DataReaderQos reader;
-  TopicQos qos{QosPreset::kLoop, 30ms, 50ms};
+  TopicQos qos{QosPreset::kLoop, 30ms, 50ms, {}};
   apply(qos, reader);
   EXPECT_EQ(reader.deadline().period.seconds, 0);
   EXPECT_EQ(reader.deadline().period.nanosec, 30'000'000u);

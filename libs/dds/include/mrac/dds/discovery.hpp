@@ -16,7 +16,8 @@ struct AnnouncedLocator {
   std::string list;     ///< "metatraffic_unicast", "metatraffic_multicast", "default_unicast",
                         ///< "default_multicast"
   std::string kind;     ///< "UDPv4", "UDPv6", "TCPv4", "TCPv6", "SHM", "other"
-  std::string address;  ///< dotted IPv4 for UDPv4/TCPv4; empty for SHM
+  std::string address;  ///< dotted IPv4 for UDPv4/TCPv4; for SHM 'U' or 'M' and the host id,
+                        ///< e.g. "U:78fd"
   std::uint32_t port = 0;
 };
 

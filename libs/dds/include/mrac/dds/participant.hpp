@@ -60,6 +60,9 @@ class Participant {
 
   eprosima::fastdds::dds::Publisher* publisher() { return publisher_; }
   eprosima::fastdds::dds::Subscriber* subscriber() { return subscriber_; }
+  /// The DDS publisher / subscriber entity of a partition (TopicQos::partition), made once.
+  Result<eprosima::fastdds::dds::Publisher*> publisher(const std::string& partition);
+  Result<eprosima::fastdds::dds::Subscriber*> subscriber(const std::string& partition);
   eprosima::fastdds::dds::DomainParticipant* native() { return participant_; }
   const ParticipantConfig& config() const { return config_; }
   /// The name of a discovered (alive) participant by its GUID prefix, or "" when unknown.
@@ -79,6 +82,8 @@ class Participant {
   std::mutex topics_mutex_;  // set-up only
   std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
   std::map<std::string, eprosima::fastdds::dds::ContentFilteredTopic*> filtered_;
+  std::map<std::string, eprosima::fastdds::dds::Publisher*> partition_publishers_;
+  std::map<std::string, eprosima::fastdds::dds::Subscriber*> partition_subscribers_;
   mutable std::mutex names_mutex_;  // discovery thread vs. set-up/CLI readers
   std::map<std::array<std::uint8_t, 12>, std::string> names_;
 };

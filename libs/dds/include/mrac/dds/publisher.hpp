@@ -42,9 +42,12 @@ class Publisher {
     if (!writer_qos) {
       return std::unexpected(writer_qos.error());
     }
-    std::unique_ptr<Publisher> self(new Publisher(participant));
-    self->writer_ = participant.publisher()->create_datawriter(*topic, *writer_qos,
-                                                               &self->listener_);
+    auto entity = participant.publisher(qos.partition);
+    if (!entity) {
+      return std::unexpected(entity.error());
+    }
+    std::unique_ptr<Publisher> self(new Publisher(participant, *entity));
+    self->writer_ = self->entity_->create_datawriter(*topic, *writer_qos, &self->listener_);
     if (self->writer_ == nullptr) {
       return fail("cannot create a DDS writer on topic '" + topic_name + "'");
     }
@@ -53,7 +56,7 @@ class Publisher {
 
   ~Publisher() {
     if (writer_ != nullptr) {
-      participant_.publisher()->delete_datawriter(writer_);
+      entity_->delete_datawriter(writer_);
     }
   }
   Publisher(const Publisher&) = delete;
@@ -84,6 +87,15 @@ class Publisher {
     return poll_until([&] { return has_reader_of(participant_name); }, timeout);
   }
 
+  /// Whether a reader of the participant named `participant_name` is matched now.
+  bool has_reader_of(const std::string& participant_name) const {
+    std::lock_guard lock(listener_.readers_mutex);
+    return std::any_of(listener_.reader_prefixes.begin(), listener_.reader_prefixes.end(),
+                       [&](const auto& prefix) {
+                         return participant_.participant_name(prefix) == participant_name;
+                       });
+  }
+
   /// RELIABLE topics: waits until every matched reader acknowledged what was written.
   bool wait_for_acknowledgments(std::chrono::milliseconds timeout) {
     const auto sec = std::chrono::duration_cast<std::chrono::seconds>(timeout);
@@ -107,14 +119,6 @@ class Publisher {
     return true;
   }
 
-  bool has_reader_of(const std::string& participant_name) const {
-    std::lock_guard lock(listener_.readers_mutex);
-    return std::any_of(listener_.reader_prefixes.begin(), listener_.reader_prefixes.end(),
-                       [&](const auto& prefix) {
-                         return participant_.participant_name(prefix) == participant_name;
-                       });
-  }
-
   struct Listener : eprosima::fastdds::dds::DataWriterListener {
     void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
                                 const eprosima::fastdds::dds::PublicationMatchedStatus& s) override {
@@ -136,9 +140,11 @@ class Publisher {
     std::vector<std::array<std::uint8_t, 12>> reader_prefixes;  ///< one entry per matched reader
   };
 
-  explicit Publisher(Participant& participant) : participant_(participant) {}
+  Publisher(Participant& participant, eprosima::fastdds::dds::Publisher* entity)
+      : participant_(participant), entity_(entity) {}
 
   Participant& participant_;
+  eprosima::fastdds::dds::Publisher* entity_;
   Listener listener_;
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
   std::atomic<std::uint64_t> written_{0};

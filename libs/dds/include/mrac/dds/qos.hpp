@@ -25,7 +25,15 @@ struct TopicQos {
   QosPreset preset = QosPreset::kStatus;
   std::chrono::nanoseconds deadline{0};          ///< 0 = none
   std::chrono::nanoseconds liveliness_lease{0};  ///< 0 = the profile's (infinite)
+  /// "" = the default partition only. Otherwise a writer publishes in the default partition
+  /// *and* this one (recorder, supervisor, monitors and other DDS tools, all in the default
+  /// partition, still get every sample), and a reader reads this partition only: a joint
+  /// controller in "joint2" is not even sent the other joints' samples.
+  std::string partition;
 };
+
+/// The partition of one joint's loop samples: "joint1" ... "joint4".
+std::string joint_partition(int joint_id);
 
 /// Loop-topic QoS for a control period: deadline = max(3 periods, 3 ms) (the 2.9 deadline
 /// timer rounds down to whole ms) and a MANUAL_BY_TOPIC lease of max(5 periods, 20 ms).

@@ -86,9 +86,12 @@ class Subscriber {
     if (!reader_qos) {
       return std::unexpected(reader_qos.error());
     }
-    std::unique_ptr<Subscriber> self(new Subscriber(participant, std::move(callbacks)));
-    self->reader_ = participant.subscriber()->create_datareader(*topic, *reader_qos,
-                                                                &self->listener_);
+    auto entity = participant.subscriber(qos.partition);
+    if (!entity) {
+      return std::unexpected(entity.error());
+    }
+    std::unique_ptr<Subscriber> self(new Subscriber(*entity, std::move(callbacks)));
+    self->reader_ = self->entity_->create_datareader(*topic, *reader_qos, &self->listener_);
     if (self->reader_ == nullptr) {
       return fail("cannot create a DDS reader on topic '" + topic_name + "'");
     }
@@ -98,7 +101,7 @@ class Subscriber {
   ~Subscriber() {
     if (reader_ != nullptr) {
       reader_->set_listener(nullptr);
-      participant_.subscriber()->delete_datareader(reader_);
+      entity_->delete_datareader(reader_);
     }
   }
   Subscriber(const Subscriber&) = delete;
@@ -184,10 +187,10 @@ class Subscriber {
     std::atomic<std::int32_t> matched{0};
   };
 
-  Subscriber(Participant& participant, SubscriberCallbacks<T> callbacks)
-      : participant_(participant), listener_(std::move(callbacks)) {}
+  Subscriber(eprosima::fastdds::dds::Subscriber* entity, SubscriberCallbacks<T> callbacks)
+      : entity_(entity), listener_(std::move(callbacks)) {}
 
-  Participant& participant_;
+  eprosima::fastdds::dds::Subscriber* entity_;
   Listener listener_;
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
 };

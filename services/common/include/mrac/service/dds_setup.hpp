@@ -8,6 +8,11 @@
 
 namespace mrac::service {
 
+/// The process and participant name of joint `joint_id`'s controller: "mrac-joint-2".
+inline std::string joint_process_name(int joint_id) {
+  return "mrac-joint-" + std::to_string(joint_id);
+}
+
 Result<std::unique_ptr<dds::Participant>> make_participant(const CommonOptions& options,
                                                            const std::string& participant_name);
 

@@ -1,0 +1,38 @@
+#pragma once
+/// Which transport carries user data (samples) between participants on this host.
+///
+/// Fast DDS 2.9.1 gives a participant one default unicast locator per transport and its
+/// writers send every sample to all of a reader's locators: with the profile's SHM plus UDPv4,
+/// each same-host reader got every sample twice, once per transport (seen with
+/// SharedMemTransportDescriptor::rtps_dump_file and a loopback capture; docs/performance.md).
+/// The profile's participant property `mrac.user_data_transport` chooses:
+///   - "shm": one shared-memory locator for user data. Discovery keeps the profile's UDPv4
+///     metatraffic locators and initial peers; a participant on another host cannot reach
+///     this one's samples (a multi-host profile leaves the property out).
+///   - "all" or absent: Fast DDS's default, one locator per transport.
+#include <string>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+
+#include "mrac/common/error.hpp"
+
+namespace mrac::dds {
+
+inline constexpr const char* kUserDataTransportProperty = "mrac.user_data_transport";
+
+enum class UserDataTransport { kAll, kShm };
+
+/// The profile's choice, checked: a bad value, "shm" without a SHM transport, or "shm" with
+/// the profile's own default unicast locators are errors naming the profile and the problem.
+Result<UserDataTransport> user_data_transport(
+    const eprosima::fastdds::dds::DomainParticipantQos& qos, const std::string& profile_file);
+
+/// A participant created with `qos`, announcing user-data locators as `transport` says.
+/// For kShm it is created disabled, given one SHM locator of this host (port chosen by
+/// Fast DDS) and then enabled.
+Result<eprosima::fastdds::dds::DomainParticipant*> create_participant(
+    eprosima::fastdds::dds::DomainId_t domain, eprosima::fastdds::dds::DomainParticipantQos qos,
+    UserDataTransport transport, eprosima::fastdds::dds::DomainParticipantListener* listener);
+
+}  // namespace mrac::dds
