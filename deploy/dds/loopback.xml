@@ -62,8 +62,10 @@
         </builtin>
         <!-- Samples between participants on this host go over shared memory only: without this,
              Fast DDS 2.9.1 sends every sample over both transports (libs/dds/src/
-             user_data_locator.hpp). Discovery stays on UDPv4 127.0.0.1. A multi-host profile
-             leaves it out. -->
+             user_data_locator.hpp). Discovery stays on UDPv4 127.0.0.1. Measured against
+             samples over UDP only (docs/performance.md): less CPU at every rate, a lower median,
+             and at 1 kHz a shorter tail too; one 500 Hz run had a longer tail. A multi-host
+             profile leaves it out and lists the hosts' addresses. -->
         <propertiesPolicy>
           <properties>
             <property>

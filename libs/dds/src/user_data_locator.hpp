@@ -6,10 +6,12 @@
 /// each same-host reader got every sample twice, once per transport (seen with
 /// SharedMemTransportDescriptor::rtps_dump_file and a loopback capture; docs/performance.md).
 /// The profile's participant property `mrac.user_data_transport` chooses:
-///   - "shm": one shared-memory locator for user data. Discovery keeps the profile's UDPv4
-///     metatraffic locators and initial peers; a participant on another host cannot reach
-///     this one's samples (a multi-host profile leaves the property out).
-///   - "all" or absent: Fast DDS's default, one locator per transport.
+///   - "shm": one shared-memory locator for user data (no XML syntax exists for it).
+///     Discovery keeps the profile's UDPv4 metatraffic locators and initial peers; a
+///     participant on another host cannot reach this one's samples.
+///   - "all" or absent: the profile's defaultUnicastLocatorList, or Fast DDS's default, one
+///     locator per transport. The allocation tests use one UDPv4 locator (Fast DDS's SHM send
+///     allocates).
 #include <string>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
