@@ -64,8 +64,8 @@
              Fast DDS 2.9.1 sends every sample over both transports (libs/dds/src/
              user_data_locator.hpp). Discovery stays on UDPv4 127.0.0.1. Measured against
              samples over UDP only (docs/performance.md): less CPU at every rate, a lower median,
-             and at 1 kHz a shorter tail too; one 500 Hz run had a longer tail. A multi-host
-             profile leaves it out and lists the hosts' addresses. -->
+             and at 500 and 1000 Hz the shorter tail. A multi-host profile leaves it out
+             and lists the hosts' addresses. -->
         <propertiesPolicy>
           <properties>
             <property>
