@@ -43,15 +43,11 @@ GatewayNode::GatewayNode(dds::Participant& participant, BusMaster& bus,
 
 Result<void> GatewayNode::configure() {
   const auto loop = dds::loop_qos(std::chrono::nanoseconds(period_ns_));
-  for (int i = 0; i < kDriveCount; ++i) {
-    auto joint_loop = loop;
-    joint_loop.partition = dds::joint_partition(i + 1);
-    auto state_pub = dds::Publisher<msg::JointState>::create(participant_, joint_loop);
-    if (!state_pub) {
-      return std::unexpected(state_pub.error());
-    }
-    state_pubs_[static_cast<std::size_t>(i)] = std::move(*state_pub);
+  auto state_pubs = dds::joint_publishers<msg::JointState, kDriveCount>(participant_, loop);
+  if (!state_pubs) {
+    return std::unexpected(state_pubs.error());
   }
+  state_pubs_ = std::move(*state_pubs);
   auto status_pub = dds::Publisher<msg::GatewayStatus>::create(
       participant_, {dds::QosPreset::kStatus, {}, {}, {}});
   if (!status_pub) {

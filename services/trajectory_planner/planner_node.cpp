@@ -73,15 +73,11 @@ Result<std::unique_ptr<PlannerNode>> PlannerNode::create(dds::Participant& parti
   PlannerNode* self = node.get();
   const dds::TopicQos loop = dds::loop_qos(config.period);
 
-  for (std::size_t i = 0; i < kJointCount; ++i) {
-    auto joint_loop = loop;
-    joint_loop.partition = dds::joint_partition(static_cast<int>(i) + 1);
-    auto setpoint_pub = dds::Publisher<msg::JointSetpoint>::create(participant, joint_loop);
-    if (!setpoint_pub) {
-      return std::unexpected(setpoint_pub.error());
-    }
-    self->setpoint_pubs_[i] = std::move(*setpoint_pub);
+  auto setpoint_pubs = dds::joint_publishers<msg::JointSetpoint, kJointCount>(participant, loop);
+  if (!setpoint_pubs) {
+    return std::unexpected(setpoint_pubs.error());
   }
+  self->setpoint_pubs_ = std::move(*setpoint_pubs);
 
   dds::SubscriberCallbacks<msg::SafetyState> on_safety;
   on_safety.on_sample = [self](const msg::SafetyState& s, const dds::SampleMeta&) {

@@ -16,7 +16,8 @@ namespace {
 /// The shared-memory locator Fast DDS 2.9.1 itself announces (SHMLocator::create_locator, not
 /// installed): address[0] 'U' for unicast, address[1..2] the host id, which is also bytes 2-3 of
 /// every GUID prefix made on this host. Port 0: Fast DDS fills in the participant's well-known
-/// user unicast port. The unit tests compare it with the locator Fast DDS announces by itself.
+/// user unicast port. participant_test checks the announced address against the GUID prefix;
+/// DdsTwoProcess.SamplesGoOverSharedMemory... that samples arrive over it and not over UDP.
 eprosima::fastrtps::rtps::Locator_t shm_unicast_locator(const fdds::DomainParticipant& p) {
   eprosima::fastrtps::rtps::Locator_t locator;
   locator.kind = LOCATOR_KIND_SHM;

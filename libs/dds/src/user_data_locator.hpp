@@ -10,8 +10,8 @@
 ///     Discovery keeps the profile's UDPv4 metatraffic locators and initial peers; a
 ///     participant on another host cannot reach this one's samples.
 ///   - "all" or absent: the profile's defaultUnicastLocatorList, or Fast DDS's default, one
-///     locator per transport. The allocation tests use one UDPv4 locator (Fast DDS's SHM send
-///     allocates).
+///     locator per transport. The allocation tests use "all" on the profile less its SHM
+///     transport (Fast DDS's SHM send allocates; tests/integration/perf/udp_profile.hpp).
 #include <string>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <cstddef>
 #include <cstring>
 #include <memory>
 #include <mutex>
@@ -150,5 +151,22 @@ class Publisher {
   std::atomic<std::uint64_t> written_{0};
   std::atomic<std::uint64_t> write_errors_{0};
 };
+
+/// One writer of `T` per joint 1..N, each in its joint's partition (TopicQos::partition): a
+/// joint's controller is sent only that joint's samples; default-partition readers get all.
+template <class T, std::size_t N>
+Result<std::array<std::unique_ptr<Publisher<T>>, N>> joint_publishers(Participant& participant,
+                                                                      TopicQos qos) {
+  std::array<std::unique_ptr<Publisher<T>>, N> out;
+  for (std::size_t i = 0; i < N; ++i) {
+    qos.partition = joint_partition(static_cast<int>(i) + 1);
+    auto pub = Publisher<T>::create(participant, qos);
+    if (!pub) {
+      return std::unexpected(pub.error());
+    }
+    out[i] = std::move(*pub);
+  }
+  return out;
+}
 
 }  // namespace mrac::dds
