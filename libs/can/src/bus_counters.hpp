@@ -30,6 +30,7 @@ struct BusCounters {
   Counter error_frames;
   Counter datagrams_sent;
   Counter datagrams_received;
+  Counter foreign_datagrams;
   Counter malformed_datagrams;
   Counter invalid_frames;
   Counter send_errors;
@@ -42,6 +43,7 @@ struct BusCounters {
                     .error_frames = error_frames.get(),
                     .datagrams_sent = datagrams_sent.get(),
                     .datagrams_received = datagrams_received.get(),
+                    .foreign_datagrams = foreign_datagrams.get(),
                     .malformed_datagrams = malformed_datagrams.get(),
                     .invalid_frames = invalid_frames.get(),
                     .send_errors = send_errors.get(),

@@ -19,8 +19,8 @@
 namespace mrac::can {
 namespace {
 
-/// After this many datagrams in one receive() call, a flood of malformed datagrams cannot keep
-/// the caller past its deadline.
+/// After this many datagrams in one receive() call, a flood of malformed or foreign datagrams
+/// cannot keep the caller past its deadline.
 constexpr int kMinReadsPerCall = 64;
 
 std::string errno_text(int error) { return std::system_category().message(error); }
@@ -72,6 +72,7 @@ class CanEthBus final : public CanBus {
           pending_.pop(out);
           return BusStatus::kOk;
         case ReadResult::kMalformed:
+        case ReadResult::kForeign:
           if (++reads >= kMinReadsPerCall && monotonic_now_ns() >= deadline_ns) {
             return BusStatus::kTimeout;
           }
@@ -98,7 +99,7 @@ class CanEthBus final : public CanBus {
   std::string_view uri() const noexcept override { return uri_; }
 
  private:
-  enum class ReadResult : std::uint8_t { kFrames, kMalformed, kEmpty, kError };
+  enum class ReadResult : std::uint8_t { kFrames, kMalformed, kForeign, kEmpty, kError };
 
   bool send_datagram(std::size_t frame_count) noexcept {
     const std::size_t bytes =
@@ -117,10 +118,13 @@ class CanEthBus final : public CanBus {
     return true;
   }
 
-  /// Reads one datagram without waiting; a valid one fills `pending_`.
+  /// Reads one datagram without waiting; a valid one from the peer fills `pending_`.
   ReadResult read_datagram() noexcept {
     iovec buffer{.iov_base = rx_bytes_.data(), .iov_len = rx_bytes_.size()};
+    sockaddr_in source{};
     msghdr message{};
+    message.msg_name = &source;
+    message.msg_namelen = sizeof(source);
     message.msg_iov = &buffer;
     message.msg_iovlen = 1;
     message.msg_control = control_.data();
@@ -139,6 +143,10 @@ class CanEthBus final : public CanBus {
     const std::int64_t stamp_ns = monotonic_now_ns();
     counters_.datagrams_received.add();
     read_drop_count(message);
+    if (!from_peer(message, source)) {
+      counters_.foreign_datagrams.add();
+      return ReadResult::kForeign;
+    }
     const DecodeResult decoded = decode_datagram(
         std::span<const std::uint8_t>(rx_bytes_.data(), static_cast<std::size_t>(received)),
         decoded_);
@@ -151,6 +159,11 @@ class CanEthBus final : public CanBus {
     }
     counters_.frames_received.add(decoded.count);
     return ReadResult::kFrames;
+  }
+
+  bool from_peer(const msghdr& message, const sockaddr_in& source) const noexcept {
+    return message.msg_namelen == sizeof(source) && source.sin_family == AF_INET &&
+           source.sin_addr.s_addr == peer_.sin_addr.s_addr && source.sin_port == peer_.sin_port;
   }
 
   void read_drop_count(msghdr& message) noexcept {

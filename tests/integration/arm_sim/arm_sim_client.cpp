@@ -461,7 +461,8 @@ int run_fuzz(Master& m, std::uint16_t sim_port, std::uint64_t seed, std::uint64_
   if (!m.cycle(std::nullopt)) {
     die("no TPDOs before the flood");
   }
-  const int raw_fd = socket(AF_INET, SOCK_DGRAM, 0);
+  // From the master's own socket: the simulator decodes only datagrams from its peer's port.
+  const int raw_fd = m.bus().poll_fd();
   sockaddr_in sim{};
   sim.sin_family = AF_INET;
   sim.sin_port = htons(sim_port);
@@ -530,7 +531,6 @@ int run_fuzz(Master& m, std::uint16_t sim_port, std::uint64_t seed, std::uint64_
     bytes.resize(can::encode_datagram(batch, bytes));
     send_raw(bytes);
   }
-  close(raw_fd);
   // Whatever the flood did to the drives, a reset node brings them back; then SYNC must work.
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   m.receive_for(

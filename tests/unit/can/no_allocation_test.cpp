@@ -1,6 +1,10 @@
 // The hot paths of every bus allocate nothing once the bus is open. This binary replaces the
 // global operator new to count allocations around the calls under test.
+#include <arpa/inet.h>
 #include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <cstdlib>
@@ -71,6 +75,33 @@ TEST(NoAllocation, CanEthSendAndReceive) {
 
   EXPECT_EQ(allocations_during_cycles(*pair.a, *pair.b, 200), 0U);
   EXPECT_EQ(pair.b->stats().frames_received, 202U * 13U);
+}
+
+TEST(NoAllocation, CanEthDropsForeignDatagrams) {
+  auto pair = testing::open_loopback_pair();
+  ASSERT_TRUE(pair.a && pair.b) << "no free pair of UDP ports in 42000-47999";
+  const int foreign_fd = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  ASSERT_GE(foreign_fd, 0);
+  sockaddr_in to{};
+  to.sin_family = AF_INET;
+  to.sin_port = htons(pair.port_b);
+  to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  std::array<std::uint8_t, kCanEthMaxDatagramBytes> bytes{};
+  const CanFrame forged = make_frame(0x201, 4);
+  const std::size_t size = encode_datagram(std::span<const CanFrame>(&forged, 1), bytes);
+  for (int i = 0; i < 50; ++i) {
+    sendto(foreign_fd, bytes.data(), size, 0, reinterpret_cast<const sockaddr*>(&to), sizeof(to));
+  }
+  close(foreign_fd);
+  ReceivedFrame frame;
+
+  const std::uint64_t before = g_allocations.load();
+  const BusStatus status = pair.b->receive(frame, milliseconds(20));
+  const std::uint64_t after = g_allocations.load();
+
+  EXPECT_EQ(status, BusStatus::kTimeout);
+  EXPECT_EQ(after - before, 0U);
+  EXPECT_EQ(pair.b->stats().foreign_datagrams, 50U);
 }
 
 TEST(NoAllocation, LoggingAndFaultyDecorators) {

@@ -39,8 +39,11 @@ struct BusStats {
   std::uint64_t frames_received = 0;  ///< valid frames taken off the bus, error frames included
   std::uint64_t error_frames = 0;     ///< SocketCAN error frames received (`error = true`)
   std::uint64_t datagrams_sent = 0;
-  std::uint64_t datagrams_received = 0;   ///< every datagram read, malformed ones included
-  std::uint64_t malformed_datagrams = 0;  ///< rejected as a whole by the CAN-ETH decoder
+  std::uint64_t datagrams_received = 0;  ///< every datagram read, foreign and malformed included
+  /// Dropped undecoded: the source address or port is not the URI's peer (another master, a
+  /// probe). SocketCAN cannot tell senders apart (a physical bus has no sender address): 0.
+  std::uint64_t foreign_datagrams = 0;
+  std::uint64_t malformed_datagrams = 0;  ///< from the peer, rejected as a whole by the decoder
   std::uint64_t invalid_frames = 0;       ///< refused on send (bad id/DLC, error frame on CAN-ETH)
                                           ///< or a received frame that is not classic CAN
   std::uint64_t send_errors = 0;          ///< the kernel refused a frame or datagram
@@ -69,8 +72,9 @@ class CanBus {
   /// Real-time: no allocation, locks or blocking.
   virtual BusStatus send_batch(std::span<const CanFrame> frames) noexcept = 0;
 
-  /// Waits at most `timeout` for one frame (0: poll without waiting). Malformed input is
-  /// counted and skipped; it never reaches `out`. On kTimeout and kError, `out` is unchanged.
+  /// Waits at most `timeout` for one frame (0: poll without waiting). Malformed input and
+  /// CAN-ETH datagrams from a sender other than the peer are counted and skipped; they never
+  /// reach `out`. On kTimeout and kError, `out` is unchanged.
   /// Real-time: no allocation or locks; blocks in ppoll(2) for at most `timeout`.
   virtual BusStatus receive(ReceivedFrame& out, std::chrono::nanoseconds timeout) noexcept = 0;
 
