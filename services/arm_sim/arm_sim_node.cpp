@@ -28,6 +28,8 @@ constexpr int kMaxFramesPerBurst = 64;
 constexpr std::int64_t kMaxFreeRunBacklog_ns = kNsPerS;
 /// Drive state changes logged per second at most; the rest are counted.
 constexpr int kMaxChangeLinesPerSecond = 20;
+/// A burst of foreign datagrams ends after this long without one.
+constexpr std::int64_t kForeignBurstQuiet_ns = kNsPerS;
 
 std::int64_t ns_from_s(double s) { return static_cast<std::int64_t>(s * 1e9); }
 
@@ -60,7 +62,10 @@ std::string iface_for(const std::string& uri) {
 
 }  // namespace
 
-ArmSimNode::ArmSimNode(NodeConfig config) : config_(std::move(config)), rng_(config_.faults.seed) {}
+ArmSimNode::ArmSimNode(NodeConfig config)
+    : config_(std::move(config)),
+      rng_(config_.faults.seed),
+      foreign_bursts_(kForeignBurstQuiet_ns) {}
 
 Result<void> ArmSimNode::configure() {
   auto core = ArmSimCore::create(config_.core);
@@ -146,6 +151,7 @@ int ArmSimNode::run() {
     free_run_if_due(now);
     flush(false);
     log_drive_changes();
+    log_foreign_datagrams(now);
     log_stats_if_due(now);
   }
   flush(false);
@@ -162,7 +168,8 @@ void ArmSimNode::log_stats_if_due(std::int64_t now_ns) {
     return;
   }
   next_stats_ns_ = now_ns + ns_from_s(config_.stats_interval_s);
-  const std::uint64_t bad = core_->counts().bad() + bus_->stats().malformed_datagrams;
+  const can::BusStats bus = bus_->stats();
+  const std::uint64_t bad = core_->counts().bad() + bus.malformed_datagrams + bus.foreign_datagrams;
   if (core_->counts().frames == logged_frames_ && bad == logged_bad_) {
     return;  // nothing new
   }
@@ -170,6 +177,25 @@ void ArmSimNode::log_stats_if_due(std::int64_t now_ns) {
               summary());
   logged_frames_ = core_->counts().frames;
   logged_bad_ = bad;
+}
+
+void ArmSimNode::log_foreign_datagrams(std::int64_t now_ns) {
+  switch (foreign_bursts_.update(bus_->stats().foreign_datagrams, now_ns)) {
+    case CountBursts::Edge::kStarted:
+      spdlog::warn(
+          "datagrams from a sender other than the peer of {} are dropped (another master or a "
+          "probe on this port?): foreign_datagrams={}",
+          bus_->uri(), foreign_bursts_.total());
+      break;
+    case CountBursts::Edge::kEnded:
+      spdlog::info("foreign datagrams stopped: {} dropped in {:.3f} s, foreign_datagrams={}",
+                   foreign_bursts_.burst_count(),
+                   static_cast<double>(foreign_bursts_.burst_span_ns()) / 1e9,
+                   foreign_bursts_.total());
+      break;
+    case CountBursts::Edge::kNone:
+      break;
+  }
 }
 
 void ArmSimNode::process(const can::ReceivedFrame& received) noexcept {
@@ -311,15 +337,16 @@ std::string ArmSimNode::summary() const {
       " skipped_periods=%" PRIu64 " datagrams_in=%" PRIu64 " frames_in=%" PRIu64 " syncs=%" PRIu64
       " accepted=%" PRIu64 " ignored=%" PRIu64 " bad_frames=%" PRIu64 " (not_classic=%" PRIu64
       " wrong_dlc=%" PRIu64 " bad_content=%" PRIu64 ") malformed_datagrams=%" PRIu64
-      " kernel_drops=%" PRIu64 " receive_errors=%" PRIu64 " frames_out=%" PRIu64
-      " datagrams_out=%" PRIu64 " send_errors=%" PRIu64 " invalid_out=%" PRIu64
-      " tx_overflows=%" PRIu64 " tpdo_dropped=%" PRIu64 " muted_frames=%" PRIu64
-      " tx_faults=%" PRIu64,
+      " foreign_datagrams=%" PRIu64 " kernel_drops=%" PRIu64 " receive_errors=%" PRIu64
+      " frames_out=%" PRIu64 " datagrams_out=%" PRIu64 " send_errors=%" PRIu64
+      " invalid_out=%" PRIu64 " tx_overflows=%" PRIu64 " tpdo_dropped=%" PRIu64
+      " muted_frames=%" PRIu64 " tx_faults=%" PRIu64,
       core_->sync_periods(), core_->free_run_periods(), counts_.free_run_episodes,
       counts_.skipped_periods, s.datagrams_received, c.frames, c.syncs, c.accepted, c.ignored,
-      c.bad(), c.not_classic, c.wrong_dlc, c.bad_content, s.malformed_datagrams, s.queue_overflows,
-      s.receive_errors, s.frames_sent, s.datagrams_sent, s.send_errors, s.invalid_frames,
-      core_->tx_overflows(), counts_.tpdo_dropped, counts_.muted_frames,
+      c.bad(), c.not_classic, c.wrong_dlc, c.bad_content, s.malformed_datagrams,
+      s.foreign_datagrams, s.queue_overflows, s.receive_errors, s.frames_sent, s.datagrams_sent,
+      s.send_errors, s.invalid_frames, core_->tx_overflows(), counts_.tpdo_dropped,
+      counts_.muted_frames,
       faulty_bus_ == nullptr
           ? 0
           : faulty_bus_->sent_faults().dropped + faulty_bus_->sent_faults().corrupted +

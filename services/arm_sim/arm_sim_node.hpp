@@ -9,6 +9,7 @@
 #include <string>
 
 #include "arm_sim_core.hpp"
+#include "count_bursts.hpp"
 #include "mrac/can/can_bus.hpp"
 #include "mrac/can/faulty_bus.hpp"
 
@@ -67,6 +68,9 @@ class ArmSimNode {
   void log_drive_changes() noexcept;
   /// The counts every --stats-interval-s when they changed (warn when bad frames came in).
   void log_stats_if_due(std::int64_t now_ns);
+  /// A warning when datagrams from a sender other than the bus peer start arriving, a line
+  /// with their number when they stop: once per burst, not per datagram.
+  void log_foreign_datagrams(std::int64_t now_ns);
   bool max_cycles_reached() const noexcept {
     return config_.max_cycles != 0 && core_->sync_periods() >= config_.max_cycles;
   }
@@ -101,6 +105,7 @@ class ArmSimNode {
   std::int64_t next_stats_ns_ = 0;
   std::uint64_t logged_frames_ = 0;
   std::uint64_t logged_bad_ = 0;
+  CountBursts foreign_bursts_;
   std::int64_t change_window_start_ns_ = 0;
   int changes_logged_in_window_ = 0;
   std::uint64_t changes_not_logged_ = 0;

@@ -107,6 +107,7 @@ void expect_e2e_client_ok(const SimRun& r) {
   EXPECT_EQ(r.sim_exit, 0) << r.sim_log;
   EXPECT_EQ(field(r.summary, "bad_frames"), 0U) << r.summary;
   EXPECT_EQ(field(r.summary, "malformed_datagrams"), 0U);
+  EXPECT_EQ(field(r.summary, "foreign_datagrams"), 0U);
 }
 
 TEST(ArmSimEndToEnd, PlainClientEnablesTheDrivesAndConstantVoltageMovesEveryJointUp) {
@@ -283,7 +284,9 @@ TEST(ArmSimFuzz, HundredThousandRandomFramesAndDatagramsAreCountedAndSyncStillWo
   ASSERT_FALSE(s.empty()) << r.sim_log;
   std::printf("client: %s\nsimulator: %s\n", out.c_str(), s.c_str());
 
-  // Every datagram the client sent reached the simulator's decoder or is a counted kernel drop.
+  // Every datagram the client sent reached the simulator's decoder or is a counted kernel drop
+  // (the raw ones go out from the client's bus socket, the simulator's peer).
+  EXPECT_EQ(field(s, "foreign_datagrams"), 0U);
   const std::uint64_t sent = field(out, "raw_datagrams") + field(out, "datagrams_sent");
   const std::uint64_t drops = field(s, "kernel_drops");
   EXPECT_EQ(field(s, "datagrams_in") + drops, sent);
