@@ -1,5 +1,5 @@
 # Checked YAML reading: every error names the file, the key path, the bad value and the allowed range.
-mrac_add_library(config SOURCES src/config_node.cpp DEPS mrac_common yaml-cpp)
+mrac_add_library(config SOURCES src/config_node.cpp src/config_source.cpp DEPS mrac_common yaml-cpp)
 
 # Domain loaders, one file and one target each, so that pure libraries never see YAML.
 #   arm_config.cpp      deploy/robots/arm4.yaml `arm:`            -> mrac::sim::ArmModel

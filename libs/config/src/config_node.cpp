@@ -1,8 +1,12 @@
 #include "mrac/config/config_node.hpp"
 
+#include <yaml-cpp/depthguard.h>
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+
+#include "config_source.hpp"
 
 namespace mrac::config {
 namespace {
@@ -16,26 +20,29 @@ std::string range_text(double min, double max) {
 }  // namespace
 
 Result<ConfigNode> ConfigNode::load_file(const std::string& path) {
-  try {
-    YAML::Node root = YAML::LoadFile(path);
-    if (!root.IsMap()) {
-      return fail(path + ": the top level must be a mapping of keys");
-    }
-    return ConfigNode(root, path, "");
-  } catch (const YAML::BadFile&) {
-    return fail(path + ": cannot open the file (missing or unreadable)");
-  } catch (const YAML::Exception& e) {
-    return fail(path + ": invalid YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  auto text = read_config_file(path);
+  if (!text) {
+    return std::unexpected(text.error());
   }
+  return parse(*text, path);
 }
 
 Result<ConfigNode> ConfigNode::parse(const std::string& text, const std::string& source_name) {
+  if (text.size() > kMaxConfigFileBytes) {
+    return fail(too_big(source_name, "text", text.size()));
+  }
   try {
+    if (auto keys = check_keys(text, source_name); !keys) {
+      return std::unexpected(keys.error());
+    }
     YAML::Node root = YAML::Load(text);
     if (!root.IsMap()) {
       return fail(source_name + ": the top level must be a mapping of keys");
     }
     return ConfigNode(root, source_name, "");
+  } catch (const YAML::DeepRecursion& e) {
+    return fail(source_name + ": invalid YAML at line " + std::to_string(e.mark.line + 1) +
+                ": lists or mappings nested more than " + std::to_string(e.depth()) + " deep");
   } catch (const YAML::Exception& e) {
     return fail(source_name + ": invalid YAML at line " + std::to_string(e.mark.line + 1) + ": " +
                 e.msg);
@@ -86,8 +93,7 @@ Result<double> ConfigNode::number(std::string_view key, double min, double max) 
     return std::unexpected(error_at(key, "'" + text + "' is not a finite number"));
   }
   if (parsed < min || parsed > max) {
-    return std::unexpected(
-        error_at(key, text + " is out of range " + range_text(min, max)));
+    return std::unexpected(error_at(key, text + " is out of range " + range_text(min, max)));
   }
   return parsed;
 }
@@ -194,9 +200,14 @@ Result<std::vector<double>> ConfigNode::numbers(std::string_view key, std::size_
   for (std::size_t i = 0; i < seq.size(); ++i) {
     const std::string item = std::string(key) + "[" + std::to_string(i) + "]";
     double parsed = 0.0;
-    if (!seq[i].IsScalar() || !YAML::convert<double>::decode(seq[i], parsed) ||
-        !std::isfinite(parsed)) {
-      return std::unexpected(error_at(item, "is not a finite number"));
+    if (!seq[i].IsScalar()) {
+      return std::unexpected(error_at(item, "must be a number, not a list or mapping"));
+    }
+    if (!YAML::convert<double>::decode(seq[i], parsed)) {
+      return std::unexpected(error_at(item, "'" + seq[i].Scalar() + "' is not a number"));
+    }
+    if (!std::isfinite(parsed)) {
+      return std::unexpected(error_at(item, "'" + seq[i].Scalar() + "' is not a finite number"));
     }
     if (parsed < min || parsed > max) {
       return std::unexpected(
@@ -233,13 +244,16 @@ Result<std::vector<ConfigNode>> ConfigNode::list(std::string_view key) const {
   return out;
 }
 
-std::vector<std::string> ConfigNode::keys() const {
+Result<std::vector<std::string>> ConfigNode::keys() const {
   std::vector<std::string> out;
   if (!node_.IsMap()) {
     return out;
   }
   for (const auto& kv : node_) {
-    out.push_back(kv.first.as<std::string>());
+    if (!kv.first.IsScalar()) {
+      return std::unexpected(error_at("", "a key must be a plain name, not a list or mapping"));
+    }
+    out.push_back(kv.first.Scalar());
   }
   return out;
 }
@@ -248,7 +262,11 @@ Result<void> ConfigNode::allow_only(std::initializer_list<std::string_view> allo
   if (!node_.IsMap()) {
     return std::unexpected(error_at("", "must be a mapping of keys"));
   }
-  for (const auto& key : keys()) {
+  auto keys_found = keys();
+  if (!keys_found) {
+    return std::unexpected(keys_found.error());
+  }
+  for (const auto& key : *keys_found) {
     if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
       std::string list;
       for (auto a : allowed) {

@@ -27,7 +27,11 @@ Result<Variables> parse_defaults(const ConfigNode& root) {
   if (!node) {
     return std::unexpected(node.error());
   }
-  for (const auto& name : node->keys()) {
+  auto names = node->keys();
+  if (!names) {
+    return std::unexpected(names.error());
+  }
+  for (const auto& name : *names) {
     if (!is_variable_name(name)) {
       return std::unexpected(
           node->error_at(name, "is not a variable name (letters, digits and _)"));

@@ -5,6 +5,7 @@
 /// Set-up code only.
 #include <yaml-cpp/yaml.h>
 
+#include <cstddef>
 #include <cstdint>
 #include <initializer_list>
 #include <limits>
@@ -16,11 +17,18 @@
 
 namespace mrac::config {
 
+/// Largest config file (or text) read; a bigger one is refused before it is parsed.
+inline constexpr std::size_t kMaxConfigFileBytes = std::size_t{1} << 20;  // 1 MiB
+
 class ConfigNode {
  public:
-  /// Loads a YAML file; a missing or malformed file is an error naming it.
+  /// Loads a YAML file. Errors name it: missing, not a regular file (a directory, FIFO or
+  /// device is refused without being opened for reading), over kMaxConfigFileBytes, malformed,
+  /// or with a bad key (see parse()).
   static Result<ConfigNode> load_file(const std::string& path);
-  /// Parses YAML text; `source_name` stands for the file in messages.
+  /// Parses YAML text; `source_name` stands for the file in messages. A key that is a list,
+  /// a mapping, empty or an alias, and a key given twice in one mapping, are errors naming
+  /// the key path and the line (yaml-cpp would throw later or keep the first silently).
   static Result<ConfigNode> parse(const std::string& text, const std::string& source_name);
 
   ConfigNode(YAML::Node node, std::string file, std::string path);
@@ -59,8 +67,9 @@ class ConfigNode {
   Result<ConfigNode> child(std::string_view key) const;
   /// A required sequence; each element is a node whose path is `key[i]`.
   Result<std::vector<ConfigNode>> list(std::string_view key) const;
-  /// Keys of this mapping, in file order.
-  std::vector<std::string> keys() const;
+  /// Keys of this mapping, in file order; never throws (a key that is not a plain name is
+  /// an error naming this mapping).
+  Result<std::vector<std::string>> keys() const;
 
   /// Rejects keys not in `allowed` (catches typos such as `kp_v_per_dge`).
   Result<void> allow_only(std::initializer_list<std::string_view> allowed) const;
