@@ -263,6 +263,7 @@ Result<ControlConfig> load_control_config(const ConfigNode& root) {
     return std::unexpected(ok.error());
   }
   ControlConfig config;
+  config.file = root.file();
   if (auto ok = read_numbers(root, {{"voltage_limit_v", &config.voltage_limit_v, 0.01, 10.0,
                                      control::kDefaultVoltageLimit_v}});
       !ok) {
@@ -296,6 +297,15 @@ Result<ControlConfig> load_control_config_file(const std::string& path) {
     return std::unexpected(root.error());
   }
   return load_control_config(*root);
+}
+
+Result<control::LawParams> joint_params(const ControlConfig& config, std::int64_t joint_id) {
+  const auto count = static_cast<std::int64_t>(config.joints.size());
+  if (joint_id < 1 || joint_id > count) {
+    return fail(config.file + ": joints: the file has " + std::to_string(count) + " joint" +
+                (count == 1 ? "" : "s") + ", joint " + std::to_string(joint_id) + " asked");
+  }
+  return config.joints[static_cast<std::size_t>(joint_id - 1)];
 }
 
 }  // namespace mrac::config

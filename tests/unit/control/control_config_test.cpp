@@ -155,5 +155,24 @@ TEST(ControlConfig, MissingFileIsAClearError) {
             std::string::npos);
 }
 
+TEST(ControlConfig, JointParamsNamesTheFileWhenItHasFewerJoints) {
+  std::string text = paper_text();
+  text.resize(
+      text.find("  # ---------------------------------------------------------------- joint 4"));
+  auto root = ConfigNode::parse(text, "three.yaml");
+  ASSERT_TRUE(root.has_value()) << root.error().message;
+  auto config = load_control_config(*root);
+  ASSERT_TRUE(config.has_value()) << config.error().message;
+  ASSERT_EQ(config->joints.size(), 3U);
+
+  EXPECT_TRUE(joint_params(*config, 3).has_value());
+  for (const std::int64_t joint_id : {4, 0, -1}) {
+    auto params = joint_params(*config, joint_id);
+    ASSERT_FALSE(params.has_value()) << joint_id;
+    EXPECT_EQ(params.error().message, "three.yaml: joints: the file has 3 joints, joint " +
+                                          std::to_string(joint_id) + " asked");
+  }
+}
+
 }  // namespace
 }  // namespace mrac::config
