@@ -1,5 +1,6 @@
 mrac_add_library(service
-  SOURCES src/paths.cpp src/options.cpp src/signals.cpp src/rt_cli.cpp
+  SOURCES src/paths.cpp src/options.cpp src/signals.cpp src/rt_cli.cpp src/cli_checks.cpp
+    src/guarded_main.cpp
   DEPS mrac_common mrac_logging mrac_rt CLI11::CLI11)
 if(TARGET mrac_dds)
   add_library(mrac_service_dds STATIC src/dds_setup.cpp)
