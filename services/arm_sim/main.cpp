@@ -12,6 +12,8 @@
 #include "mrac/config/arm_config.hpp"
 #include "mrac/config/config_node.hpp"
 #include "mrac/config/drive_config.hpp"
+#include "mrac/service/cli_checks.hpp"
+#include "mrac/service/guarded_main.hpp"
 #include "mrac/service/paths.hpp"
 #include "mrac/service/rt_cli.hpp"
 #include "mrac/service/signals.hpp"
@@ -39,18 +41,18 @@ struct TxFaultPercents {
 
 void add_fault_options(CLI::App& app, arm_sim::FaultInjection& f, TxFaultPercents& tx,
                        std::optional<double>& emcy_at_s, std::optional<double>& stop_after_s) {
-  const auto percent = CLI::Range(0.0, 100.0);
+  const auto percent = service::finite_range(0.0, 100.0);
   app.add_option("--fault-seed", f.seed, "Seed of every injected random fault");
   app.add_option("--drop-tpdo-percent", f.drop_tpdo_percent, "Drop this % of the TPDOs")
       ->check(percent);
   app.add_option("--emcy-at-s", emcy_at_s,
                  "Drive --emcy-node faults at this time (EMCY 0x8210 and Fault, as after a "
                  "malformed RPDO), once it is NMT operational")
-      ->check(CLI::Range(0.0, 1e6));
+      ->check(service::finite_range(0.0, 1e6));
   app.add_option("--emcy-node", f.emcy_node, "Drive (1-4) of --emcy-at-s")->check(CLI::Range(1, 4));
   app.add_option("--stop-after-s", stop_after_s,
                  "The drives fall silent (send nothing) after this time; the physics goes on")
-      ->check(CLI::Range(0.0, 1e6));
+      ->check(service::finite_range(0.0, 1e6));
   app.add_option("--tx-drop-percent", tx.drop, "Drop this % of every frame sent")->check(percent);
   app.add_option("--tx-corrupt-percent", tx.corrupt, "Flip a data bit in this % of the frames")
       ->check(percent);
@@ -64,7 +66,7 @@ void add_fault_options(CLI::App& app, arm_sim::FaultInjection& f, TxFaultPercent
   app.add_option("--tx-delay-percent", tx.delay, "Delay this % of the frames by --tx-delay-ms")
       ->check(percent);
   app.add_option("--tx-delay-ms", tx.delay_ms, "Hold time of a delayed frame, ms")
-      ->check(CLI::Range(0.0, 10000.0));
+      ->check(service::finite_range(0.0, 10000.0));
 }
 
 std::optional<can::FaultConfig> tx_fault_config(const TxFaultPercents& tx, std::uint64_t seed) {
@@ -79,9 +81,7 @@ std::optional<can::FaultConfig> tx_fault_config(const TxFaultPercents& tx, std::
   return config;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   CLI::App app{
       "mrac-arm-sim: the reference arm behind four simulated CiA 402 drives (nodes 1-4) on a "
       "CAN bus; one SYNC is one control period"};
@@ -104,14 +104,14 @@ int main(int argc, char** argv) {
         return parsed ? std::string() : parsed.error().message;
       });
   app.add_option("--rate", rate_hz, "Control rate, Hz: the physics per SYNC is 1/rate")
-      ->check(CLI::Range(1.0, 10000.0));
+      ->check(service::finite_range(1.0, 10000.0));
   app.add_option("--max-cycles", config.max_cycles, "Stop after this many SYNC periods (0: never)");
   app.add_option("--timeout", config.timeout_s, "Stop after this many seconds (0: never)")
-      ->check(CLI::Range(0.0, 1e7));
+      ->check(service::finite_range(0.0, 1e7));
   app.add_option("--bus-log", config.bus_log, "Write every frame to this candump -L file");
   app.add_option("--stats-interval-s", config.stats_interval_s,
                  "Log the frame counts this often, s (0: only at exit)")
-      ->check(CLI::Range(0.0, 3600.0));
+      ->check(service::finite_range(0.0, 3600.0));
   app.add_option("--log-file", log_file, "Also log to this file");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
@@ -177,4 +177,10 @@ int main(int argc, char** argv) {
   spdlog::info("robot {}, mapping {}", robot_path,
                drives->bus.mapping == drive::Mapping::kPacked ? "packed" : "default");
   return node.run();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return mrac::service::guarded_main("mrac-arm-sim", argc, argv, run);
 }

@@ -10,6 +10,7 @@ usage: mrac-bench-loop [--rate HZ] [--duration S] [--json FILE] [--out DIR] [--d
 import argparse
 import csv
 import json
+import math
 import os
 import subprocess
 import sys
@@ -313,26 +314,42 @@ def markdown(results):
     return "\n".join(lines) + "\n"
 
 
+def number_in(low, high, whole=False):
+    """argparse type: a finite number (a whole one if `whole`) in [low, high]; NaN, inf and
+    anything out of range are usage errors naming the option."""
+    def check(text):
+        try:
+            value = int(text) if whole else float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"'{text}' is not a {'whole ' if whole else ''}number")
+        if not math.isfinite(value):
+            raise argparse.ArgumentTypeError(f"'{text}' is not a finite number")
+        if not low <= value <= high:
+            raise argparse.ArgumentTypeError(f"{text} is out of range [{low}, {high}]")
+        return value
+    return check
+
+
 def main():
     p = argparse.ArgumentParser(prog="mrac-bench-loop", description=__doc__.split("\n\n")[0])
     p.add_argument("--bin", required=True, help="folder of mrac-launch (set by the wrapper)")
     p.add_argument("--root", required=True, help="repository root (set by the wrapper)")
-    p.add_argument("--rate", type=int, help="one rate, Hz (default: 100, 500 and 1000)")
-    p.add_argument("--duration", type=float, help="seconds per rate (default 60)")
+    p.add_argument("--rate", type=number_in(10, 2000, whole=True), help="one rate, Hz (default: 100, 500 and 1000)")
+    p.add_argument("--duration", type=number_in(0.1, 86400.0), help="seconds per rate (default 60)")
     p.add_argument("--json", help="write the results here")
     p.add_argument("--markdown", help="write the table of docs/performance.md here")
     p.add_argument("--out", default="out/bench", help="run folders (default out/bench)")
     p.add_argument("--launch", help="launch file (default deploy/launch/sim.yaml)")
     p.add_argument("--trajectory", default="sine:T=20")
-    p.add_argument("--domain", type=int, default=47, help="DDS domain (baselines use +1)")
+    p.add_argument("--domain", type=number_in(0, 231, whole=True), default=47, help="DDS domain (baselines use +1)")
     p.add_argument("--set", action="append", default=[], help="launch variable NAME=VALUE")
     p.add_argument("--no-rt", action="store_true", help="ignore the launch file's cpu/priority")
     p.add_argument("--dds-profile", help="DDS XML profile for every process and the baseline")
     p.add_argument("--service-args", default="", help='extra service options, e.g. "--mlock"')
-    p.add_argument("--priority", type=int, help="SCHED_FIFO priority of every process")
+    p.add_argument("--priority", type=number_in(1, 99, whole=True), help="SCHED_FIFO priority of every process")
     p.add_argument("--no-baseline", action="store_true")
-    p.add_argument("--baseline-s", type=float, default=5.0, help="seconds per baseline")
-    p.add_argument("--warmup-s", type=float, default=6.0, help="CPU counted after this")
+    p.add_argument("--baseline-s", type=number_in(0.1, 3600.0), default=5.0, help="seconds per baseline")
+    p.add_argument("--warmup-s", type=number_in(0.0, 3600.0), default=6.0, help="CPU counted after this")
     args = p.parse_args()
     args.launch = args.launch or os.path.join(args.root, "deploy/launch/sim.yaml")
     args.out = os.path.abspath(args.out)

@@ -8,7 +8,11 @@
 #include <string>
 #include <vector>
 
-int main(int argc, char** argv) {
+#include "mrac/service/guarded_main.hpp"
+
+namespace {
+
+int run(int argc, char** argv) {
   std::error_code error;
   const auto self = std::filesystem::read_symlink("/proc/self/exe", error);
   const std::string bin = error ? std::string(".") : self.parent_path().string();
@@ -25,4 +29,10 @@ int main(int argc, char** argv) {
   execv(c_args[0], c_args.data());
   std::fprintf(stderr, "mrac-bench-loop: cannot run /usr/bin/python3: %s\n", std::strerror(errno));
   return 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return mrac::service::guarded_main("mrac-bench-loop", argc, argv, run);
 }

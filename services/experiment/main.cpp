@@ -14,6 +14,7 @@
 #include "mrac/config/arm_config.hpp"
 #include "mrac/config/control_config.hpp"
 #include "mrac/experiment/run_format.hpp"
+#include "mrac/service/guarded_main.hpp"
 #include "mrac/service/options.hpp"
 #include "mrac/service/paths.hpp"
 #include "rms_table.hpp"
@@ -207,9 +208,7 @@ int run_experiment(const Options& options) {
   return 0;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   CLI::App app{"mrac-experiment: every control law on the simulated arm, beside the paper"};
   Options options;
   app.add_option("--scenario", options.scenario, "paper, payload (+0.5 kg at 20 s) or rate1k")
@@ -225,4 +224,10 @@ int main(int argc, char** argv) {
     return code;
   }
   return run_experiment(options);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return mrac::service::guarded_main("mrac-experiment", argc, argv, run);
 }

@@ -6,10 +6,14 @@
 #include "mrac/config/arm_config.hpp"
 #include "mrac/control/pid.hpp"
 #include "mrac/experiment/zn_tuning.hpp"
+#include "mrac/service/cli_checks.hpp"
+#include "mrac/service/guarded_main.hpp"
 #include "mrac/service/options.hpp"
 #include "mrac/service/paths.hpp"
 
-int main(int argc, char** argv) {
+namespace {
+
+int run(int argc, char** argv) {
   using namespace mrac;
   CLI::App app{"mrac-zn-tune: Ziegler-Nichols ultimate-gain experiment on the simulated arm"};
   std::string robot = "deploy/robots/arm4.yaml";
@@ -18,8 +22,9 @@ int main(int argc, char** argv) {
   double rate_hz = 100.0;
   app.add_option("--robot", robot, "Robot file (its arm: section)");
   app.add_option("--root", root, "Repository root (default: found from the executable)");
-  app.add_option("--rate", rate_hz, "Control rate, Hz")->check(CLI::Range(10.0, 5000.0));
-  app.add_option("--step-deg", test.step_deg, "Setpoint step, deg")->check(CLI::Range(0.01, 30.0));
+  app.add_option("--rate", rate_hz, "Control rate, Hz")->check(service::finite_range(10.0, 5000.0));
+  app.add_option("--step-deg", test.step_deg, "Setpoint step, deg")
+      ->check(service::finite_range(0.01, 30.0));
   if (const int code = service::parse_cli(app, argc, argv); code >= 0) {
     return code;
   }
@@ -53,4 +58,10 @@ int main(int argc, char** argv) {
                 kPaperKp[j], kPaperKd[j]);
   }
   return failures == 0 ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return mrac::service::guarded_main("mrac-zn-tune", argc, argv, run);
 }

@@ -12,6 +12,8 @@
 #include <iostream>
 #include <sstream>
 
+#include "mrac/service/cli_checks.hpp"
+#include "mrac/service/guarded_main.hpp"
 #include "mrac/service/options.hpp"
 #include "ping_pong.hpp"
 
@@ -70,9 +72,7 @@ mrac::Result<std::string> in_child(Run run) {
   return text;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   using namespace mrac;
   CLI::App app{
       "mrac-ipc-baseline: two-process ping-pong RTT over Unix datagram sockets and "
@@ -85,11 +85,13 @@ int main(int argc, char** argv) {
   app.add_option("--transport", transport, "uds, dds (loop QoS), dds-plain (no deadline) or all")
       ->check(CLI::IsMember({"uds", "dds", "dds-plain", "all"}));
   app.add_option("--rate", config.rate_hz, "Round trips per second")
-      ->check(CLI::Range(1.0, 5000.0));
+      ->check(service::finite_range(1.0, 5000.0));
   app.add_option("--count", config.count, "Timed round trips (after 200 warm-up ones)")
       ->check(CLI::Range(10, 10'000'000));
-  app.add_option("--ping-cpu", config.ping_cpu, "Pin the ping process (-1: no)");
-  app.add_option("--pong-cpu", config.pong_cpu, "Pin the echo process (-1: no)");
+  app.add_option("--ping-cpu", config.ping_cpu, "Pin the ping process (-1: no)")
+      ->check(CLI::Range(-1, 1023));
+  app.add_option("--pong-cpu", config.pong_cpu, "Pin the echo process (-1: no)")
+      ->check(CLI::Range(-1, 1023));
   app.add_option("--json", json_file, "Write the results here");
   app.add_flag("--unkeyed-probe", config.unkeyed_probe,
                "DDS: ping-pong GatewayStatus (unkeyed, plain) instead of JointState");
@@ -131,4 +133,10 @@ int main(int argc, char** argv) {
     std::ofstream(json_file) << json.str();
   }
   return ok ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return mrac::service::guarded_main("mrac-ipc-baseline", argc, argv, run);
 }

@@ -5,12 +5,16 @@
 #include "mrac/common/units.hpp"
 #include "mrac/config/arm_config.hpp"
 #include "mrac/config/control_config.hpp"
+#include "mrac/service/cli_checks.hpp"
 #include "mrac/service/dds_setup.hpp"
+#include "mrac/service/guarded_main.hpp"
 #include "mrac/service/paths.hpp"
 #include "mrac/service/rt_cli.hpp"
 #include "mrac/service/signals.hpp"
 
-int main(int argc, char** argv) {
+namespace {
+
+int run(int argc, char** argv) {
   using namespace mrac;
   CLI::App app{"mrac-joint: one joint's controller (MRAC, MRAC-DR, PID or TDE-NTSM)"};
   service::CommonOptions common;
@@ -24,12 +28,13 @@ int main(int argc, char** argv) {
   app.add_option("--joint", config.joint_id, "Joint id, 1-4")->required()->check(CLI::Range(1, 4));
   app.add_option("--law", law_name, "Control law")
       ->check(CLI::IsMember({"mrac", "mrac_dr", "pid", "tde_ntsm"}));
-  app.add_option("--rate", config.rate_hz, "Control rate, Hz")->check(CLI::Range(1.0, 5000.0));
+  app.add_option("--rate", config.rate_hz, "Control rate, Hz")
+      ->check(service::finite_range(1.0, 5000.0));
   app.add_option("--control", control_file, "Controller gains YAML");
   app.add_option("--robot", robot, "Robot YAML (joint limits for setpoint checks)");
   app.add_flag("--lockstep", config.lockstep, "Wait for the exact setpoint of every cycle");
   app.add_option("--max-sample-age-s", config.max_sample_age_s, "Reject samples stamped older")
-      ->check(CLI::Range(0.001, 60.0));
+      ->check(service::finite_range(0.001, 60.0));
   if (const int code = service::parse_cli(app, argc, argv); code >= 0) {
     return code;
   }
@@ -47,6 +52,7 @@ int main(int argc, char** argv) {
     spdlog::error("{}", arm.error().message);
     return 1;
   }
+  static_assert(sim::kJointCount == 4, "--joint is checked against 1-4");
   const auto& limits = arm->joints[static_cast<std::size_t>(config.joint_id - 1)];
   config.min_position_rad = rad_from_deg(limits.min_position_deg);
   config.max_position_rad = rad_from_deg(limits.max_position_deg);
@@ -57,9 +63,13 @@ int main(int argc, char** argv) {
     spdlog::error("{}", gains.error().message);
     return 1;
   }
+  auto params = config::joint_params(*gains, config.joint_id);
+  if (!params) {
+    spdlog::error("{}", params.error().message);
+    return 1;
+  }
   const auto law_id = control::parse_law_id(law_name);
-  auto law = control::JointLaw::create(
-      *law_id, gains->joints[static_cast<std::size_t>(config.joint_id - 1)], 1.0 / config.rate_hz);
+  auto law = control::JointLaw::create(*law_id, *params, 1.0 / config.rate_hz);
   if (!law) {
     spdlog::error("{}: joint {}: {}", control_file, config.joint_id, law.error().message);
     return 1;
@@ -80,4 +90,10 @@ int main(int argc, char** argv) {
   spdlog::info("joint {} running {} at {} Hz{} on domain {}", config.joint_id, law_name,
                config.rate_hz, config.lockstep ? " (lock-step)" : "", common.domain_id);
   return node.run();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return mrac::service::guarded_main("mrac-joint", argc, argv, run);
 }

@@ -8,6 +8,7 @@
 #include "launcher.hpp"
 #include "mrac/common/logging.hpp"
 #include "mrac/launch/operator_args.hpp"
+#include "mrac/service/guarded_main.hpp"
 #include "mrac/service/options.hpp"
 #include "mrac/service/signals.hpp"
 
@@ -68,9 +69,7 @@ std::string collect(const CLI::App& app, const Cli& cli, LauncherOptions& option
   return "";
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   CLI::App app{"mrac-launch: starts the processes of a launch file as direct children"};
   LauncherOptions options;
   Cli cli;
@@ -126,4 +125,10 @@ int main(int argc, char** argv) {
   }
   mrac::service::install_stop_handlers();
   return (*launcher)->run();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return mrac::service::guarded_main("mrac-launch", argc, argv, run);
 }

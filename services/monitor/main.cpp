@@ -3,11 +3,15 @@
 #include <cstdio>
 
 #include "monitor.hpp"
+#include "mrac/service/cli_checks.hpp"
 #include "mrac/service/dds_setup.hpp"
+#include "mrac/service/guarded_main.hpp"
 #include "mrac/service/options.hpp"
 #include "mrac/service/signals.hpp"
 
-int main(int argc, char** argv) {
+namespace {
+
+int run(int argc, char** argv) {
   CLI::App app{"mrac-monitor: every joint, the safety state and the gateway, live"};
   mrac::service::CommonOptions common;
   common.log_level = "warn";  // the screen is the output
@@ -16,9 +20,9 @@ int main(int argc, char** argv) {
   app.add_flag("--once", options.once, "Wait for discovery, print one snapshot and exit");
   app.add_option("--discovery-timeout", options.discovery_timeout_s,
                  "--once: seconds to wait for every topic at most (5)")
-      ->check(CLI::Range(0.1, 5.0));
+      ->check(mrac::service::finite_range(0.1, 5.0));
   app.add_option("--refresh-hz", options.refresh_hz, "Live redraws per second (4)")
-      ->check(CLI::Range(0.2, 30.0));
+      ->check(mrac::service::finite_range(0.2, 30.0));
   if (const int code = mrac::service::parse_cli(app, argc, argv); code >= 0) {
     return code;
   }
@@ -37,4 +41,10 @@ int main(int argc, char** argv) {
     return 1;
   }
   return (*monitor)->run(stdout);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return mrac::service::guarded_main("mrac-monitor", argc, argv, run);
 }

@@ -9,6 +9,7 @@
 #include "mrac/common/units.hpp"
 #include "mrac/launch/operator_args.hpp"
 #include "mrac/service/dds_setup.hpp"
+#include "mrac/service/guarded_main.hpp"
 #include "mrac/service/options.hpp"
 
 namespace {
@@ -106,9 +107,7 @@ mrac::Result<mrac::move::Request> to_request(const CLI::App& app, const Cli& cli
   return sine;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   CLI::App app{"mrac-move: stop, reset, or give the planner a new motion"};
   mrac::service::CommonOptions common;
   common.log_level = "warn";
@@ -159,4 +158,10 @@ int main(int argc, char** argv) {
   std::printf("mrac-move: %s sent on %s (domain %u) and acknowledged\n", what.c_str(),
               mrac::move::topic_of(*request), common.domain_id);
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return mrac::service::guarded_main("mrac-move", argc, argv, run);
 }

@@ -3,12 +3,16 @@
 #include <cstdio>
 #include <string>
 
+#include "mrac/service/cli_checks.hpp"
 #include "mrac/service/dds_setup.hpp"
+#include "mrac/service/guarded_main.hpp"
 #include "mrac/service/options.hpp"
 #include "mrac/service/signals.hpp"
 #include "recorder.hpp"
 
-int main(int argc, char** argv) {
+namespace {
+
+int run(int argc, char** argv) {
   CLI::App app{"mrac-record: records every topic to one CSV file per topic"};
   mrac::service::CommonOptions common;
   mrac::service::add_common_options(app, common);
@@ -17,7 +21,7 @@ int main(int argc, char** argv) {
   app.add_option("--out", out_dir, "Folder for <Topic>.csv (created)")->required();
   app.add_option("--flush-interval", options.flush_interval_s,
                  "Seconds between flushes; a SIGKILL loses at most this much")
-      ->check(CLI::Range(0.01, 1.0));
+      ->check(mrac::service::finite_range(0.01, 1.0));
   app.add_option("--queue-limit", options.queue_limit,
                  "Samples per topic held between two flushes before any is dropped")
       ->check(CLI::Range(1000, 100000000));
@@ -40,4 +44,10 @@ int main(int argc, char** argv) {
     return 1;
   }
   return (*recorder)->run();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return mrac::service::guarded_main("mrac-record", argc, argv, run);
 }

@@ -5,6 +5,8 @@
 #include <fstream>
 #include <string>
 
+#include "mrac/service/cli_checks.hpp"
+#include "mrac/service/guarded_main.hpp"
 #include "mrac/service/options.hpp"
 #include "mrac/service/paths.hpp"
 #include "run_table.hpp"
@@ -21,9 +23,7 @@ std::string json_array(const std::array<double, mrac::report::kJoints>& v) {
   return out + "]";
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   using namespace mrac;
   CLI::App app{"mrac-report: RMS tracking error of a recorded distributed run"};
   std::string out_dir;
@@ -39,13 +39,14 @@ int main(int argc, char** argv) {
   bool figures = false;
   app.add_option("out", out_dir, "The run's output folder (holds recording/)")->required();
   app.add_option("--root", root, "Repository root (for tools/plot_runs.py)");
-  app.add_option("--rate", rate_hz, "Control rate of the run, Hz")->check(CLI::Range(1.0, 5000.0));
+  app.add_option("--rate", rate_hz, "Control rate of the run, Hz")
+      ->check(service::finite_range(1.0, 5000.0));
   app.add_option("--duration", duration_s, "Trajectory seconds to evaluate")
-      ->check(CLI::Range(0.1, 100000.0));
+      ->check(service::finite_range(0.1, 100000.0));
   app.add_option("--window-start-s", window_start_s, "RMS over t > this")
-      ->check(CLI::Range(0.0, 100000.0));
+      ->check(service::finite_range(0.0, 100000.0));
   app.add_option("--period-s", trajectory_period_s, "The sinusoid's period T (label)")
-      ->check(CLI::Range(0.01, 10000.0));
+      ->check(service::finite_range(0.01, 10000.0));
   app.add_option("--law", law, "Law label")->check(CLI::IsMember({"pid", "tde_ntsm", "mrac", "mrac_dr"}));
   app.add_option("--speed", speed, "Speed label")->check(CLI::IsMember({"slow", "fast"}));
   app.add_option("--scenario", scenario, "Scenario label");
@@ -94,4 +95,10 @@ int main(int argc, char** argv) {
     }
   }
   return summary.cycles > 0 ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return mrac::service::guarded_main("mrac-report", argc, argv, run);
 }

@@ -10,7 +10,9 @@
 
 #include "mrac/common/units.hpp"
 #include "mrac/config/arm_config.hpp"
+#include "mrac/service/cli_checks.hpp"
 #include "mrac/service/dds_setup.hpp"
+#include "mrac/service/guarded_main.hpp"
 #include "mrac/service/paths.hpp"
 #include "mrac/service/rt_cli.hpp"
 #include "mrac/service/signals.hpp"
@@ -107,9 +109,7 @@ Result<planning::ArmLimits> make_limits(const sim::ArmModel& arm, const LimitOpt
   return limits;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   CLI::App app{"mrac-planner: publishes each gateway cycle's JointSetpoint"};
   service::CommonOptions common;
   service::add_common_options(app, common);
@@ -122,20 +122,20 @@ int main(int argc, char** argv) {
   LimitOptions limit_options;
   app.add_option("--robot", robot, "Robot YAML (joint position and velocity limits)");
   app.add_option("--rate", rate_hz, "Gateway cycle rate, Hz (10-2000)")
-      ->check(CLI::Range(10.0, 2000.0));
+      ->check(service::finite_range(10.0, 2000.0));
   app.add_option("--trajectory", trajectory, "hold | sine:T=<s>[,A=<deg>] (from seq0)");
   app.add_option("--duration", duration_s,
                  "Trajectory seconds, then hold 1 s and exit 0 (0 = until SIGTERM)")
-      ->check(CLI::Range(0.0, 1e6));
+      ->check(service::finite_range(0.0, 1e6));
   app.add_option("--velocity-limit-deg-s", limit_options.velocity_deg_s,
                  "Point-to-point velocity limit, deg/s (default: each joint's rated limit)")
-      ->check(CLI::Range(0.1, 1e4));
+      ->check(service::finite_range(0.1, 1e4));
   app.add_option("--acceleration-limit-deg-s2", limit_options.acceleration_deg_s2,
                  "Acceleration limit of moves and stops, deg/s^2")
-      ->check(CLI::Range(1.0, 1e5));
+      ->check(service::finite_range(1.0, 1e5));
   app.add_option("--jerk-limit-deg-s3", limit_options.jerk_deg_s3,
                  "Jerk limit of moves and stops, deg/s^3")
-      ->check(CLI::Range(1.0, 1e7));
+      ->check(service::finite_range(1.0, 1e7));
   if (const int code = service::parse_cli(app, argc, argv); code >= 0) {
     return code;
   }
@@ -183,4 +183,10 @@ int main(int argc, char** argv) {
   service::apply_and_log_rt_options(rt_options);
   spdlog::info("trajectory {}, duration {} s, domain {}", trajectory, duration_s, common.domain_id);
   return (*node)->run();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return mrac::service::guarded_main("mrac-planner", argc, argv, run);
 }

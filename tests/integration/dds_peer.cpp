@@ -10,6 +10,7 @@
 #include "mrac/common/clock.hpp"
 #include "mrac/dds/publisher.hpp"
 #include "mrac/dds/subscriber.hpp"
+#include "mrac/service/cli_checks.hpp"
 #include "mrac/service/dds_setup.hpp"
 
 namespace {
@@ -104,9 +105,9 @@ int main(int argc, char** argv) {
   double timeout_s = 30.0;
   app.add_option("--role", role, "pub or sub")->required()->check(CLI::IsMember({"pub", "sub"}));
   app.add_option("--count", count)->check(CLI::Range(1, 1000000));
-  app.add_option("--rate-hz", rate_hz)->check(CLI::Range(1.0, 10000.0));
+  app.add_option("--rate-hz", rate_hz)->check(mrac::service::finite_range(1.0, 10000.0));
   app.add_option("--deadline-ms", deadline_ms)->check(CLI::Range(1, 100000));
-  app.add_option("--timeout-s", timeout_s)->check(CLI::Range(1.0, 600.0));
+  app.add_option("--timeout-s", timeout_s)->check(mrac::service::finite_range(1.0, 600.0));
   if (const int code = mrac::service::parse_cli(app, argc, argv); code >= 0) {
     return code;
   }

@@ -132,8 +132,8 @@ INSTANTIATE_TEST_SUITE_P(
                   {"{file}", "gamma3", "unknown key", "allowed: gamma1, gamma2"}},
         BadConfig{"launch_out_of_range_priority",
                   kLaunch,
-                  "    exec: mrac-record",
-                  "    exec: mrac-record\n    priority: 120",
+                  "    priority: 40",  // the recorder's (a second priority: is a duplicate key)
+                  "    priority: 120",
                   {"mrac-launch", "{file}"},
                   2,
                   {"{file}", "processes[0].priority", "120", "out of range [1, 99]"}},
@@ -192,7 +192,7 @@ INSTANTIATE_TEST_SUITE_P(
                   "",
                   {"mrac-arm-sim", "--drop-tpdo-percent", "150"},
                   2,
-                  {"--drop-tpdo-percent", "150", "0.000000 to 100.000000"}}),
+                  {"--drop-tpdo-percent", "150", "out of range [0, 100]"}}),
     [](const ::testing::TestParamInfo<BadConfig>& param_info) { return param_info.param.name; });
 
 }  // namespace

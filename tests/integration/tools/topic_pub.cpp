@@ -13,6 +13,7 @@
 #include "mrac/common/clock.hpp"
 #include "mrac/common/units.hpp"
 #include "mrac/dds/publisher.hpp"
+#include "mrac/service/cli_checks.hpp"
 #include "mrac/service/dds_setup.hpp"
 #include "mrac/service/signals.hpp"
 
@@ -149,9 +150,9 @@ int main(int argc, char** argv) {
   Options options;
   app.add_option("--topics", topic_list);
   app.add_option("--count", count)->check(CLI::Range(0, 1000000));
-  app.add_option("--rate-hz", rate_hz)->check(CLI::Range(1.0, 10000.0));
+  app.add_option("--rate-hz", rate_hz)->check(mrac::service::finite_range(1.0, 10000.0));
   app.add_option("--state", options.state)->check(CLI::Range(0, 255));
-  app.add_option("--position-deg", options.position_deg);
+  app.add_option("--position-deg", options.position_deg)->check(mrac::service::finite());
   if (const int code = mrac::service::parse_cli(app, argc, argv); code >= 0) {
     return code;
   }
