@@ -7,7 +7,9 @@
 #include "mrac/can/can_bus.hpp"
 #include "mrac/config/drive_config.hpp"
 #include "mrac/drive/bus_load.hpp"
+#include "mrac/service/cli_checks.hpp"
 #include "mrac/service/dds_setup.hpp"
+#include "mrac/service/guarded_main.hpp"
 #include "mrac/service/paths.hpp"
 #include "mrac/service/rt_cli.hpp"
 #include "mrac/service/signals.hpp"
@@ -52,9 +54,7 @@ Result<void> check_bus_load(const drive::BusParams& bus, double rate_hz) {
   return {};
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   CLI::App app{"mrac-gateway: CANopen master and cycle master, bridging CAN and DDS"};
   service::CommonOptions common;
   service::add_common_options(app, common);
@@ -67,21 +67,24 @@ int main(int argc, char** argv) {
   double bring_up_timeout_s = 10.0;
   app.add_option("--robot", robot, "Robot YAML (drives: and bus: sections)");
   app.add_option("--bus", bus_uri, "Bus URI, overrides bus.uri (caneth:<lport>@<host>:<port> | socketcan:<if>)");
-  app.add_option("--rate", config.rate_hz, "Cycle rate, Hz")->check(CLI::Range(1.0, 5000.0));
+  app.add_option("--rate", config.rate_hz, "Cycle rate, Hz")
+      ->check(service::finite_range(1.0, 5000.0));
   app.add_flag("--lockstep", config.lockstep, "Send the next SYNC as soon as every command arrived");
   app.add_option("--budget", config.budget_fraction, "Command budget, fraction of the period")
-      ->check(CLI::Range(0.1, 0.95));
+      ->check(service::finite_range(0.1, 0.95));
   app.add_option("--max-late-cycles", config.max_late_cycles, "Late commands replaced by the last one")
       ->check(CLI::Range(0, 100));
-  app.add_option("--lockstep-timeout-s", config.lockstep_timeout_s)->check(CLI::Range(0.01, 600.0));
+  app.add_option("--lockstep-timeout-s", config.lockstep_timeout_s)
+      ->check(service::finite_range(0.01, 600.0));
   app.add_option("--safety-timeout-s", config.safety_timeout_s, "No SafetyState this long: stop")
-      ->check(CLI::Range(0.01, 60.0));
+      ->check(service::finite_range(0.01, 60.0));
   app.add_option("--stop-timeout-s", config.stop_timeout_s, "Cat 1: disable drives after this")
-      ->check(CLI::Range(0.01, 60.0));
+      ->check(service::finite_range(0.01, 60.0));
   app.add_option("--max-cycles", config.max_cycles, "Stop after this many cycles (0 = never)");
   app.add_option("--stats-json", config.stats_json, "Write cycle statistics here at exit");
   app.add_option("--bus-log", bus_log, "Write a candump -L log of the bus here");
-  app.add_option("--bring-up-timeout-s", bring_up_timeout_s)->check(CLI::Range(0.1, 600.0));
+  app.add_option("--bring-up-timeout-s", bring_up_timeout_s)
+      ->check(service::finite_range(0.1, 600.0));
   if (const int code = service::parse_cli(app, argc, argv); code >= 0) {
     return code;
   }
@@ -139,4 +142,10 @@ int main(int argc, char** argv) {
   spdlog::info("cycling at {} Hz{} on domain {}", config.rate_hz,
                config.lockstep ? " (lock-step)" : "", common.domain_id);
   return node.run();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return mrac::service::guarded_main("mrac-gateway", argc, argv, run);
 }

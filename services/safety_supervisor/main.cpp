@@ -5,13 +5,17 @@
 
 #include "mrac/common/units.hpp"
 #include "mrac/config/arm_config.hpp"
+#include "mrac/service/cli_checks.hpp"
 #include "mrac/service/dds_setup.hpp"
+#include "mrac/service/guarded_main.hpp"
 #include "mrac/service/paths.hpp"
 #include "mrac/service/rt_cli.hpp"
 #include "mrac/service/signals.hpp"
 #include "supervisor_node.hpp"
 
-int main(int argc, char** argv) {
+namespace {
+
+int run(int argc, char** argv) {
   using namespace mrac;
   CLI::App app{"mrac-supervisor: watches every process and limit, publishes SafetyState"};
   service::CommonOptions common;
@@ -26,16 +30,17 @@ int main(int argc, char** argv) {
   double stop_timeout_s = 3.0;
   bool no_auto_run = false;
   app.add_option("--robot", robot, "Robot YAML (joint limits)");
-  app.add_option("--rate", rate_hz, "Control rate of the system, Hz")->check(CLI::Range(10.0, 2000.0));
+  app.add_option("--rate", rate_hz, "Control rate of the system, Hz")
+      ->check(service::finite_range(10.0, 2000.0));
   app.add_option("--following-error-deg", following_error_deg, "Following error limit, deg")
-      ->check(CLI::Range(0.01, 90.0));
+      ->check(service::finite_range(0.01, 90.0));
   app.add_option("--silence-ms", silence_ms,
                  "A loop writer silent this long is dead (default max(10 periods, 50 ms))")
-      ->check(CLI::Range(1.0, 10000.0));
+      ->check(service::finite_range(1.0, 10000.0));
   app.add_option("--saturation-s", saturation_s, "Longest allowed command saturation, s")
-      ->check(CLI::Range(0.01, 60.0));
+      ->check(service::finite_range(0.01, 60.0));
   app.add_option("--stop-timeout-s", stop_timeout_s, "STOPPING -> STOPPED at the latest, s")
-      ->check(CLI::Range(0.1, 60.0));
+      ->check(service::finite_range(0.1, 60.0));
   app.add_flag("--no-auto-run", no_auto_run, "Stay READY until a reset command");
   if (const int code = service::parse_cli(app, argc, argv); code >= 0) {
     return code;
@@ -83,4 +88,10 @@ int main(int argc, char** argv) {
   service::apply_and_log_rt_options(rt_options);
   spdlog::info("supervising at {} Hz on domain {}", rate_hz, common.domain_id);
   return node.run();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return mrac::service::guarded_main("mrac-supervisor", argc, argv, run);
 }
