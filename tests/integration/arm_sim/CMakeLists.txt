@@ -1,7 +1,7 @@
 # mrac-arm-sim as a real process on CAN-ETH over loopback, driven by a plain test client
 # (libs/can + libs/drive codecs, not the gateway); the core alone in arm_sim_core_test.
 if(TARGET mrac_arm_sim AND TARGET mrac_arm_sim_core)
-  mrac_add_executable(arm_sim_client SOURCES arm_sim_client.cpp DEPS mrac_can mrac_drive CLI11::CLI11)
+  mrac_add_executable(arm_sim_client SOURCES arm_sim_client.cpp DEPS mrac_can mrac_drive mrac_service)
   mrac_add_test(arm_sim_core_test SOURCES arm_sim_core_test.cpp
     DEPS mrac_arm_sim_core mrac_config_arm mrac_config_drive)
   mrac_add_test(count_bursts_test SOURCES count_bursts_test.cpp DEPS mrac_arm_sim_core)

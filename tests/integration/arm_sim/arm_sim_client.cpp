@@ -33,6 +33,8 @@
 #include "mrac/drive/drive_proxy.hpp"
 #include "mrac/drive/pdo.hpp"
 #include "mrac/drive/sdo_client.hpp"
+#include "mrac/service/cli_checks.hpp"
+#include "mrac/service/options.hpp"
 
 namespace {
 
@@ -577,17 +579,19 @@ int main(int argc, char** argv) {
   double timeout_s = 60.0;
   app.add_option("--mode", mode)->check(CLI::IsMember({"e2e", "heartbeat", "fuzz", "observe"}));
   app.add_option("--bus", bus_uri)->required();
-  app.add_option("--volts", volts);
-  app.add_option("--cycles", cycles);
+  app.add_option("--volts", volts)->check(mrac::service::finite_range(-10.0, 10.0));
+  app.add_option("--cycles", cycles)->check(CLI::Range(1, 10'000'000));
   app.add_option("--csv", csv);
-  app.add_option("--consumer-ms", consumer_ms);
-  app.add_option("--producer-ms", producer_ms);
-  app.add_option("--period-ms", period_ms);
-  app.add_option("--observe-ms", observe_ms);
+  app.add_option("--consumer-ms", consumer_ms)->check(CLI::Range(1, 65535));
+  app.add_option("--producer-ms", producer_ms)->check(CLI::Range(1, 65535));
+  app.add_option("--period-ms", period_ms)->check(CLI::Range(1, 10'000));
+  app.add_option("--observe-ms", observe_ms)->check(CLI::Range(0, 600'000));
   app.add_option("--seed", seed);
-  app.add_option("--count", count);
-  app.add_option("--timeout-s", timeout_s);
-  CLI11_PARSE(app, argc, argv);
+  app.add_option("--count", count)->check(CLI::Range(1, 100'000'000));
+  app.add_option("--timeout-s", timeout_s)->check(mrac::service::finite_range(1.0, 3600.0));
+  if (const int code = mrac::service::parse_cli(app, argc, argv); code >= 0) {
+    return code;
+  }
   alarm(static_cast<unsigned>(timeout_s));  // bounded whatever happens
   auto uri = can::parse_bus_uri(bus_uri);
   auto bus = can::open_bus(bus_uri);

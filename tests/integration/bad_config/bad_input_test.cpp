@@ -114,9 +114,10 @@ std::vector<NumericOption> all_numeric_options() {
       options_of("mrac-move", {"--speed"}, {"--goal", "0,0,0,0", "--domain", "231"}),
       options_of("mrac-move", {"--duration"}, {"--sine", "T=20", "--domain", "231"}),
       options_of("mrac-bench-loop", {"--duration", "--baseline-s", "--warmup-s"}, {}),
-      // test tools (fault_pub and arm_sim_client are not listed yet: see issue 11 item 9)
+      // test tools (fault_pub is not listed yet: see issue 11 item 9)
       options_of("dds_peer", {"--rate-hz", "--timeout-s"}, {"--role", "pub", "--domain", "231"}),
       options_of("tools_topic_pub", {"--rate-hz", "--position-deg"}),
+      options_of("arm_sim_client", {"--volts", "--timeout-s"}, {"--bus", "caneth:1@127.0.0.1:2"}),
   };
   std::vector<NumericOption> all;
   for (const auto& table : tables) {
