@@ -14,6 +14,9 @@ mrac_add_test(restart_test SOURCES restart_test.cpp
   DEPS mrac_fault_test_support mrac_common LABELS integration fault fault_system TIMEOUT 300 RUN_SERIAL)
 mrac_add_test(bad_bus_test SOURCES bad_bus_test.cpp
   DEPS mrac_fault_test_support mrac_common LABELS integration fault fault_system TIMEOUT 300 RUN_SERIAL)
+mrac_add_test(caneth_probe_test SOURCES caneth_probe_test.cpp
+  DEPS mrac_fault_test_support mrac_common mrac_can mrac_drive
+  LABELS integration fault fault_system TIMEOUT 300 RUN_SERIAL)
 
 # The bad-data publisher (a copy of tools_topic_pub's approach, one bad case at a time).
 mrac_add_executable(fault_pub SOURCES fault_pub.cpp DEPS mrac_service_dds)
