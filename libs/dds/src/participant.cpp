@@ -1,10 +1,9 @@
 #include "mrac/dds/participant.hpp"
 
 #include <cstdlib>
-#include <fstream>
-
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fstream>
 
 #include "mrac/dds/joint_filter.hpp"
 #include "user_data_locator.hpp"
@@ -74,6 +73,13 @@ Result<std::unique_ptr<Participant>> Participant::create(ParticipantConfig confi
       } else {
         raw->names_.erase(p.guid_prefix_bytes);
       }
+      const std::uint64_t key = participant_key(p.guid_prefix_bytes.data());
+      raw->known_.update(key, p.alive);
+      for (const auto& watched : raw->watched_) {
+        if (watched->name() == p.name) {
+          watched->update(key, p.alive);
+        }
+      }
     }
     if (raw->config_.on_participant_discovered) {
       raw->config_.on_participant_discovered(p);
@@ -117,7 +123,8 @@ Result<fdds::Topic*> Participant::topic(const std::string& name, fdds::TypeSuppo
   if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
     return fail("cannot register DDS type '" + type.get_type_name() + "'");
   }
-  fdds::Topic* topic = participant_->create_topic(name, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  fdds::Topic* topic =
+      participant_->create_topic(name, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
   if (topic == nullptr) {
     return fail("cannot create DDS topic '" + name + "'");
   }
@@ -214,6 +221,22 @@ std::string Participant::participant_name(const std::array<std::uint8_t, 12>& gu
   std::lock_guard lock(names_mutex_);
   const auto it = names_.find(guid_prefix);
   return it == names_.end() ? std::string() : it->second;
+}
+
+const NamedPeers& Participant::watch_name(const std::string& name) {
+  std::lock_guard lock(names_mutex_);
+  for (const auto& watched : watched_) {
+    if (watched->name() == name) {
+      return *watched;
+    }
+  }
+  auto& peers = *watched_.emplace_back(std::make_unique<NamedPeers>(name));
+  for (const auto& [prefix, known] : names_) {
+    if (known == name) {
+      peers.update(participant_key(prefix.data()), true);
+    }
+  }
+  return peers;
 }
 
 std::vector<AnnouncedLocator> Participant::announced_locators() const {

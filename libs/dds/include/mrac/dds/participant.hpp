@@ -4,6 +4,12 @@
 /// back silently to its builtin transports, multicast included.
 #include <array>
 #include <cstdint>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/ContentFilteredTopic.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
 #include <functional>
 #include <map>
 #include <memory>
@@ -11,15 +17,9 @@
 #include <string>
 #include <vector>
 
-#include <fastdds/dds/domain/DomainParticipant.hpp>
-#include <fastdds/dds/publisher/Publisher.hpp>
-#include <fastdds/dds/subscriber/Subscriber.hpp>
-#include <fastdds/dds/topic/ContentFilteredTopic.hpp>
-#include <fastdds/dds/topic/Topic.hpp>
-#include <fastdds/dds/topic/TypeSupport.hpp>
-
 #include "mrac/common/error.hpp"
 #include "mrac/dds/discovery.hpp"
+#include "mrac/dds/named_peers.hpp"
 #include "mrac/dds/qos.hpp"
 
 namespace mrac::dds {
@@ -28,9 +28,9 @@ inline constexpr const char* kParticipantProfile = "mrac_participant";
 inline constexpr std::uint32_t kMaxDomainId = 232;
 
 struct ParticipantConfig {
-  std::string profile_file;   ///< DDS XML profile, e.g. deploy/dds/loopback.xml
+  std::string profile_file;  ///< DDS XML profile, e.g. deploy/dds/loopback.xml
   std::uint32_t domain_id = 0;
-  std::string name;           ///< participant name seen by monitors, e.g. "mrac-joint-2"
+  std::string name;  ///< participant name seen by monitors, e.g. "mrac-joint-2"
   /// Called from a Fast DDS thread for every participant discovered (not our own).
   std::function<void(const DiscoveredParticipant&)> on_participant_discovered;
 };
@@ -44,7 +44,7 @@ class Participant {
 
   /// The topic `name` of `TypeSupport` (registered once per participant).
   Result<eprosima::fastdds::dds::Topic*> topic(const std::string& name,
-                                                eprosima::fastdds::dds::TypeSupport type);
+                                               eprosima::fastdds::dds::TypeSupport type);
 
   /// A content-filtered view of `topic_name`: the reader then sees only the matching samples.
   /// `filter_class` empty is Fast DDS's SQL filter (needs a TypeObject, which our types do not
@@ -68,6 +68,13 @@ class Participant {
   /// The name of a discovered (alive) participant by its GUID prefix, or "" when unknown.
   std::string participant_name(const std::array<std::uint8_t, 12>& guid_prefix) const;
 
+  /// The alive participants named `name`, kept up to date by discovery (including those
+  /// discovered before this call). Set-up; the result lives as long as this participant.
+  const NamedPeers& watch_name(const std::string& name);
+  /// Every alive participant discovered so far, whatever its name: a sample whose writer is
+  /// not in it came before its participant's discovery was reported (a race at start-up).
+  const NamedPeers& known_peers() const noexcept { return known_; }
+
   /// Locators this participant announces (metatraffic and default, unicast and multicast).
   std::vector<AnnouncedLocator> announced_locators() const;
 
@@ -86,6 +93,8 @@ class Participant {
   std::map<std::string, eprosima::fastdds::dds::Subscriber*> partition_subscribers_;
   mutable std::mutex names_mutex_;  // discovery thread vs. set-up/CLI readers
   std::map<std::array<std::uint8_t, 12>, std::string> names_;
+  std::vector<std::unique_ptr<NamedPeers>> watched_;  // guarded by names_mutex_
+  NamedPeers known_{""};
 };
 
 }  // namespace mrac::dds

@@ -4,14 +4,13 @@
 #include <atomic>
 #include <cstdint>
 #include <cstring>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <functional>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <fastdds/dds/subscriber/DataReader.hpp>
-#include <fastdds/dds/subscriber/DataReaderListener.hpp>
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
 
 #include "mrac/dds/joint_filter.hpp"
 #include "mrac/dds/participant.hpp"
@@ -21,10 +20,11 @@ namespace mrac::dds {
 
 /// Per-sample metadata in plain types.
 struct SampleMeta {
-  std::int64_t source_stamp_ns = 0;     ///< writer's source timestamp
-  std::int64_t reception_stamp_ns = 0;  ///< when Fast DDS received it
-  std::uint64_t writer_id = 0;          ///< stable per writer (hash of its GUID)
-  std::int64_t writer_sequence = 0;     ///< the writer's RTPS sequence number
+  std::int64_t source_stamp_ns = 0;      ///< writer's source timestamp
+  std::int64_t reception_stamp_ns = 0;   ///< when Fast DDS received it
+  std::uint64_t writer_id = 0;           ///< stable per writer (hash of its GUID)
+  std::uint64_t writer_participant = 0;  ///< the writer's participant (participant_key)
+  std::int64_t writer_sequence = 0;      ///< the writer's RTPS sequence number
 };
 
 struct SubscriberStats {
@@ -34,6 +34,7 @@ struct SubscriberStats {
   std::int32_t alive_writers = 0;
   std::int32_t not_alive_writers = 0;
   std::int32_t matched = 0;
+  std::uint64_t samples_lost = 0;  ///< Fast DDS's sample-lost status: total_count
 };
 
 template <class T>
@@ -62,10 +63,9 @@ inline ContentFilter joint_filter(int joint_id) {
 template <class T>
 class Subscriber {
  public:
-  static Result<std::unique_ptr<Subscriber>> create(Participant& participant, const TopicQos& qos,
-                                                    SubscriberCallbacks<T> callbacks,
-                                                    const ContentFilter& filter = {},
-                                                    std::string topic_name = TopicTraits<T>::kName) {
+  static Result<std::unique_ptr<Subscriber>> create(
+      Participant& participant, const TopicQos& qos, SubscriberCallbacks<T> callbacks,
+      const ContentFilter& filter = {}, std::string topic_name = TopicTraits<T>::kName) {
     eprosima::fastdds::dds::TypeSupport type(new typename TopicTraits<T>::PubSubType());
     Result<eprosima::fastdds::dds::TopicDescription*> topic = fail("no topic");
     if (filter.expression.empty()) {
@@ -109,8 +109,8 @@ class Subscriber {
 
   SubscriberStats stats() const noexcept {
     const auto& l = listener_;
-    return {l.samples.load(), l.deadline_raw.load(), l.deadline_events.load(),
-            l.alive.load(),   l.not_alive.load(),    l.matched.load()};
+    return {l.samples.load(),   l.deadline_raw.load(), l.deadline_events.load(), l.alive.load(),
+            l.not_alive.load(), l.matched.load(),      l.samples_lost.load()};
   }
 
  private:
@@ -157,9 +157,15 @@ class Subscriber {
       }
     }
 
-    void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
-                                 const eprosima::fastdds::dds::SubscriptionMatchedStatus& s) override {
+    void on_subscription_matched(
+        eprosima::fastdds::dds::DataReader*,
+        const eprosima::fastdds::dds::SubscriptionMatchedStatus& s) override {
       matched.store(s.current_count);
+    }
+
+    void on_sample_lost(eprosima::fastdds::dds::DataReader*,
+                        const eprosima::fastdds::dds::SampleLostStatus& s) override {
+      samples_lost.store(static_cast<std::uint64_t>(s.total_count), std::memory_order_relaxed);
     }
 
     static SampleMeta meta_of(const eprosima::fastdds::dds::SampleInfo& info) {
@@ -171,7 +177,9 @@ class Subscriber {
       std::memcpy(&a, info.publication_handle.value, 8);
       std::memcpy(&b, info.publication_handle.value + 8, 8);
       meta.writer_id = a ^ (b * 0x9E3779B97F4A7C15ULL);
-      meta.writer_sequence = static_cast<std::int64_t>(info.sample_identity.sequence_number().to64long());
+      meta.writer_participant = participant_key(info.publication_handle.value);
+      meta.writer_sequence =
+          static_cast<std::int64_t>(info.sample_identity.sequence_number().to64long());
       return meta;
     }
 
@@ -185,6 +193,7 @@ class Subscriber {
     std::atomic<std::int32_t> alive{0};
     std::atomic<std::int32_t> not_alive{0};
     std::atomic<std::int32_t> matched{0};
+    std::atomic<std::uint64_t> samples_lost{0};
   };
 
   Subscriber(eprosima::fastdds::dds::Subscriber* entity, SubscriberCallbacks<T> callbacks)
