@@ -176,4 +176,20 @@ DecodeStatus decode_packed_tpdo(const CanFrame& frame, std::uint8_t node_id,
   return status;
 }
 
+std::span<const PdoMappingObject> pdo_mapping_objects(Mapping mapping) noexcept {
+  static constexpr std::array<PdoMappingObject, 3> kDefault = {{
+      {0x1600, 2, {0x60400010, 0x20100010}},
+      {0x1A00, 3, {0x60410010, 0x60640020, 0x20110010}},
+      {0x1A01, 2, {0x606C0020, 0x60780010}},
+  }};
+  static constexpr std::array<PdoMappingObject, 2> kPacked = {{
+      {0x1600, 1, {0x60400010}},
+      {0x1A00, 3, {0x60410010, 0x60640020, 0x20120010}},
+  }};
+  if (mapping == Mapping::kPacked) {
+    return kPacked;
+  }
+  return kDefault;
+}
+
 }  // namespace mrac::drive

@@ -1,4 +1,6 @@
 // The object dictionary a simulated drive serves over expedited SDO.
+#include <array>
+
 #include "mrac/drive/simulated_drive.hpp"
 
 namespace mrac::drive {
@@ -13,8 +15,31 @@ struct ObjectInfo {
   Access access = Access::kReadOnly;
 };
 
+const PdoMappingObject* mapping_object(Mapping mapping, std::uint16_t index) {
+  for (const auto& object : pdo_mapping_objects(mapping)) {
+    if (object.index == index) {
+      return &object;
+    }
+  }
+  return nullptr;
+}
+
+SdoAbortCode find_mapping(Mapping mapping, std::uint16_t index, std::uint8_t sub_index,
+                          ObjectInfo& info) {
+  const PdoMappingObject* object = mapping_object(mapping, index);
+  if (object == nullptr) {
+    return SdoAbortCode::kNoObject;
+  }
+  if (sub_index > object->count) {
+    return SdoAbortCode::kNoSubIndex;
+  }
+  info = {sub_index == 0 ? std::uint8_t{1} : std::uint8_t{4}, Access::kReadOnly};
+  return SdoAbortCode::kNone;
+}
+
 // The entry at index/sub-index, or an abort code for a missing object or sub-index.
-SdoAbortCode find_object(std::uint16_t index, std::uint8_t sub_index, ObjectInfo& info) {
+SdoAbortCode find_object(Mapping mapping, std::uint16_t index, std::uint8_t sub_index,
+                         ObjectInfo& info) {
   switch (index) {
     case 0x1016:
       if (sub_index == 0) {
@@ -26,6 +51,13 @@ SdoAbortCode find_object(std::uint16_t index, std::uint8_t sub_index, ObjectInfo
         return SdoAbortCode::kNone;
       }
       return SdoAbortCode::kNoSubIndex;
+    case 0x1018:
+      info = {sub_index == 0 ? std::uint8_t{1} : std::uint8_t{4}, Access::kReadOnly};
+      return sub_index <= 4 ? SdoAbortCode::kNone : SdoAbortCode::kNoSubIndex;
+    case 0x1600:
+    case 0x1A00:
+    case 0x1A01:
+      return find_mapping(mapping, index, sub_index, info);
     case 0x1017:
     case 0x6041:
     case 0x2000:
@@ -61,12 +93,27 @@ SdoAbortCode SimulatedDrive::read_object(std::uint16_t index, std::uint8_t sub_i
                                          std::uint32_t& value,
                                          std::uint8_t& size_bytes) const noexcept {
   ObjectInfo info;
-  if (const SdoAbortCode abort = find_object(index, sub_index, info);
+  if (const SdoAbortCode abort = find_object(config_.mapping, index, sub_index, info);
       abort != SdoAbortCode::kNone) {
     return abort;
   }
   size_bytes = info.size_bytes;
   switch (index) {
+    case 0x1018: {
+      const std::uint32_t serial =
+          config_.serial_number != 0 ? config_.serial_number : 0x10000U + config_.node_id;
+      const std::array<std::uint32_t, 5> identity = {4, kSimVendorId, kSimProductCode,
+                                                     config_.revision_number, serial};
+      value = identity[sub_index];
+      break;
+    }
+    case 0x1600:
+    case 0x1A00:
+    case 0x1A01: {
+      const PdoMappingObject& object = *mapping_object(config_.mapping, index);
+      value = sub_index == 0 ? object.count : object.entries[sub_index - 1U];
+      break;
+    }
     case 0x1016:
       value = sub_index == 0 ? 1U : consumer_heartbeat_;
       break;
@@ -98,7 +145,7 @@ SdoAbortCode SimulatedDrive::write_object(std::uint16_t index, std::uint8_t sub_
                                           std::uint32_t value, std::uint8_t size_bytes,
                                           std::int64_t now_ns) noexcept {
   ObjectInfo info;
-  if (const SdoAbortCode abort = find_object(index, sub_index, info);
+  if (const SdoAbortCode abort = find_object(config_.mapping, index, sub_index, info);
       abort != SdoAbortCode::kNone) {
     return abort;
   }

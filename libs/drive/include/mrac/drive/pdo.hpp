@@ -12,6 +12,7 @@
 ///   TPDO1 0x180+n (DLC 8): statusword u16, position i32 counts, velocity i16 in 8 counts/s
 #include <array>
 #include <cstdint>
+#include <span>
 
 #include "mrac/drive/cia301.hpp"
 
@@ -25,6 +26,23 @@ inline constexpr std::uint32_t kPackedRpdoCobId = kRpdo1Base;  // 0x200: no node
 inline constexpr std::int16_t kMaxVoltage_mV = 5000;
 /// Packed TPDO velocity: one LSB is this many counts/s; saturates at +-32767 LSB.
 inline constexpr std::int32_t kPackedVelocityLsb_counts_s = 8;
+
+/// One PDO mapping object of a drive's object dictionary: RPDO1 (0x1600), TPDO1 (0x1A00) or
+/// TPDO2 (0x1A01). Sub-index 0 is the entry count; each entry is CiA 301's
+/// index << 16 | sub-index << 8 | bit length. Manufacturer objects: 0x2010 target voltage mV,
+/// 0x2011 applied voltage mV, 0x2012 packed velocity (kPackedVelocityLsb_counts_s).
+struct PdoMappingObject {
+  std::uint16_t index = 0;
+  std::uint8_t count = 0;
+  std::array<std::uint32_t, 4> entries{};
+};
+
+/// The mapping objects of `mapping`, as the drives hold them and the gateway audits them.
+std::span<const PdoMappingObject> pdo_mapping_objects(Mapping mapping) noexcept;
+
+/// Identity (0x1018) of the simulated drives: vendor id (sub 1) and product code (sub 2).
+inline constexpr std::uint32_t kSimVendorId = 0x004D5241;  // "MRA"
+inline constexpr std::uint32_t kSimProductCode = 0x00000402;
 
 /// Rounds and clamps a voltage command to the +-5000 mV wire range.
 std::int16_t voltage_to_mv(double voltage_v) noexcept;

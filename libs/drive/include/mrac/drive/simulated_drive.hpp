@@ -33,6 +33,9 @@ struct SimulatedDriveConfig {
   std::int32_t position_max_counts = std::numeric_limits<std::int32_t>::max();
   /// The motor's current limit. A current of at least 99 % of it counts as "at the limit".
   double current_limit_a = 1.0;
+  /// Identity 0x1018: revision (sub 3) and serial number (sub 4); 0 = derived from the node id.
+  std::uint32_t revision_number = 1;
+  std::uint32_t serial_number = 0;
 };
 
 /// What the joint's sensors and motor show, sampled by the simulator.
