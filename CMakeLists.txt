@@ -26,7 +26,7 @@ endif()
 set(MRAC_SUBDIRS
   idl
   libs/common libs/control libs/sim libs/can libs/drive libs/config libs/experiment libs/rt libs/dds
-  libs/planning libs/safety libs/launch
+  libs/planning libs/safety libs/gateway libs/launch
   services
   tests
 )

@@ -48,6 +48,20 @@ const char* to_string(Reason reason) noexcept {
       return "bus fault";
     case Reason::kGatewayStopped:
       return "gateway stopped the arm";
+    case Reason::kDriveParameter:
+      return "drive parameter changed";
+    case Reason::kAnotherMaster:
+      return "another master on the bus";
+    case Reason::kDriveRebooted:
+      return "drive rebooted or replaced";
+    case Reason::kForeignSafetyWriter:
+      return "SafetyState from a writer that is not the supervisor";
+    case Reason::kSecondController:
+      return "a second controller for the joint";
+    case Reason::kSupervisorRestarted:
+      return "supervisor restarted";
+    case Reason::kDriveLeftOperation:
+      return "drive left Operation enabled";
   }
   return "unknown";
 }

@@ -1,5 +1,6 @@
 #include "mrac/safety/supervisor.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -71,6 +72,19 @@ void Supervisor::on_joint_state(const JointStateInput& in, std::int64_t now_ns) 
           joint_text(in.joint_id, "quick-stopped by the gateway (late commands)"), now_ns);
     return;
   }
+  // Whatever the cause, a drive that leaves Operation enabled while RUNNING is a fault: the
+  // following-error check of that joint cannot work any more.
+  if (verdict_.state == SafetyStateId::kRunning) {
+    if (w.enabled) {
+      w.enabled_in_run = true;
+    } else if (w.enabled_in_run) {
+      raise(Reason::kDriveLeftOperation, in.joint_id,
+            joint_text(in.joint_id, "drive left Operation enabled (state " +
+                                        std::to_string(in.drive_state) + ")"),
+            now_ns);
+      return;
+    }
+  }
   if (in.position_rad < lim.min_position_rad || in.position_rad > lim.max_position_rad) {
     raise(Reason::kPositionLimit, in.joint_id,
           joint_text(in.joint_id, "position " + number(in.position_rad) + " rad outside [" +
@@ -86,8 +100,8 @@ void Supervisor::on_joint_state(const JointStateInput& in, std::int64_t now_ns) 
           now_ns);
     return;
   }
-  if (verdict_.state == SafetyStateId::kRunning && w.enabled && in.all_enabled &&
-      w.have_setpoint) {
+  // Per joint: one disabled drive never pauses the check of the others.
+  if (verdict_.state == SafetyStateId::kRunning && w.enabled && w.have_setpoint) {
     const double error = in.position_rad - w.setpoint_rad;
     if (std::abs(error) > config_.max_following_error_rad) {
       raise(Reason::kFollowingError, in.joint_id,
@@ -139,6 +153,37 @@ void Supervisor::on_drive_fault(int joint_id, std::uint16_t emcy_code, std::int6
   raise(Reason::kDriveFault, joint_id, joint_text(joint_id, text.str()), now_ns);
 }
 
+void Supervisor::on_gateway_latch(const GatewayLatch& latch, std::int64_t now_ns) {
+  const bool first = !gateway_reported_;
+  gateway_reported_ = true;
+  // A report sent before the gateway saw the last reset still carries the old fault.
+  const bool settling = reset_at_ns_ >= 0 && now_ns - reset_at_ns_ < config_.gateway_latch_grace_ns;
+  if (latch.fault != Reason::kNone && !settling) {
+    raise(latch.fault, latch.joint,
+          "gateway: " + (latch.joint == 0 ? std::string(to_string(latch.fault))
+                                          : joint_text(latch.joint, to_string(latch.fault))),
+          now_ns);
+    return;
+  }
+  if (first && latch.latched &&
+      (verdict_.state == SafetyStateId::kInit || verdict_.state == SafetyStateId::kReady)) {
+    enter(SafetyStateId::kStopped, config_.fault_category, Reason::kSupervisorRestarted, 0,
+          "supervisor restarted while the gateway held a stop: reset to run", now_ns);
+    return;
+  }
+  if (!latch.latched || verdict_.state != SafetyStateId::kRunning) {
+    gateway_latched_since_ns_ = -1;
+    return;
+  }
+  if (gateway_latched_since_ns_ < 0) {
+    gateway_latched_since_ns_ = std::max(now_ns, entered_ns_);
+  }
+  if (now_ns - gateway_latched_since_ns_ > config_.gateway_latch_grace_ns) {
+    raise(Reason::kGatewayStopped, 0, "gateway holds its stop while RUNNING (no reset seen)",
+          now_ns);
+  }
+}
+
 void Supervisor::request_stop(StopCategory category, std::int64_t now_ns) {
   if (verdict_.state == SafetyStateId::kFault || verdict_.state == SafetyStateId::kStopped) {
     return;
@@ -154,6 +199,7 @@ void Supervisor::request_reset(std::int64_t now_ns) {
     w.drive_fault = false;
     w.saturated_since_ns = -1;
   }
+  reset_at_ns_ = now_ns;
   enter(SafetyStateId::kReady, StopCategory::kNone, Reason::kNone, 0, "reset", now_ns);
 }
 
@@ -223,6 +269,12 @@ void Supervisor::enter(SafetyStateId state, StopCategory category, Reason reason
   verdict_.text = std::move(text);
   entered_ns_ = now_ns;
   ++changes_;
+  if (state == SafetyStateId::kRunning) {
+    for (auto& w : watch_) {
+      w.enabled_in_run = false;
+    }
+    gateway_latched_since_ns_ = -1;
+  }
 }
 
 bool Supervisor::all_alive(std::int64_t now_ns, Reason* why, int* joint) const {

@@ -186,5 +186,84 @@ TEST(Supervisor, ChangesCountEveryTransition) {
   EXPECT_EQ(s.changes(), before + 2);
 }
 
+TEST(Supervisor, ADriveThatLeavesOperationEnabledWhileRunningFaults) {
+  auto s = running();
+  healthy_cycle(s, 30 * kMs);  // every drive seen enabled in this RUNNING
+  s.on_joint_state({2, 2, 0, 0, 0, 2 /* switched on */, false}, 40 * kMs);
+  EXPECT_EQ(s.verdict().state, SafetyStateId::kFault);
+  EXPECT_EQ(s.verdict().reason, Reason::kDriveLeftOperation);
+  EXPECT_EQ(s.verdict().offending_joint, 2);
+}
+
+TEST(Supervisor, ADriveNotYetEnabledAfterRunningStartsIsNotAFault) {
+  auto s = running();
+  healthy_cycle(s, 30 * kMs, 2 /* switched on: not enabled yet */);
+  EXPECT_EQ(s.verdict().state, SafetyStateId::kRunning);
+}
+
+TEST(Supervisor, TheFollowingErrorIsCheckedPerJointWhileAnotherDriveIsDisabled) {
+  auto s = running();
+  for (int j = 1; j <= 4; ++j) {
+    s.on_setpoint(j, 0.0, 0.0, 0.0, 30 * kMs);
+  }
+  // Joint 1 far off its setpoint while "not all drives enabled" (flag bit 1 clear).
+  s.on_joint_state({1, 2, 0.5, 0, 0, 4, false}, 30 * kMs);
+  EXPECT_EQ(s.verdict().reason, Reason::kFollowingError);
+  EXPECT_EQ(s.verdict().offending_joint, 1);
+}
+
+TEST(Supervisor, StartsStoppedWhenTheGatewayAlreadyHoldsAStop) {
+  Supervisor s(config());
+  s.on_gateway_latch({.latched = true}, 5 * kMs);
+  EXPECT_EQ(s.verdict().state, SafetyStateId::kStopped);
+  EXPECT_EQ(s.verdict().reason, Reason::kSupervisorRestarted);
+  healthy_cycle(s, 10 * kMs);
+  healthy_cycle(s, 20 * kMs);
+  EXPECT_EQ(s.verdict().state, SafetyStateId::kStopped) << "RUNNING without a reset";
+  s.request_reset(30 * kMs);
+  healthy_cycle(s, 40 * kMs);
+  EXPECT_EQ(s.verdict().state, SafetyStateId::kRunning);
+}
+
+TEST(Supervisor, AFreshSystemWithAnUnlatchedGatewayRuns) {
+  Supervisor s(config());
+  s.on_gateway_latch({.latched = false}, 5 * kMs);
+  healthy_cycle(s, 10 * kMs);
+  healthy_cycle(s, 20 * kMs);
+  EXPECT_EQ(s.verdict().state, SafetyStateId::kRunning);
+  // Later reports of a latched gateway (after a reset) are not a restart.
+  s.on_gateway_latch({.latched = true}, 25 * kMs);
+  EXPECT_EQ(s.verdict().state, SafetyStateId::kRunning);
+}
+
+TEST(Supervisor, TheGatewaysOwnFaultIsAFaultWithItsCode) {
+  auto s = running();
+  s.on_gateway_latch({.latched = true, .fault = Reason::kSecondController, .joint = 3}, 30 * kMs);
+  EXPECT_EQ(s.verdict().state, SafetyStateId::kFault);
+  EXPECT_EQ(s.verdict().reason, Reason::kSecondController);
+  EXPECT_EQ(s.verdict().offending_joint, 3);
+}
+
+TEST(Supervisor, AGatewayThatStaysLatchedWhileRunningIsAFaultAfterTheGrace) {
+  auto s = running();
+  s.on_gateway_latch({.latched = false}, 21 * kMs);
+  s.on_gateway_latch({.latched = true}, 100 * kMs);
+  healthy_cycle(s, 110 * kMs);
+  EXPECT_EQ(s.verdict().state, SafetyStateId::kRunning) << "within the grace";
+  s.on_gateway_latch({.latched = true}, 700 * kMs);
+  EXPECT_EQ(s.verdict().state, SafetyStateId::kFault);
+  EXPECT_EQ(s.verdict().reason, Reason::kGatewayStopped);
+}
+
+TEST(Supervisor, AGatewayFaultReportedJustAfterAResetIsTheOldOne) {
+  auto s = running();
+  s.request_stop(StopCategory::kCat1, 30 * kMs);
+  healthy_cycle(s, 40 * kMs, 2);  // drives disabled: STOPPED
+  ASSERT_EQ(s.verdict().state, SafetyStateId::kStopped);
+  s.request_reset(50 * kMs);
+  s.on_gateway_latch({.latched = true, .fault = Reason::kForeignSafetyWriter}, 60 * kMs);
+  EXPECT_NE(s.verdict().state, SafetyStateId::kFault);
+}
+
 }  // namespace
 }  // namespace mrac::safety

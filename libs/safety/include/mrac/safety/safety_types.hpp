@@ -31,6 +31,13 @@ enum class Reason : std::uint32_t {
   kDriveFault = 10,
   kBusFault = 11,
   kGatewayStopped = 12,
+  kDriveParameter = 13,       ///< a safety-relevant drive parameter read back wrong
+  kAnotherMaster = 14,        ///< an RPDO or SDO request on the bus that the gateway did not send
+  kDriveRebooted = 15,        ///< a drive's boot-up, heartbeat state or identity changed
+  kForeignSafetyWriter = 16,  ///< SafetyState from a writer that is not the supervisor
+  kSecondController = 17,     ///< two live controllers for one joint
+  kSupervisorRestarted = 18,  ///< the supervisor started while the gateway held a stop
+  kDriveLeftOperation = 19,   ///< a drive left Operation enabled while RUNNING
 };
 
 const char* to_string(SafetyStateId state) noexcept;

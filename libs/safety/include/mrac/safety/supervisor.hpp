@@ -19,12 +19,22 @@ struct JointLimits {
 
 struct SupervisorConfig {
   std::array<JointLimits, kJointCount> limits{};
-  double max_following_error_rad = 0.0873;  ///< 5 deg
+  double max_following_error_rad = 0.0873;       ///< 5 deg
   std::int64_t silence_timeout_ns = 50'000'000;  ///< a loop writer silent this long is dead
   std::int64_t saturation_timeout_ns = 2'000'000'000;
   std::int64_t stop_timeout_ns = 3'000'000'000;  ///< STOPPING -> STOPPED at the latest
   bool auto_run = true;  ///< READY -> RUNNING without a command (after INIT or a reset)
   StopCategory fault_category = StopCategory::kCat1;
+  /// RUNNING while the gateway still holds its stop this long is a fault (kGatewayStopped):
+  /// the gateway did not see the reset.
+  std::int64_t gateway_latch_grace_ns = 500'000'000;
+};
+
+/// What the gateway reports of its own stop latch (GatewayStatus).
+struct GatewayLatch {
+  bool latched = false;
+  Reason fault = Reason::kNone;  ///< the gateway's own fault, if any
+  int joint = 0;
 };
 
 struct JointStateInput {
@@ -53,6 +63,10 @@ class Supervisor {
   void on_command(int joint_id, double voltage_v, bool saturated, std::int64_t now_ns);
   /// A drive fault seen by the gateway (EMCY code or fault statusword) on `joint_id`.
   void on_drive_fault(int joint_id, std::uint16_t emcy_code, std::int64_t now_ns);
+  /// The gateway's latch. The first report after this supervisor started tells whether it
+  /// started into a running system: a latched gateway means a restart, so the supervisor
+  /// holds STOPPED until a reset instead of going RUNNING by itself.
+  void on_gateway_latch(const GatewayLatch& latch, std::int64_t now_ns);
   void request_stop(StopCategory category, std::int64_t now_ns);
   void request_reset(std::int64_t now_ns);
   /// Evaluates the timers (silence, saturation, stop completion). Call periodically.
@@ -67,11 +81,12 @@ class Supervisor {
     std::int64_t state_ns = -1, setpoint_ns = -1, command_ns = -1, saturated_since_ns = -1;
     double position_rad = 0, velocity_rad_s = 0, setpoint_rad = 0;
     bool have_setpoint = false, enabled = false, drive_fault = false, drive_known = false;
+    bool enabled_in_run = false;  ///< reached Operation enabled since RUNNING was entered
   };
 
   void raise(Reason reason, int joint_id, const std::string& text, std::int64_t now_ns);
-  void enter(SafetyStateId state, StopCategory category, Reason reason, int joint,
-             std::string text, std::int64_t now_ns);
+  void enter(SafetyStateId state, StopCategory category, Reason reason, int joint, std::string text,
+             std::int64_t now_ns);
   bool all_alive(std::int64_t now_ns, Reason* why, int* joint) const;
   bool any_enabled() const;
 
@@ -81,6 +96,9 @@ class Supervisor {
   std::uint64_t changes_ = 0;
   std::int64_t entered_ns_ = 0;
   bool fault_pending_ = false;  ///< FAULT entered while the stop executes
+  bool gateway_reported_ = false;
+  std::int64_t gateway_latched_since_ns_ = -1;
+  std::int64_t reset_at_ns_ = -1;
 };
 
 }  // namespace mrac::safety

@@ -1,0 +1,3 @@
+mrac_add_test(safety_gate_test SOURCES safety_gate_test.cpp DEPS mrac_gateway_core LABELS unit)
+mrac_add_test(parameter_audit_test SOURCES parameter_audit_test.cpp DEPS mrac_gateway_core
+  LABELS unit)
