@@ -3,7 +3,8 @@
 namespace mrac::gateway {
 
 CommandVerdict CommandInbox::offer(std::uint32_t joint_id, std::uint64_t seq, double voltage_v,
-                                   std::uint64_t writer_id, std::int64_t now_ns) noexcept {
+                                   std::uint64_t writer_id, bool from_controller,
+                                   std::int64_t now_ns) noexcept {
   if (joint_id < 1 || joint_id > kJoints) {
     count(slots_[0], CommandVerdict::kBadJoint);
     return CommandVerdict::kBadJoint;
@@ -13,6 +14,9 @@ CommandVerdict CommandInbox::offer(std::uint32_t joint_id, std::uint64_t seq, do
     count(slot, v);
     return v;
   };
+  if (!from_controller) {
+    return reject(CommandVerdict::kForeign);
+  }
   if (!std::isfinite(voltage_v)) {
     return reject(CommandVerdict::kNonFinite);
   }
@@ -22,8 +26,10 @@ CommandVerdict CommandInbox::offer(std::uint32_t joint_id, std::uint64_t seq, do
   std::uint64_t owner = slot.owner.load(std::memory_order_relaxed);
   if (owner != writer_id) {
     const bool owner_gone =
-        owner == 0 || now_ns - slot.owner_seen_ns.load(std::memory_order_relaxed) > owner_timeout_ns_;
+        owner == 0 ||
+        now_ns - slot.owner_seen_ns.load(std::memory_order_relaxed) > owner_timeout_ns_;
     if (!owner_gone) {
+      slot.second_owner.store(true, std::memory_order_release);
       return reject(CommandVerdict::kNotOwner);
     }
     slot.owner.store(writer_id, std::memory_order_relaxed);
@@ -43,7 +49,8 @@ CommandVerdict CommandInbox::offer(std::uint32_t joint_id, std::uint64_t seq, do
   return CommandVerdict::kAccepted;
 }
 
-bool CommandInbox::take(int joint_index, std::uint64_t seq, std::int16_t& voltage_mv) const noexcept {
+bool CommandInbox::take(int joint_index, std::uint64_t seq,
+                        std::int16_t& voltage_mv) const noexcept {
   const std::uint64_t packed =
       slots_[static_cast<std::size_t>(joint_index)].packed.load(std::memory_order_acquire);
   if ((packed >> 16) != seq) {
@@ -64,7 +71,8 @@ bool CommandInbox::complete(std::uint64_t seq) const noexcept {
 
 InboxCounters CommandInbox::counters(int joint_index) const noexcept {
   const auto& c = slots_[static_cast<std::size_t>(joint_index)].counts;
-  return {c[0].load(), c[1].load(), c[2].load(), c[3].load(), c[4].load(), c[5].load(), c[6].load()};
+  return {c[0].load(), c[1].load(), c[2].load(), c[3].load(),
+          c[4].load(), c[5].load(), c[6].load(), c[7].load()};
 }
 
 }  // namespace mrac::gateway

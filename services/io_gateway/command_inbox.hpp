@@ -1,7 +1,10 @@
 #pragma once
 /// JointCommands arriving on the DDS listener thread, handed to the cycle thread lock-free:
-/// one atomic word per joint packs the answered seq and the voltage in mV. The first writer of
-/// a joint owns it; another writer is rejected while the owner is alive (issue 6).
+/// one atomic word per joint packs the answered seq and the voltage in mV. Only a writer of the
+/// joint's controller participant ("mrac-joint-N") may command joint N: any other writer is
+/// rejected and counted, never a fault. The first controller writer owns the joint; a second
+/// one while the owner is alive is a fault (second_controller()); a silent owner may be
+/// replaced (a restarted controller).
 #include <array>
 #include <atomic>
 #include <cmath>
@@ -11,11 +14,20 @@
 
 namespace mrac::gateway {
 
-enum class CommandVerdict : std::uint8_t { kAccepted, kBadJoint, kNonFinite, kOutOfRange, kNotOwner, kStale, kFuture };
+enum class CommandVerdict : std::uint8_t {
+  kAccepted,
+  kBadJoint,
+  kNonFinite,
+  kOutOfRange,
+  kNotOwner,  ///< a second controller writer while the owner is alive
+  kStale,
+  kFuture,
+  kForeign,  ///< not from the joint's controller participant
+};
 
 struct InboxCounters {
   std::uint64_t accepted = 0, bad_joint = 0, non_finite = 0, out_of_range = 0, not_owner = 0,
-                stale = 0, future = 0;
+                stale = 0, future = 0, foreign = 0;
 };
 
 class CommandInbox {
@@ -23,11 +35,14 @@ class CommandInbox {
   static constexpr int kJoints = 4;
 
   /// The cycle whose commands are awaited now.
-  void open_cycle(std::uint64_t seq) noexcept { current_seq_.store(seq, std::memory_order_release); }
+  void open_cycle(std::uint64_t seq) noexcept {
+    current_seq_.store(seq, std::memory_order_release);
+  }
 
-  /// Listener thread. Real-time: no allocation or locks.
+  /// Listener thread. `from_controller`: the writer's participant is joint `joint_id`'s
+  /// controller. Real-time: no allocation or locks.
   CommandVerdict offer(std::uint32_t joint_id, std::uint64_t seq, double voltage_v,
-                       std::uint64_t writer_id, std::int64_t now_ns) noexcept;
+                       std::uint64_t writer_id, bool from_controller, std::int64_t now_ns) noexcept;
 
   /// The command of `joint_index` for `seq`, in mV, if it arrived. Cycle thread.
   bool take(int joint_index, std::uint64_t seq, std::int16_t& voltage_mv) const noexcept;
@@ -36,6 +51,12 @@ class CommandInbox {
 
   rt::WakeSignal& signal() noexcept { return signal_; }
   InboxCounters counters(int joint_index) const noexcept;
+  /// True when a second controller writer commanded `joint_index` while its owner was alive
+  /// since the last call. Cycle thread.
+  bool take_second_controller(int joint_index) noexcept {
+    return slots_[static_cast<std::size_t>(joint_index)].second_owner.exchange(
+        false, std::memory_order_acq_rel);
+  }
   /// An owner silent this long may be replaced by a new writer (a restarted controller).
   void set_owner_timeout_ns(std::int64_t ns) noexcept { owner_timeout_ns_ = ns; }
 
@@ -44,7 +65,8 @@ class CommandInbox {
     std::atomic<std::uint64_t> packed{0};  // seq << 16 | uint16(mV)
     std::atomic<std::uint64_t> owner{0};
     std::atomic<std::int64_t> owner_seen_ns{0};
-    std::array<std::atomic<std::uint64_t>, 7> counts{};
+    std::atomic<bool> second_owner{false};
+    std::array<std::atomic<std::uint64_t>, 8> counts{};
   };
   void count(Slot& slot, CommandVerdict verdict) noexcept {
     slot.counts[static_cast<std::size_t>(verdict)].fetch_add(1, std::memory_order_relaxed);

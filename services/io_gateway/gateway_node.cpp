@@ -20,21 +20,30 @@ using drive::DriveRequest;
 using drive::DriveState;
 
 constexpr std::uint8_t kUnknownState = 255;
-constexpr std::uint8_t kSafetyRunning = 2;
-constexpr std::uint8_t kSafetyStopping = 3;
-constexpr std::uint8_t kSafetyStopped = 4;
-constexpr std::uint8_t kSafetyFault = 5;
+constexpr std::uint8_t kResetCommand = 1;  // SafetyCommand.command
+
+constexpr std::int64_t kStatusPeriod_ns = 100'000'000;      // GatewayStatus at 10 Hz
+constexpr std::int64_t kRebringUpRetry_ns = 1'000'000'000;  // a failed re-bring-up, again
 
 std::int64_t thread_cpu_ns() noexcept { return clock_ns(CLOCK_THREAD_CPUTIME_ID); }
 
 }  // namespace
 
-GatewayNode::GatewayNode(dds::Participant& participant, BusMaster& bus,
-                         const GatewayConfig& config)
+GatewayNode::GatewayNode(dds::Participant& participant, BusMaster& bus, const GatewayConfig& config)
     : participant_(participant),
       bus_(bus),
       config_(config),
-      period_ns_(static_cast<std::int64_t>(1e9 / config.rate_hz)) {
+      period_ns_(static_cast<std::int64_t>(1e9 / config.rate_hz)),
+      gate_({.safety_timeout_ns = static_cast<std::int64_t>(config.safety_timeout_s * 1e9)}) {
+  for (int i = 0; i < kDriveCount; ++i) {
+    auto& name = config_.controller_names[static_cast<std::size_t>(i)];
+    if (name.empty()) {
+      name = service::joint_process_name(i + 1);
+    }
+  }
+  if (config_.supervisor_name.empty()) {
+    config_.supervisor_name = "mrac-supervisor";
+  }
   for (int i = 0; i < kDriveCount; ++i) {
     states_[static_cast<std::size_t>(i)].joint_id(static_cast<std::uint32_t>(i + 1));
   }
@@ -55,9 +64,17 @@ Result<void> GatewayNode::configure() {
   }
   status_pub_ = std::move(*status_pub);
 
+  for (std::size_t i = 0; i < controller_peers_.size(); ++i) {
+    controller_peers_[i] = &participant_.watch_name(config_.controller_names[i]);
+  }
+  supervisor_peers_ = &participant_.watch_name(config_.supervisor_name);
+
   dds::SubscriberCallbacks<msg::JointCommand> on_command;
   on_command.on_sample = [this](const msg::JointCommand& c, const dds::SampleMeta& meta) {
-    inbox_.offer(c.joint_id(), c.seq(), c.voltage_v(), meta.writer_id, monotonic_ns());
+    const std::uint32_t j = c.joint_id();
+    const bool from_controller =
+        j >= 1 && j <= kDriveCount && controller_peers_[j - 1]->contains(meta.writer_participant);
+    inbox_.offer(j, c.seq(), c.voltage_v(), meta.writer_id, from_controller, monotonic_ns());
     // Fast DDS calls one reader's listener from one thread at a time.
     command_transit_.add(realtime_ns() - c.stamp_ns());
   };
@@ -68,10 +85,28 @@ Result<void> GatewayNode::configure() {
   command_sub_ = std::move(*command_sub);
 
   dds::SubscriberCallbacks<msg::SafetyState> on_safety;
-  on_safety.on_sample = [this](const msg::SafetyState& s, const dds::SampleMeta&) {
+  on_safety.on_sample = [this](const msg::SafetyState& s, const dds::SampleMeta& meta) {
+    const std::int64_t now = monotonic_ns();
+    if (!supervisor_peers_->contains(meta.writer_participant)) {
+      // A writer whose participant is not reported yet is not judged (start-up race).
+      if (participant_.known_peers().contains(meta.writer_participant)) {
+        foreign_safety_.fetch_add(1, std::memory_order_relaxed);
+      }
+      return;
+    }
+    // One supervisor writer at a time; a silent one may be replaced (a restarted supervisor).
+    const std::uint64_t writer = safety_writer_.load(std::memory_order_relaxed);
+    if (writer != meta.writer_id) {
+      const std::int64_t seen = safety_seen_ns_.load(std::memory_order_relaxed);
+      if (writer != 0 && now - seen <= static_cast<std::int64_t>(config_.safety_timeout_s * 1e9)) {
+        foreign_safety_.fetch_add(1, std::memory_order_relaxed);
+        return;
+      }
+      safety_writer_.store(meta.writer_id, std::memory_order_relaxed);
+    }
     safety_category_.store(s.stop_category(), std::memory_order_relaxed);
     safety_state_.store(s.state(), std::memory_order_relaxed);
-    safety_seen_ns_.store(monotonic_ns(), std::memory_order_release);
+    safety_seen_ns_.store(now, std::memory_order_release);
   };
   dds::TopicQos safety_qos{dds::QosPreset::kState, {}, {}, {}};
   auto safety_sub = dds::Subscriber<msg::SafetyState>::create(participant_, safety_qos, on_safety);
@@ -79,6 +114,25 @@ Result<void> GatewayNode::configure() {
     return std::unexpected(safety_sub.error());
   }
   safety_sub_ = std::move(*safety_sub);
+
+  // Resets: only one that the gateway itself received lifts its latched stop (SafetyGate).
+  dds::SubscriberCallbacks<msg::SafetyCommand> on_reset;
+  on_reset.on_sample = [this](const msg::SafetyCommand& c, const dds::SampleMeta&) {
+    const std::int64_t age_ns = realtime_ns() - c.stamp_ns();
+    const auto max_age_ns = static_cast<std::int64_t>(config_.reset_max_age_s * 1e9);
+    if (c.command() != kResetCommand || c.request_id() == 0 || age_ns > max_age_ns ||
+        age_ns < -max_age_ns) {
+      return;
+    }
+    reset_received_ns_.store(monotonic_ns(), std::memory_order_relaxed);
+    reset_id_.store(c.request_id(), std::memory_order_release);
+  };
+  auto reset_sub = dds::Subscriber<msg::SafetyCommand>::create(
+      participant_, {dds::QosPreset::kCommand, {}, {}, {}}, on_reset);
+  if (!reset_sub) {
+    return std::unexpected(reset_sub.error());
+  }
+  reset_sub_ = std::move(*reset_sub);
   return {};
 }
 
@@ -145,9 +199,10 @@ void GatewayNode::wait_for_peers() {
       return;
     }
     if (monotonic_ns() > deadline) {
-      spdlog::warn("only {} JointCommand writers and {} controllers' JointState readers matched "
-                   "after {} s; cycling anyway",
-                   command_sub_->stats().matched, state_readers(), config_.peer_timeout_s);
+      spdlog::warn(
+          "only {} JointCommand writers and {} controllers' JointState readers matched "
+          "after {} s; cycling anyway",
+          command_sub_->stats().matched, state_readers(), config_.peer_timeout_s);
       return;
     }
     bus_.poll();
@@ -180,23 +235,49 @@ bool GatewayNode::wait_for_commands(std::uint64_t seq, std::int64_t deadline_ns)
   return true;
 }
 
-GatewayNode::Mode GatewayNode::safety_mode(std::int64_t now_ns) noexcept {
-  const std::int64_t seen = safety_seen_ns_.load(std::memory_order_acquire);
-  if (seen == 0 || now_ns - seen > static_cast<std::int64_t>(config_.safety_timeout_s * 1e9)) {
-    return seen == 0 ? Mode::kHold : Mode::kNoSafety;
-  }
-  const std::uint8_t state = safety_state_.load(std::memory_order_relaxed);
-  const std::uint8_t category = safety_category_.load(std::memory_order_relaxed);
-  if (state == kSafetyRunning) {
-    return Mode::kRun;
-  }
-  if (state == kSafetyStopping || state == kSafetyStopped || state == kSafetyFault) {
-    if (category == 0) {
-      return Mode::kStopCat0;
+SafetyInput GatewayNode::safety_input() const noexcept {
+  SafetyInput in;
+  in.reset_id = reset_id_.load(std::memory_order_acquire);
+  in.reset_received_ns = reset_received_ns_.load(std::memory_order_relaxed);
+  in.received_ns = safety_seen_ns_.load(std::memory_order_acquire);
+  in.state = static_cast<safety::SafetyStateId>(safety_state_.load(std::memory_order_relaxed));
+  in.category = static_cast<safety::StopCategory>(safety_category_.load(std::memory_order_relaxed));
+  in.foreign_samples = foreign_safety_.load(std::memory_order_relaxed);
+  return in;
+}
+
+// The gateway's own faults: a second controller for a joint, the bus findings (drive
+// parameters, another master, a rebooted drive). Each latches a stop until a reset.
+void GatewayNode::check_faults() noexcept {
+  for (int i = 0; i < kDriveCount; ++i) {
+    if (inbox_.take_second_controller(i)) {
+      gate_.raise(safety::Reason::kSecondController, i + 1);
     }
-    return category == 2 ? Mode::kStopCat2 : Mode::kStopCat1;
   }
-  return Mode::kHold;  // INIT, READY: drives stay disabled
+  const BusFinding finding = bus_.take_finding();
+  if (finding.reason != safety::Reason::kNone) {
+    gate_.raise(finding.reason, finding.node);
+    last_finding_ = finding;
+  }
+}
+
+void GatewayNode::log_fault_once() {
+  const safety::Reason reason = gate_.fault_reason();
+  if (reason == logged_fault_) {
+    return;
+  }
+  logged_fault_ = reason;
+  if (reason == safety::Reason::kNone) {
+    return;
+  }
+  const BusFinding& f = last_finding_;
+  spdlog::error("gateway fault {} ({}), joint {}: stopping until a reset{}",
+                static_cast<int>(reason), safety::to_string(reason), gate_.fault_joint(),
+                f.reason == reason
+                    ? fmt::format(" (object 0x{:04X} sub {} read 0x{:X}, expected 0x{:X}; COB-ID "
+                                  "0x{:03X})",
+                                  f.index, f.sub_index, f.value, f.expected, f.cob_id)
+                    : std::string());
 }
 
 bool GatewayNode::all_still() const noexcept {
@@ -229,7 +310,8 @@ void GatewayNode::decide(std::uint64_t seq, Mode mode,
     last_mode_ = mode;
   }
   if (mode == Mode::kStopCat1 && !stop_done_ &&
-      (all_still() || now - stop_started_ns_ > static_cast<std::int64_t>(config_.stop_timeout_s * 1e9))) {
+      (all_still() ||
+       now - stop_started_ns_ > static_cast<std::int64_t>(config_.stop_timeout_s * 1e9))) {
     stop_done_ = true;
   }
   const bool stop_everything = bus_fault_ && mode == Mode::kRun;
@@ -239,8 +321,8 @@ void GatewayNode::decide(std::uint64_t seq, Mode mode,
     auto& proxy = bus_.proxy(i);
     std::int16_t mv = 0;
     const bool arrived = inbox_.take(i, seq, mv);
-    const bool follow = mode == Mode::kRun || mode == Mode::kStopCat2 ||
-                        (mode == Mode::kStopCat1 && !stop_done_);
+    const bool follow =
+        mode == Mode::kRun || mode == Mode::kStopCat2 || (mode == Mode::kStopCat1 && !stop_done_);
     if (arrived) {
       joint.late_in_row = 0;
     } else if (proxy.state() == DriveState::kOperationEnabled) {
@@ -298,7 +380,9 @@ void GatewayNode::publish_status(std::uint64_t seq) noexcept {
     d.tpdo_gaps(proxy.tpdo1_gap().missed + proxy.tpdo2_gap().missed);
     d.late_commands(joints_[k].late);
     d.substituted_commands(joints_[k].substituted);
-    d.rejected_commands(c.bad_joint + c.non_finite + c.out_of_range + c.not_owner + c.future);
+    d.rejected_commands(c.bad_joint + c.non_finite + c.out_of_range + c.not_owner + c.future +
+                        c.foreign);
+    d.foreign_commands(c.foreign);
   }
   const auto bs = bus_.bus_stats();
   status_.seq(seq);
@@ -315,6 +399,13 @@ void GatewayNode::publish_status(std::uint64_t seq) noexcept {
   status_.jitter_max_ns(window_jitter_max_ns_);
   status_.safety_input_state(safety_state_.load());
   status_.stopping(last_mode_ == Mode::kRun || last_mode_ == Mode::kHold ? 0 : 1);
+  status_.latched(gate_.latched() ? 1 : 0);
+  status_.fault_reason(static_cast<std::uint32_t>(gate_.fault_reason()));
+  status_.fault_joint(static_cast<std::uint8_t>(gate_.fault_joint()));
+  status_.foreign_datagrams(bs.foreign_datagrams);
+  status_.foreign_safety_samples(foreign_safety_.load(std::memory_order_relaxed));
+  status_.parameter_reads(bus_.audit().reads_matched());
+  status_.parameter_rounds(bus_.audit().rounds());
   status_pub_->write(status_);
   window_cycle_cpu_max_ns_ = 0;
   window_jitter_max_ns_ = 0;
@@ -324,7 +415,8 @@ void GatewayNode::shutdown_drives() noexcept {
   std::array<std::uint16_t, kDriveCount> controlwords{};
   std::array<std::int16_t, kDriveCount> voltages{};
   for (int i = 0; i < kDriveCount; ++i) {
-    controlwords[static_cast<std::size_t>(i)] = bus_.proxy(i).next_controlword(DriveRequest::kDisableVoltage);
+    controlwords[static_cast<std::size_t>(i)] =
+        bus_.proxy(i).next_controlword(DriveRequest::kDisableVoltage);
   }
   bus_.send_commands(controlwords, voltages, false);
 }
@@ -349,7 +441,8 @@ bool GatewayNode::cycle() {
   const std::int64_t sync_stamp = next_sync_stamp_ != 0 ? next_sync_stamp_ : bus_.send_sync();
   const std::int64_t sync_mono = bus_.last_sync_monotonic_ns();
   const std::int64_t rx_window =
-      config_.lockstep ? 200'000'000 : static_cast<std::int64_t>(0.5 * static_cast<double>(period_ns_));
+      config_.lockstep ? 200'000'000
+                       : static_cast<std::int64_t>(0.5 * static_cast<double>(period_ns_));
   bus_.collect_tpdos(sync_mono + rx_window);
   const std::int64_t pub0 = thread_cpu_ns();
   publish_states(seq, sync_stamp);
@@ -370,7 +463,8 @@ bool GatewayNode::cycle() {
     return false;
   }
   bus_.poll();
-  decide(seq, safety_mode(monotonic_ns()), controlwords_, voltages_);
+  check_faults();
+  decide(seq, gate_.step(safety_input(), monotonic_ns()), controlwords_, voltages_);
   const bool continue_lockstep = config_.lockstep && !service::stop_requested() &&
                                  (config_.max_cycles == 0 || seq < config_.max_cycles);
   next_sync_stamp_ = bus_.send_commands(controlwords_, voltages_, continue_lockstep);
@@ -382,9 +476,34 @@ bool GatewayNode::cycle() {
   const std::int64_t now = monotonic_ns();
   if (now >= next_status_ns_) {
     publish_status(seq);
-    next_status_ns_ = now + 100'000'000;
+    next_status_ns_ = now + kStatusPeriod_ns;
+  }
+  log_fault_once();
+  if (gate_.latched() && any_drive_rebooted() && now >= next_rebring_up_ns_) {
+    bring_up_rebooted_drives(now);
   }
   return true;
+}
+
+bool GatewayNode::any_drive_rebooted() const noexcept {
+  for (int i = 0; i < kDriveCount; ++i) {
+    if (bus_.rebooted(i)) {
+      return true;
+    }
+  }
+  return false;
+}
+
+// A drive that booted again (a power cycle, a restarted simulator) lost its configuration.
+// While the stop is held, the gateway configures it again, so that a reset can lift the stop.
+// Set-up code inside the loop: it blocks for the SDO round trips of that drive only.
+void GatewayNode::bring_up_rebooted_drives(std::int64_t now_ns) {
+  if (auto ok = bus_.bring_up_rebooted(); !ok) {
+    spdlog::warn("bring-up of a rebooted drive failed (retrying in 1 s): {}", ok.error().message);
+    next_rebring_up_ns_ = now_ns + kRebringUpRetry_ns;
+    return;
+  }
+  spdlog::info("rebooted drives configured again; a reset lets the arm move");
 }
 
 void GatewayNode::report_lockstep_timeout(std::uint64_t seq) {
@@ -428,10 +547,10 @@ void GatewayNode::write_stats() const {
         << ", \"p90\": " << p.p90 << ", \"p99\": " << p.p99 << ", \"p999\": " << p.p999
         << ", \"max\": " << p.max << ", \"mean\": " << p.mean << "}" << (last ? "\n" : ",\n");
   };
-  out << "{\n  \"rate_hz\": " << config_.rate_hz << ",\n  \"lockstep\": "
-      << (config_.lockstep ? "true" : "false") << ",\n  \"cycles\": " << cycles_
-      << ",\n  \"late_commands\": " << late_commands_ << ",\n  \"missed_cycles\": " << missed_cycles_
-      << ",\n";
+  out << "{\n  \"rate_hz\": " << config_.rate_hz
+      << ",\n  \"lockstep\": " << (config_.lockstep ? "true" : "false")
+      << ",\n  \"cycles\": " << cycles_ << ",\n  \"late_commands\": " << late_commands_
+      << ",\n  \"missed_cycles\": " << missed_cycles_ << ",\n";
   dump("latency_us", latency_, false);
   dump("jitter_us", jitter_, false);
   dump("cycle_cpu_us", cycle_cpu_, false);

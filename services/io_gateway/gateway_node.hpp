@@ -1,7 +1,9 @@
 #pragma once
 /// mrac-gateway: the cycle master. Each cycle: SYNC, read the TPDOs and publish JointState,
-/// collect that cycle's JointCommands, send the RPDOs. Obeys SafetyState (IEC 60204-1 stop
-/// categories); a missing SafetyState is itself a stop.
+/// collect that cycle's JointCommands, send the RPDOs. Obeys the supervisor's SafetyState
+/// (IEC 60204-1 stop categories) through a SafetyGate: a missing SafetyState is itself a stop,
+/// a stop is latched until a reset the gateway saw itself, and the gateway's own faults
+/// (docs/safety.md) latch the same way.
 #include <array>
 #include <atomic>
 #include <cstdint>
@@ -13,6 +15,7 @@
 #include "command_inbox.hpp"
 #include "mrac/dds/publisher.hpp"
 #include "mrac/dds/subscriber.hpp"
+#include "mrac/gateway/safety_gate.hpp"
 #include "mrac/rt/latency_stats.hpp"
 #include "mrac/rt/periodic_clock.hpp"
 
@@ -20,19 +23,25 @@ namespace mrac::gateway {
 
 struct GatewayConfig {
   double rate_hz = 100.0;
-  bool lockstep = false;           ///< next SYNC as soon as every command arrived
-  double budget_fraction = 0.8;    ///< real time: commands due this fraction of a period after SYNC
-  int max_late_cycles = 3;         ///< a late command is replaced by the last one this often
-  double lockstep_timeout_s = 5.0; ///< lock-step: a missing command aborts the run after this
-  int tpdo_gap_cycles = 3;         ///< a longer TPDO gap stops the arm
+  bool lockstep = false;         ///< next SYNC as soon as every command arrived
+  double budget_fraction = 0.8;  ///< real time: commands due this fraction of a period after SYNC
+  int max_late_cycles = 3;       ///< a late command is replaced by the last one this often
+  double lockstep_timeout_s = 5.0;  ///< lock-step: a missing command aborts the run after this
+  int tpdo_gap_cycles = 3;          ///< a longer TPDO gap stops the arm
   double drive_heartbeat_timeout_s = 0.3;
-  double safety_timeout_s = 0.2;   ///< no SafetyState this long: stop
-  double stop_timeout_s = 0.8;     ///< Cat 1: disable the drives at the latest after this
+  double safety_timeout_s = 0.2;  ///< no SafetyState this long: stop
+  double stop_timeout_s = 0.8;    ///< Cat 1: disable the drives at the latest after this
   double still_velocity_rad_s = 0.01;
-  std::uint64_t max_cycles = 0;    ///< 0 = until a signal
-  std::string stats_json;          ///< write cycle statistics here at exit
-  int expected_controllers = 4;    ///< cycling starts once this many JointCommand writers matched
-  double peer_timeout_s = 30.0;    ///< ... or after this long (a warning)
+  std::uint64_t max_cycles = 0;  ///< 0 = until a signal
+  std::string stats_json;        ///< write cycle statistics here at exit
+  int expected_controllers = 4;  ///< cycling starts once this many JointCommand writers matched
+  double peer_timeout_s = 30.0;  ///< ... or after this long (a warning)
+  /// Participant names whose writers count: joint N's controller, and the supervisor. Empty:
+  /// "mrac-joint-N" and "mrac-supervisor".
+  std::array<std::string, kDriveCount> controller_names{};
+  std::string supervisor_name;
+  /// A reset (SafetyCommand) stamped further than this from the gateway's clock is stale.
+  double reset_max_age_s = 5.0;
 };
 
 class GatewayNode {
@@ -55,7 +64,6 @@ class GatewayNode {
   std::uint64_t late_commands() const noexcept { return late_commands_; }
 
  private:
-  enum class Mode : std::uint8_t { kHold, kRun, kStopCat0, kStopCat1, kStopCat2, kNoSafety };
   struct JointCycle {
     std::int16_t last_mv = 0;
     int late_in_row = 0;
@@ -66,7 +74,11 @@ class GatewayNode {
   void publish_states(std::uint64_t seq, std::int64_t sync_stamp_ns) noexcept;
   bool wait_for_commands(std::uint64_t seq, std::int64_t deadline_ns) noexcept;
   void wait_for_peers();
-  Mode safety_mode(std::int64_t now_ns) noexcept;
+  SafetyInput safety_input() const noexcept;
+  void check_faults() noexcept;
+  void log_fault_once();
+  bool any_drive_rebooted() const noexcept;
+  void bring_up_rebooted_drives(std::int64_t now_ns);
   void decide(std::uint64_t seq, Mode mode, std::array<std::uint16_t, kDriveCount>& controlwords,
               std::array<std::int16_t, kDriveCount>& voltages_mv) noexcept;
   bool all_still() const noexcept;
@@ -85,9 +97,20 @@ class GatewayNode {
   std::array<msg::JointState, kDriveCount> states_{};
   msg::GatewayStatus status_;
 
+  // The supervisor's SafetyState and the resets, from the listener threads.
   std::atomic<std::uint8_t> safety_state_{255};
   std::atomic<std::uint8_t> safety_category_{255};
   std::atomic<std::int64_t> safety_seen_ns_{0};
+  std::atomic<std::uint64_t> safety_writer_{0};
+  std::atomic<std::uint64_t> foreign_safety_{0};
+  std::atomic<std::uint64_t> reset_id_{0};
+  std::atomic<std::int64_t> reset_received_ns_{0};
+  const dds::NamedPeers* supervisor_peers_ = nullptr;
+  std::array<const dds::NamedPeers*, kDriveCount> controller_peers_{};
+  SafetyGate gate_;
+  safety::Reason logged_fault_ = safety::Reason::kNone;
+  BusFinding last_finding_;
+  std::int64_t next_rebring_up_ns_ = 0;
   Mode last_mode_ = Mode::kHold;
   std::int64_t stop_started_ns_ = 0;
   bool stop_done_ = false;
@@ -95,10 +118,10 @@ class GatewayNode {
   std::uint64_t cycles_ = 0, missed_cycles_ = 0, late_commands_ = 0, status_seq_ = 0;
   std::int64_t next_status_ns_ = 0;
   std::int64_t window_cycle_cpu_max_ns_ = 0, window_jitter_max_ns_ = 0;
-  rt::LatencyStats latency_{1 << 20};     ///< SYNC sent -> last RPDO sent
-  rt::LatencyStats jitter_{1 << 20};      ///< cycle start lateness
-  rt::LatencyStats cycle_cpu_{1 << 20};   ///< the gateway thread's own CPU time per cycle
-  rt::LatencyStats publish_cpu_{1 << 20}; ///< of which in JointState writes
+  rt::LatencyStats latency_{1 << 20};          ///< SYNC sent -> last RPDO sent
+  rt::LatencyStats jitter_{1 << 20};           ///< cycle start lateness
+  rt::LatencyStats cycle_cpu_{1 << 20};        ///< the gateway thread's own CPU time per cycle
+  rt::LatencyStats publish_cpu_{1 << 20};      ///< of which in JointState writes
   rt::LatencyStats command_transit_{1 << 20};  ///< JointCommand stamp_ns -> gateway receive
 
   std::optional<rt::PeriodicClock> clock_;
@@ -113,6 +136,7 @@ class GatewayNode {
   std::unique_ptr<dds::Publisher<msg::GatewayStatus>> status_pub_;
   std::unique_ptr<dds::Subscriber<msg::JointCommand>> command_sub_;
   std::unique_ptr<dds::Subscriber<msg::SafetyState>> safety_sub_;
+  std::unique_ptr<dds::Subscriber<msg::SafetyCommand>> reset_sub_;
 };
 
 }  // namespace mrac::gateway

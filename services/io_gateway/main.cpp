@@ -41,8 +41,8 @@ Result<void> check_bus_load(const drive::BusParams& bus, double rate_hz) {
   const char* mapping = bus.mapping == drive::Mapping::kDefault ? "default" : "packed";
   if (load > 1.0) {
     return fail("bus load of the " + std::string(mapping) + " mapping at " +
-                std::to_string(rate_hz) + " Hz is " + std::to_string(load * 100.0) +
-                " % of " + std::to_string(*bus.bitrate_bps) +
+                std::to_string(rate_hz) + " Hz is " + std::to_string(load * 100.0) + " % of " +
+                std::to_string(*bus.bitrate_bps) +
                 " bit/s: it does not fit (use bus.mapping: packed or a lower --rate)");
   }
   if (load > 0.7) {
@@ -66,13 +66,16 @@ int run(int argc, char** argv) {
   std::string bus_log;
   double bring_up_timeout_s = 10.0;
   app.add_option("--robot", robot, "Robot YAML (drives: and bus: sections)");
-  app.add_option("--bus", bus_uri, "Bus URI, overrides bus.uri (caneth:<lport>@<host>:<port> | socketcan:<if>)");
+  app.add_option("--bus", bus_uri,
+                 "Bus URI, overrides bus.uri (caneth:<lport>@<host>:<port> | socketcan:<if>)");
   app.add_option("--rate", config.rate_hz, "Cycle rate, Hz")
       ->check(service::finite_range(1.0, 5000.0));
-  app.add_flag("--lockstep", config.lockstep, "Send the next SYNC as soon as every command arrived");
+  app.add_flag("--lockstep", config.lockstep,
+               "Send the next SYNC as soon as every command arrived");
   app.add_option("--budget", config.budget_fraction, "Command budget, fraction of the period")
       ->check(service::finite_range(0.1, 0.95));
-  app.add_option("--max-late-cycles", config.max_late_cycles, "Late commands replaced by the last one")
+  app.add_option("--max-late-cycles", config.max_late_cycles,
+                 "Late commands replaced by the last one")
       ->check(CLI::Range(0, 100));
   app.add_option("--lockstep-timeout-s", config.lockstep_timeout_s)
       ->check(service::finite_range(0.01, 600.0));

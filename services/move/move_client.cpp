@@ -1,6 +1,9 @@
 #include "move_client.hpp"
 
+#include <algorithm>
+#include <cstdio>
 #include <thread>
+#include <type_traits>
 
 #include "mrac/common/clock.hpp"
 #include "mrac/dds/publisher.hpp"
@@ -9,6 +12,7 @@ namespace mrac::move {
 namespace {
 
 constexpr const char* kSource = "mrac-move";
+constexpr auto kGatewayWait = std::chrono::milliseconds(1000);
 
 template <class T>
 Result<void> publish(dds::Participant& participant, const T& sample, std::chrono::milliseconds wait,
@@ -35,6 +39,16 @@ Result<void> publish(dds::Participant& participant, const T& sample, std::chrono
     return fail(std::string(expected_subscriber) + " does not subscribe to " + topic +
                 " on DDS domain " + domain + " (waited " + std::to_string(wait.count()) +
                 " ms; other readers matched: " + std::to_string((*writer)->matched()) + ")");
+  }
+  // A reset must reach the gateway too: it lifts its own latched stop only on a reset it
+  // received itself (docs/safety.md). Best effort: without a gateway there is nothing to lift.
+  if constexpr (std::is_same_v<T, msg::SafetyCommand>) {
+    if (sample.command() == 1 &&
+        !(*writer)->wait_for_reader_of("mrac-gateway", std::min(wait, kGatewayWait))) {
+      std::fprintf(stderr,
+                   "mrac-move: no mrac-gateway subscribes to SafetyCommand; sending the "
+                   "reset to the supervisor only\n");
+    }
   }
   constexpr auto kSettle = std::chrono::milliseconds(300);
   const auto deadline = std::chrono::steady_clock::now() + wait;

@@ -137,6 +137,7 @@ void visit_fields(const msg::DriveStatus& s, Visitor& visit) {
   MRAC_FIELD(late_commands);
   MRAC_FIELD(substituted_commands);
   MRAC_FIELD(rejected_commands);
+  MRAC_FIELD(foreign_commands);
 }
 
 template <class Visitor>
@@ -156,7 +157,13 @@ void visit_fields(const msg::GatewayStatus& s, Visitor& visit) {
   MRAC_FIELD(jitter_max_ns);
   MRAC_FIELD(safety_input_state);
   MRAC_FIELD(stopping);
-  MRAC_FIELD(reserved);
+  MRAC_FIELD(latched);
+  MRAC_FIELD(fault_joint);
+  MRAC_FIELD(fault_reason);
+  MRAC_FIELD(foreign_datagrams);
+  MRAC_FIELD(foreign_safety_samples);
+  MRAC_FIELD(parameter_reads);
+  MRAC_FIELD(parameter_rounds);
 }
 
 #undef MRAC_FIELD

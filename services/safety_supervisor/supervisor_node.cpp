@@ -6,6 +6,7 @@
 
 #include "mrac/common/clock.hpp"
 #include "mrac/rt/periodic_clock.hpp"
+#include "mrac/service/dds_setup.hpp"
 #include "mrac/service/signals.hpp"
 
 namespace mrac::supervisor {
@@ -24,7 +25,8 @@ SupervisorNode::SupervisorNode(dds::Participant& participant, const NodeConfig& 
     : participant_(participant), config_(config), supervisor_(config.safety) {}
 
 Result<void> SupervisorNode::configure() {
-  const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / config_.control_rate_hz));
+  const auto period =
+      std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / config_.control_rate_hz));
   const auto loop = dds::loop_qos(period);
   auto pub = dds::Publisher<msg::SafetyState>::create(participant_,
                                                       safety_state_qos(config_.publish_rate_hz));
@@ -33,9 +35,20 @@ Result<void> SupervisorNode::configure() {
   }
   safety_pub_ = std::move(*pub);
 
+  gateway_peers_ = &participant_.watch_name("mrac-gateway");
+  planner_peers_ = &participant_.watch_name("mrac-planner");
+  for (int j = 1; j <= safety::kJointCount; ++j) {
+    controller_peers_[static_cast<std::size_t>(j - 1)] =
+        &participant_.watch_name(service::joint_process_name(j));
+  }
+
   dds::SubscriberCallbacks<msg::JointState> on_state;
-  on_state.on_sample = [this](const msg::JointState& s, const dds::SampleMeta&) {
+  on_state.on_sample = [this](const msg::JointState& s, const dds::SampleMeta& meta) {
     std::lock_guard lock(mutex_);
+    if (!gateway_peers_->contains(meta.writer_participant)) {
+      ++foreign_samples_;
+      return;
+    }
     const int j = static_cast<int>(s.joint_id());
     if (j >= 1 && j <= safety::kJointCount) {
       auto& last = last_state_seq_[static_cast<std::size_t>(j - 1)];
@@ -49,20 +62,34 @@ Result<void> SupervisorNode::configure() {
                                monotonic_ns());
   };
   dds::SubscriberCallbacks<msg::JointSetpoint> on_setpoint;
-  on_setpoint.on_sample = [this](const msg::JointSetpoint& s, const dds::SampleMeta&) {
+  on_setpoint.on_sample = [this](const msg::JointSetpoint& s, const dds::SampleMeta& meta) {
     std::lock_guard lock(mutex_);
+    if (!planner_peers_->contains(meta.writer_participant)) {
+      ++foreign_samples_;
+      return;
+    }
     supervisor_.on_setpoint(static_cast<int>(s.joint_id()), s.position_rad(), s.velocity_rad_s(),
                             s.acceleration_rad_s2(), monotonic_ns());
   };
   dds::SubscriberCallbacks<msg::JointCommand> on_command;
-  on_command.on_sample = [this](const msg::JointCommand& c, const dds::SampleMeta&) {
+  on_command.on_sample = [this](const msg::JointCommand& c, const dds::SampleMeta& meta) {
     std::lock_guard lock(mutex_);
+    const auto j = c.joint_id();
+    if (j < 1 || j > safety::kJointCount ||
+        !controller_peers_[j - 1]->contains(meta.writer_participant)) {
+      ++foreign_samples_;
+      return;
+    }
     supervisor_.on_command(static_cast<int>(c.joint_id()), c.voltage_v(),
                            (c.status_bits() & 1U) != 0, monotonic_ns());
   };
   dds::SubscriberCallbacks<msg::GatewayStatus> on_gateway;
-  on_gateway.on_sample = [this](const msg::GatewayStatus& g, const dds::SampleMeta&) {
+  on_gateway.on_sample = [this](const msg::GatewayStatus& g, const dds::SampleMeta& meta) {
     std::lock_guard lock(mutex_);
+    if (!gateway_peers_->contains(meta.writer_participant)) {
+      ++foreign_samples_;
+      return;
+    }
     watch_gateway(g, monotonic_ns());
   };
   dds::SubscriberCallbacks<msg::SafetyCommand> on_safety_command;
@@ -89,9 +116,9 @@ Result<void> SupervisorNode::configure() {
       participant_, {dds::QosPreset::kStatus, {}, {}, {}}, on_gateway);
   auto s5 = dds::Subscriber<msg::SafetyCommand>::create(
       participant_, {dds::QosPreset::kCommand, {}, {}, {}}, on_safety_command);
-  for (const Error* e : {s1 ? nullptr : &s1.error(), s2 ? nullptr : &s2.error(),
-                         s3 ? nullptr : &s3.error(), s4 ? nullptr : &s4.error(),
-                         s5 ? nullptr : &s5.error()}) {
+  for (const Error* e :
+       {s1 ? nullptr : &s1.error(), s2 ? nullptr : &s2.error(), s3 ? nullptr : &s3.error(),
+        s4 ? nullptr : &s4.error(), s5 ? nullptr : &s5.error()}) {
     if (e != nullptr) {
       return std::unexpected(*e);
     }
@@ -112,6 +139,10 @@ void SupervisorNode::watch_gateway(const msg::GatewayStatus& status, std::int64_
     }
     last_emcy_[i] = code;
   }
+  supervisor_.on_gateway_latch(
+      {status.latched() != 0, static_cast<safety::Reason>(status.fault_reason()),
+       static_cast<int>(status.fault_joint())},
+      now_ns);
 }
 
 void SupervisorNode::publish(std::int64_t now_realtime_ns) {
@@ -152,8 +183,10 @@ int SupervisorNode::run() {
       last_publish = now;
     }
   }
-  spdlog::info("stopping; {} JointState samples had a backwards or repeated seq",
-               backwards_state_seq_);
+  spdlog::info(
+      "stopping; {} JointState samples had a backwards or repeated seq; {} samples "
+      "from writers that are not the gateway, the planner or the joint's controller",
+      backwards_state_seq_, foreign_samples_);
   return 0;
 }
 

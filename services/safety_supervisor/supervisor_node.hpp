@@ -38,6 +38,12 @@ class SupervisorNode {
   std::array<std::uint16_t, safety::kJointCount> last_emcy_{};
   std::array<std::uint64_t, safety::kJointCount> last_state_seq_{};
   std::uint64_t backwards_state_seq_ = 0;
+  // Only the gateway's, the planner's and joint N's controller's samples count (by participant
+  // name until DDS Security authenticates them); the others are counted and ignored.
+  const dds::NamedPeers* gateway_peers_ = nullptr;
+  const dds::NamedPeers* planner_peers_ = nullptr;
+  std::array<const dds::NamedPeers*, safety::kJointCount> controller_peers_{};
+  std::uint64_t foreign_samples_ = 0;
   std::unique_ptr<dds::Publisher<msg::SafetyState>> safety_pub_;
   std::unique_ptr<dds::Subscriber<msg::JointState>> state_sub_;
   std::unique_ptr<dds::Subscriber<msg::JointSetpoint>> setpoint_sub_;

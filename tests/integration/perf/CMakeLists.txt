@@ -26,7 +26,7 @@ if(TARGET mrac_gateway AND TARGET mrac_arm_sim)
   mrac_add_test(perf_gateway_alloc_test
     SOURCES gateway_alloc_test.cpp alloc_counter.cpp ${gateway_dir}/bus_master.cpp
             ${gateway_dir}/command_inbox.cpp ${gateway_dir}/gateway_node.cpp
-    DEPS mrac_test_support mrac_service_dds mrac_can mrac_drive mrac_config_drive mrac_rt
+    DEPS mrac_test_support mrac_service_dds mrac_can mrac_drive mrac_config_drive mrac_rt mrac_gateway_core
     LABELS integration TIMEOUT 120 RUN_SERIAL)
   if(TARGET perf_gateway_alloc_test)
     target_include_directories(perf_gateway_alloc_test PRIVATE ${gateway_dir})

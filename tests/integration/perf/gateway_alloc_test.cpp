@@ -120,7 +120,9 @@ TEST(GatewayAlloc, CycleAllocatesNothingAfterWarmUp) {
   gateway::GatewayConfig config;
   config.rate_hz = kRateHz;
   config.lockstep = true;
-  config.expected_controllers = 1;  // one stand-in writes all four joints
+  config.expected_controllers = 1;                     // one stand-in writes all four joints
+  config.controller_names.fill("perf-gateway-peers");  // ... and says RUNNING
+  config.supervisor_name = "perf-gateway-peers";
   config.peer_timeout_s = 10.0;
   gateway::GatewayNode node(**participant, master, config);
   ASSERT_TRUE(node.configure());
