@@ -24,3 +24,7 @@ mrac_add_test(bad_data_test SOURCES bad_data_test.cpp
   DEPS mrac_fault_test_support mrac_common LABELS integration fault fault_system TIMEOUT 300 RUN_SERIAL)
 add_dependencies(bad_data_test fault_pub)
 
+# Spoofed SafetyState, strangers' and impostors' commands, restarts that must keep a stop.
+mrac_add_test(safety_probe_test SOURCES safety_probe_test.cpp
+  DEPS mrac_fault_test_support mrac_common LABELS integration fault fault_system TIMEOUT 300 RUN_SERIAL)
+add_dependencies(safety_probe_test fault_pub)

@@ -202,11 +202,15 @@ TEST(BadBus, CorruptedWrongDlcUnknownAndDuplicatedFramesAreCountedAndNothingCras
   const auto safety = run.rows("SafetyState");
   ASSERT_FALSE(safety.empty());
   // A corrupted TPDO payload is a plausible but wrong reading (CAN-ETH has no payload CRC): the
-  // supervisor may fault on it (position, velocity or following-error limit), which is safe.
+  // supervisor may fault on it (position, velocity or following-error limit, a statusword that
+  // leaves Operation enabled: 19), which is safe; so may the gateway on a corrupted SDO answer
+  // of its parameter audit (13) or heartbeat (15).
   report(name, "final_safety_state", safety.back().at("state"), "state");
   report(name, "final_reason_code", safety.back().at("reason_code"), "code");
   const int reason = static_cast<int>(safety.back().at("reason_code"));
-  EXPECT_TRUE(safety.back().at("state") == 2.0 || (reason >= 5 && reason <= 11)) << reason;
+  EXPECT_TRUE(safety.back().at("state") == 2.0 || (reason >= 5 && reason <= 11) || reason == 13 ||
+              reason == 15 || reason == 19)
+      << reason;
 }
 
 }  // namespace

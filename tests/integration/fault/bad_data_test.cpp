@@ -47,15 +47,6 @@ Window inject(const FaultRun& run, const std::string& fault_case) {
   return {fault_case, from, to};
 }
 
-// The supervisor watches JointSetpoint and JointCommand itself: it faults on a non-finite value
-// (reason 9) and on a setpoint far from the arm (following error, reason 7), whoever wrote it.
-// These cases are each followed by a reset.
-bool supervisor_faults_on(const std::string& fault_case) {
-  return fault_case == "setpoint_nan" || fault_case == "setpoint_inf" ||
-         fault_case == "setpoint_huge" || fault_case == "setpoint_out_of_limit" ||
-         fault_case == "command_nan";
-}
-
 TEST(BadData, BadSetpointsStatesAndCommandsAreRejectedCountedAndNeverReachADrive) {
   const std::string name = "fault_bad_data";
   FaultRun run({name, {"--law", "mrac", "--duration", "200", "--rate", "100"}, 41});
@@ -116,19 +107,10 @@ TEST(BadData, BadSetpointsStatesAndCommandsAreRejectedCountedAndNeverReachADrive
     const auto timing_fault = [](double reason) {
       return (reason >= 2.0 && reason <= 4.0) || reason == 10.0 || reason == 11.0;
     };
-    if (supervisor_faults_on(w.fault_case)) {
-      ASSERT_TRUE(faulted) << w.fault_case << ": the supervisor did not fault";
-      const double reason = fault->at("reason_code");
-      report_ms(name, w.fault_case + "_supervisor_fault",
-                (fault->at("stamp_ns") - w.from_ns) * 1e-6);
-      report(name, w.fault_case + "_supervisor_reason", reason, "code");
-      const bool finite =
-          w.fault_case == "setpoint_huge" || w.fault_case == "setpoint_out_of_limit";
-      if (!timing_fault(reason)) {
-        EXPECT_EQ(reason, finite ? 7.0 : 9.0) << w.fault_case;
-        EXPECT_EQ(fault->at("offending_joint"), 2.0) << w.fault_case;
-      }
-    } else if (faulted) {
+    // fault_pub is not the planner, the gateway or joint 2's controller: its samples are
+    // rejected and counted, and none of them faults the system (docs/safety.md, threats). A bad
+    // command from the registered controller still does (safety_probe_test.cpp).
+    if (faulted) {
       const double reason = fault->at("reason_code");
       report(name, w.fault_case + "_unrelated_timing_fault", reason, "code");
       EXPECT_TRUE(timing_fault(reason))

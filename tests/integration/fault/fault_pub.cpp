@@ -4,8 +4,10 @@
 //   fault_pub --case setpoint_nan|setpoint_inf|setpoint_huge|setpoint_out_of_limit|
 //                    setpoint_wrong_joint|setpoint_stale|setpoint_future|setpoint_duplicate|
 //                    setpoint_backwards|command_not_owner|command_nan|state_wrong_joint|
-//                    state_stale|state_future
-//             --joint J --duration-s S --domain D
+//                    state_stale|state_future|safety_running|safety_fault
+//             --joint J --duration-s S --domain D [--name N] [--voltage V]
+// --name is the participant name (default fault_pub): "mrac-joint-2" claims to be joint 2's
+// controller, "mrac-supervisor" the supervisor. --voltage is the command_* voltage.
 // Exit code 0 after publishing, 1 when the system was not found, 2 for bad arguments.
 #include <atomic>
 #include <chrono>
@@ -21,6 +23,7 @@
 #include "mrac/common/clock.hpp"
 #include "mrac/dds/publisher.hpp"
 #include "mrac/dds/subscriber.hpp"
+#include "mrac/service/cli_checks.hpp"
 #include "mrac/service/dds_setup.hpp"
 #include "mrac/service/signals.hpp"
 
@@ -34,7 +37,7 @@ const std::set<std::string> kCases = {
     "setpoint_nan",         "setpoint_inf",      "setpoint_huge",   "setpoint_out_of_limit",
     "setpoint_wrong_joint", "setpoint_stale",    "setpoint_future", "setpoint_duplicate",
     "setpoint_backwards",   "command_not_owner", "command_nan",     "state_wrong_joint",
-    "state_stale",          "state_future"};
+    "state_stale",          "state_future",      "safety_running",  "safety_fault"};
 
 struct Latest {
   std::mutex mutex;
@@ -54,14 +57,19 @@ int main(int argc, char** argv) {
   std::string fault_case;
   int joint = 2;
   double duration_s = 1.0;
+  std::string name = "fault_pub";
+  double voltage_v = 4.9;
   app.add_option("--case", fault_case)->required()->check(CLI::IsMember(kCases));
+  app.add_option("--name", name, "Participant name");
+  app.add_option("--voltage", voltage_v, "command_*: the voltage, V")
+      ->check(mrac::service::finite_range(-5.0, 5.0));
   app.add_option("--joint", joint)->check(CLI::Range(1, 4));
-  app.add_option("--duration-s", duration_s)->check(CLI::Range(0.1, 60.0));
+  app.add_option("--duration-s", duration_s)->check(mrac::service::finite_range(0.1, 60.0));
   if (const int code = mrac::service::parse_cli(app, argc, argv); code >= 0) {
     return code;
   }
   mrac::service::install_stop_handlers();
-  auto participant = mrac::service::make_participant(common, "fault_pub");
+  auto participant = mrac::service::make_participant(common, name);
   if (!participant) {
     std::fprintf(stderr, "fault_pub: %s\n", participant.error().message.c_str());
     return 1;
@@ -101,7 +109,9 @@ int main(int argc, char** argv) {
   auto setpoint_pub = mdds::Publisher<msg::JointSetpoint>::create(**participant, joint_loop);
   auto command_pub = mdds::Publisher<msg::JointCommand>::create(**participant, loop);
   auto state_pub = mdds::Publisher<msg::JointState>::create(**participant, joint_loop);
-  if (!state_sub || !setpoint_sub || !setpoint_pub || !command_pub || !state_pub) {
+  auto safety_pub = mdds::Publisher<msg::SafetyState>::create(
+      **participant, {mdds::QosPreset::kState, {}, {}, {}});
+  if (!state_sub || !setpoint_sub || !setpoint_pub || !command_pub || !state_pub || !safety_pub) {
     std::fprintf(stderr, "fault_pub: cannot create the DDS entities\n");
     return 1;
   }
@@ -178,8 +188,16 @@ int main(int argc, char** argv) {
       c.state_received_ns(now);
       c.writer_seq(writer_seq);
       c.law_id(2);
-      c.voltage_v(fault_case == "command_nan" ? nan : 4.9);
+      c.voltage_v(fault_case == "command_nan" ? nan : voltage_v);
       (*command_pub)->write(c);
+    } else if (fault_case.rfind("safety_", 0) == 0) {
+      msg::SafetyState v;
+      v.counter(1'000'000 + writer_seq);
+      v.stamp_ns(now);
+      v.state(fault_case == "safety_running" ? 2 : 5);
+      v.stop_category(fault_case == "safety_running" ? 255 : 1);
+      v.reason_text("spoofed");
+      (*safety_pub)->write(v);
     } else {
       // A copy of the gateway's latest sample with one bad field.
       msg::JointState s;

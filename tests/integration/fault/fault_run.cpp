@@ -20,7 +20,7 @@ namespace {
 // kill the planner and watch the others react) and with extra arm simulator options.
 std::string launch_file(const FaultRunOptions& options, const std::string& out) {
   const std::string original = std::string(MRAC_SOURCE_DIR) + "/deploy/launch/sim.yaml";
-  if (options.planner_ends_run && options.arm_sim_args.empty()) {
+  if (options.planner_ends_run && options.arm_sim_args.empty() && options.restart.empty()) {
     return original;
   }
   std::string extra;
@@ -40,6 +40,11 @@ std::string launch_file(const FaultRunOptions& options, const std::string& out) 
       line = line.substr(0, bus) + arm_sim_bus + extra + "]";
     }
     copy << line << "\n";
+    for (const auto& name : options.restart) {
+      if (line == "  - name: " + name) {
+        copy << "    restart: on-failure\n    backoff_s: 0.5\n";
+      }
+    }
   }
   return path;
 }

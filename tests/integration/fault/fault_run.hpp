@@ -30,6 +30,7 @@ struct FaultRunOptions {
   unsigned salt = 0;                      ///< separates domains and ports
   bool planner_ends_run = true;           ///< false: a dead planner does not end the run
   std::vector<std::string> arm_sim_args;  ///< extra mrac-arm-sim options (fault injection)
+  std::vector<std::string> restart;       ///< processes given `restart: on-failure`
 };
 
 class FaultRun {
