@@ -1,12 +1,16 @@
 #pragma once
 // The recorder node: one CSV per topic under --out, flushed at a fixed interval (at most 1 s)
-// and on SIGINT/SIGTERM, so that a SIGKILL loses at most one flush interval.
+// and on SIGINT/SIGTERM, so that a SIGKILL loses at most one flush interval. A restart by the
+// same parent process (the launcher) appends to the recording; every gap in a writer's
+// sequence numbers is counted, logged and written to <out>/summary.json.
+#include <chrono>
 #include <filesystem>
 #include <memory>
 #include <tuple>
 
 #include "mrac/common/error.hpp"
 #include "mrac/dds/participant.hpp"
+#include "summary.hpp"
 #include "topic_recorder.hpp"
 
 namespace mrac::recorder {
@@ -19,8 +23,8 @@ struct RecorderOptions {
 
 class Recorder {
  public:
-  /// Creates the folder, the files and a reader per topic on `participant` (which must
-  /// outlive the recorder).
+  /// Creates the folder, opens (or, on a restart, reopens) the files, writes the summary and
+  /// creates a reader per topic on `participant` (which must outlive the recorder).
   static Result<std::unique_ptr<Recorder>> create(dds::Participant& participant,
                                                   const RecorderOptions& options);
 
@@ -31,8 +35,19 @@ class Recorder {
  private:
   explicit Recorder(RecorderOptions options) : options_(std::move(options)) {}
   bool flush_all();
+  RecordingSummary summary() const;
+  void write_summary_file();
+  /// One line: rows, missing samples and gaps per topic, Fast DDS losses, queue drops.
+  std::string counts_line(const RecordingSummary& s) const;
+  void log_status(bool final_report);
 
   RecorderOptions options_;
+  std::string summary_path_;
+  ParentIdentity parent_;
+  int starts_ = 1;
+  bool complete_ = false;
+  PreviousRun carried_;  ///< counts of earlier runs into this recording
+  std::uint64_t missing_at_last_status_ = 0;
   std::tuple<std::unique_ptr<TopicRecorder<msg::JointState>>,
              std::unique_ptr<TopicRecorder<msg::JointCommand>>,
              std::unique_ptr<TopicRecorder<msg::JointSetpoint>>,
@@ -43,6 +58,7 @@ class Recorder {
              std::unique_ptr<TopicRecorder<msg::GatewayStatus>>>
       topics_;
   bool write_failed_ = false;
+  bool summary_failed_ = false;
 };
 
 }  // namespace mrac::recorder

@@ -1,11 +1,12 @@
 #pragma once
 // One topic's recording: a DDS reader whose listener only copies each sample into a bounded
-// queue, and a CSV file that the writer thread fills from that queue at every flush.
-#include <fcntl.h>
+// queue, and a CSV file that the writer thread fills from that queue at every flush, counting
+// the gaps in each writer's sequence numbers as it goes.
 #include <unistd.h>
 
 #include <atomic>
 #include <cerrno>
+#include <charconv>
 #include <cstring>
 #include <filesystem>
 #include <memory>
@@ -14,8 +15,12 @@
 #include <vector>
 
 #include "csv_fields.hpp"
+#include "csv_file.hpp"
+#include "gap_counter.hpp"
 #include "mrac/common/clock.hpp"
 #include "mrac/dds/subscriber.hpp"
+#include "sample_ids.hpp"
+#include "summary.hpp"
 
 namespace mrac::recorder {
 
@@ -24,25 +29,29 @@ class TopicRecorder {
  public:
   using Sample = T;
 
-  /// Opens `<dir>/<Topic>.csv` (truncated; header written) and creates the reader.
+  /// Opens `<dir>/<Topic>.csv` and creates the reader. A new recording truncates the file and
+  /// writes the header; `append` (a restart into the same recording) keeps every whole row,
+  /// reads them back into the gap count and appends after them.
   static Result<std::unique_ptr<TopicRecorder>> create(dds::Participant& participant,
                                                        const dds::TopicQos& qos,
                                                        const std::filesystem::path& dir,
-                                                       std::size_t queue_limit) {
+                                                       std::size_t queue_limit, bool append) {
     std::unique_ptr<TopicRecorder> self(new TopicRecorder(queue_limit));
     self->path_ = (dir / (std::string(dds::TopicTraits<T>::kName) + ".csv")).string();
-    self->fd_ = open(self->path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (self->fd_ < 0) {
-      return fail("cannot create '" + self->path_ + "': " + std::strerror(errno));
-    }
-    self->buffer_ = "receive_ns,writer_id";
+    std::string header = "receive_ns,writer_id,writer_sequence";
     T blank;
-    HeaderVisitor header(self->buffer_);
-    visit_fields(blank, header);
-    self->buffer_ += '\n';
-    if (auto ok = self->write_buffer(); !ok) {
-      return std::unexpected(ok.error());
+    HeaderVisitor visitor(header);
+    visit_fields(blank, visitor);
+    auto file = append ? reopen_csv(self->path_, header, id_columns<T>(),
+                                    [raw = self.get()](const SampleIds& ids) {
+                                      (void)raw->gaps_.observe(ids, true);
+                                    })
+                       : create_csv(self->path_, header);
+    if (!file) {
+      return std::unexpected(file.error());
     }
+    self->file_ = *file;
+    self->recorded_ = file->rows;
     dds::SubscriberCallbacks<T> callbacks;
     callbacks.on_sample = [raw = self.get()](const T& sample, const dds::SampleMeta& meta) {
       raw->enqueue(sample, meta);
@@ -57,45 +66,80 @@ class TopicRecorder {
 
   ~TopicRecorder() {
     subscriber_.reset();
-    if (fd_ >= 0) {
-      close(fd_);
+    if (file_.fd >= 0) {
+      close(file_.fd);
     }
   }
   TopicRecorder(const TopicRecorder&) = delete;
   TopicRecorder& operator=(const TopicRecorder&) = delete;
 
   /// Deletes the reader: no callback runs after this returns.
-  void stop_reading() { subscriber_.reset(); }
+  void stop_reading() {
+    if (subscriber_) {
+      dds_lost_ = subscriber_->stats().samples_lost;
+    }
+    subscriber_.reset();
+  }
 
-  /// Writer thread: formats every queued sample and writes whole rows to the file.
+  /// Writer thread: counts and formats every queued sample (a duplicate of a recorded one is
+  /// skipped) and writes whole rows to the file.
   Result<void> flush() {
     {
       std::lock_guard lock(mutex_);
       draining_.swap(pending_);
     }
+    if (subscriber_) {
+      dds_lost_ = subscriber_->stats().samples_lost;
+    }
     for (const auto& entry : draining_) {
-      char buffer[24];
-      buffer_.append(buffer, std::to_chars(buffer, buffer + sizeof buffer, entry.receive_ns).ptr);
+      const SampleIds ids =
+          sample_ids(entry.sample, entry.writer_id, entry.writer_sequence, entry.receive_ns);
+      if (gaps_.observe(ids) == GapCounter::Verdict::kDuplicate) {
+        continue;
+      }
+      append_number(entry.receive_ns);
       buffer_ += ',';
-      buffer_.append(buffer, std::to_chars(buffer, buffer + sizeof buffer, entry.writer_id).ptr);
+      append_number(entry.writer_id);
+      buffer_ += ',';
+      append_number(entry.writer_sequence);
       RowVisitor row(buffer_);
       visit_fields(entry.sample, row);
       buffer_ += '\n';
+      ++recorded_;
     }
-    recorded_ += draining_.size();
     draining_.clear();
     return write_buffer();
   }
 
   const std::string& path() const { return path_; }
+  /// Rows in the file (those of earlier runs included).
   std::uint64_t recorded() const { return recorded_; }
+  /// Samples over the queue limit in this run.
   std::uint64_t dropped() const { return dropped_.load(std::memory_order_relaxed); }
+  const GapCounter& gaps() const { return gaps_; }
+  const CsvFile& file() const { return file_; }
+
+  /// The topic's part of summary.json (the counts of this run only, for dds_lost and
+  /// queue_dropped).
+  TopicSummary summary() const {
+    TopicSummary s;
+    s.topic = dds::TopicTraits<T>::kName;
+    s.sequence_field = id_columns<T>().sequence;
+    s.recorded = recorded_;
+    s.gaps = gaps_.totals();
+    s.dds_lost = dds_lost_;
+    s.queue_dropped = dropped();
+    s.partial_rows_cut = file_.partial_bytes > 0 ? 1 : 0;
+    s.writers = gaps_.writers();
+    return s;
+  }
 
  private:
   struct Entry {
     T sample;
     std::int64_t receive_ns;
     std::uint64_t writer_id;
+    std::int64_t writer_sequence;
   };
 
   explicit TopicRecorder(std::size_t queue_limit) : queue_limit_(queue_limit) {
@@ -111,23 +155,23 @@ class TopicRecorder {
       dropped_.fetch_add(1, std::memory_order_relaxed);
       return;
     }
-    pending_.push_back(Entry{sample, receive_ns, meta.writer_id});
+    pending_.push_back(Entry{sample, receive_ns, meta.writer_id, meta.writer_sequence});
+  }
+
+  template <class Int>
+  void append_number(Int value) {
+    char buffer[24];
+    buffer_.append(buffer, std::to_chars(buffer, buffer + sizeof buffer, value).ptr);
   }
 
   Result<void> write_buffer() {
-    std::size_t done = 0;
-    while (done < buffer_.size()) {
-      const ssize_t n = write(fd_, buffer_.data() + done, buffer_.size() - done);
-      if (n < 0 && errno == EINTR) {
-        continue;
-      }
-      if (n <= 0) {
-        buffer_.erase(0, done);
-        return fail("cannot write '" + path_ + "': " + std::strerror(errno));
-      }
-      done += static_cast<std::size_t>(n);
+    const std::size_t written = write_all(file_.fd, buffer_.data(), buffer_.size());
+    const bool complete = written == buffer_.size();
+    const std::string why = complete ? std::string() : std::strerror(errno);
+    buffer_.erase(0, written);  // the rest is retried at the next flush
+    if (!complete) {
+      return fail("cannot write '" + path_ + "': " + why);
     }
-    buffer_.clear();
     return {};
   }
 
@@ -139,8 +183,10 @@ class TopicRecorder {
   std::vector<Entry> draining_;  // formatted by the writer thread
   std::atomic<std::uint64_t> dropped_{0};
   std::uint64_t recorded_ = 0;
+  std::uint64_t dds_lost_ = 0;
+  GapCounter gaps_;
   std::string path_;
-  int fd_ = -1;
+  CsvFile file_;
   std::string buffer_;
   std::unique_ptr<dds::Subscriber<T>> subscriber_;  // last: destroyed first
 };

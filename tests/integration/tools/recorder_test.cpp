@@ -78,7 +78,8 @@ TEST(Recorder, WritesEverySampleOfEveryTopicWithAFullHeader) {
   }
   const auto state = lines_of(dir + "/rec/JointState.csv");
   ASSERT_FALSE(state.empty());
-  EXPECT_TRUE(state[0].starts_with("receive_ns,writer_id,joint_id,seq,stamp_ns,sync_stamp_ns,"))
+  EXPECT_TRUE(state[0].starts_with(
+      "receive_ns,writer_id,writer_sequence,joint_id,seq,stamp_ns,sync_stamp_ns,"))
       << state[0];
   const auto seqs = column(state, "seq");
   ASSERT_EQ(seqs.size(), 100u);
