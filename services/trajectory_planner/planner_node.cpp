@@ -18,6 +18,10 @@ using planning::MotionMode;
 constexpr std::uint8_t kAllJoints = (1U << kJointCount) - 1U;
 constexpr std::uint8_t kAllDrivesEnabledFlag = 1U << 1;
 constexpr std::uint16_t kTrajectoryTimeRunningFlag = 1U << 0;
+// The configured trajectory starts only with the arm this close to its q(0); farther away
+// (a planner restarted mid-run) the planner holds where the arm is.
+constexpr double kMaxStartOffsetDeg = 1.0;
+constexpr double kMaxStartOffsetRad = rad_from_deg(kMaxStartOffsetDeg);
 /// SafetyState is published at >= 20 Hz; docs/topics.md gives readers a 200 ms deadline.
 constexpr auto kSafetyStateDeadline = std::chrono::milliseconds(200);
 
@@ -223,7 +227,9 @@ void PlannerNode::act(const CycleInput& input) noexcept {
 void PlannerNode::start_trajectory(std::uint64_t seq) noexcept {
   seq0_ = seq;
   double start_error_rad = 0.0;
+  Event::Kind kind = Event::Kind::kStarted;
   if (config_.start.sine) {
+    const planning::PlannedCycle held = planner_.sample(seq);
     // Validated at start-up; t = (seq − seq₀)·period from here on.
     (void)planner_.start_sine(config_.start.sine_joints, 0.0, seq);
     const planning::PlannedCycle at_zero = planner_.sample(seq);
@@ -231,10 +237,19 @@ void PlannerNode::start_trajectory(std::uint64_t seq) noexcept {
       start_error_rad = std::max(
           start_error_rad, std::abs(measured_[i].position_rad - at_zero.joints[i].position_rad));
     }
+    if (start_error_rad > kMaxStartOffsetRad) {
+      // E.g. a planner restarted mid-run: the sine would step the setpoint to q(0).
+      planning::JointArray position_rad{};
+      for (std::size_t i = 0; i < kJointCount; ++i) {
+        position_rad[i] = held.joints[i].position_rad;
+      }
+      planner_.hold(position_rad, seq);
+      kind = Event::Kind::kHeldAwayFromStart;
+    }
   } else {
     planner_.hold(measured_positions(), seq);
   }
-  report({Event::Kind::kStarted,
+  report({kind,
           seq,
           0,
           0,
@@ -313,7 +328,7 @@ void PlannerNode::publish(std::uint64_t seq) noexcept {
       setpoint_msg_.joint_id(static_cast<std::uint32_t>(i + 1));
       setpoint_msg_.seq(s);
       setpoint_msg_.stamp_ns(realtime_ns());
-      setpoint_msg_.writer_seq(++writer_seq_);
+      setpoint_msg_.writer_seq(++writer_seq_[i]);
       setpoint_msg_.position_rad(cycle.joints[i].position_rad);
       setpoint_msg_.velocity_rad_s(cycle.joints[i].velocity_rad_s);
       setpoint_msg_.acceleration_rad_s2(cycle.joints[i].acceleration_rad_s2);
@@ -346,10 +361,13 @@ void PlannerNode::log(const Event& e) const {
           "seq0 = {}: every drive enabled and the supervisor RUNNING; trajectory time starts "
           "({}); largest |measured - q(0)| = {:.3f} deg",
           e.seq, config_.start.sine ? "sine, eq. (19)" : "hold", deg_from_rad(e.start_error_rad));
-      if (deg_from_rad(e.start_error_rad) > 1.0) {
-        spdlog::warn("the arm is {:.2f} deg away from the trajectory's start position",
-                     deg_from_rad(e.start_error_rad));
-      }
+      break;
+    case Event::Kind::kHeldAwayFromStart:
+      spdlog::warn(
+          "seq0 = {}: every drive enabled and the supervisor RUNNING, but the arm is {:.2f} deg "
+          "from the trajectory's start q(0) (more than {} deg): holding where it is instead of "
+          "stepping there; a MotionRequest (mrac-move) moves it from here",
+          e.seq, deg_from_rad(e.start_error_rad), kMaxStartOffsetDeg);
       break;
     case Event::Kind::kStopping:
       spdlog::warn(

@@ -56,6 +56,7 @@ class PlannerNode {
   struct Event {
     enum class Kind : std::uint8_t {
       kStarted,
+      kHeldAwayFromStart,
       kStopping,
       kHeldAfterStop,
       kAccepted,
@@ -101,7 +102,8 @@ class PlannerNode {
   double period_s_;
   planning::Planner planner_;
   /// One JointSetpoint writer per joint, each in its joint's partition (TopicQos::partition).
-  std::array<std::unique_ptr<dds::Publisher<msg::JointSetpoint>>, planning::kJointCount> setpoint_pubs_;
+  std::array<std::unique_ptr<dds::Publisher<msg::JointSetpoint>>, planning::kJointCount>
+      setpoint_pubs_;
   msg::JointSetpoint setpoint_msg_;
 
   // Cycle thread (the JointState listener) only.
@@ -113,7 +115,7 @@ class PlannerNode {
   std::optional<std::uint64_t> seq0_;
   std::optional<std::uint64_t> end_seq_;  ///< --duration: hold from here, exit 1 s later
   bool stopped_ = false;
-  std::uint64_t writer_seq_ = 0;
+  std::array<std::uint64_t, planning::kJointCount> writer_seq_{};  ///< per joint's writer
 
   // Between threads.
   std::atomic<std::uint8_t> safety_state_{static_cast<std::uint8_t>(SafetyStateId::kUnknown)};
