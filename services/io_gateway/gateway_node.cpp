@@ -173,7 +173,9 @@ void GatewayNode::publish_states(std::uint64_t seq, std::int64_t sync_stamp_ns) 
     s.statusword(fb.statusword);
     s.drive_state(lost || !proxy.state() ? kUnknownState
                                          : static_cast<std::uint8_t>(*proxy.state()));
-    s.flags(static_cast<std::uint8_t>((bus_.fresh(i) ? 0U : 1U) | (all_enabled ? 2U : 0U)));
+    s.flags(static_cast<std::uint8_t>(
+        (bus_.fresh(i) ? 0U : 1U) | (all_enabled ? 2U : 0U) |
+        (joints_[static_cast<std::size_t>(i)].controller_lost ? 4U : 0U)));
     s.stamp_ns(realtime_ns());
     state_pubs_[static_cast<std::size_t>(i)]->write(s);
   }

@@ -57,9 +57,10 @@ Result<void> SupervisorNode::configure() {
       }
       last = s.seq();
     }
-    supervisor_.on_joint_state({j, s.seq(), s.position_rad(), s.velocity_rad_s(),
-                                s.applied_voltage_v(), s.drive_state(), (s.flags() & 2U) != 0},
-                               monotonic_ns());
+    supervisor_.on_joint_state(
+        {j, s.seq(), s.position_rad(), s.velocity_rad_s(), s.applied_voltage_v(), s.drive_state(),
+         (s.flags() & 2U) != 0, (s.flags() & 4U) != 0},
+        monotonic_ns());
   };
   dds::SubscriberCallbacks<msg::JointSetpoint> on_setpoint;
   on_setpoint.on_sample = [this](const msg::JointSetpoint& s, const dds::SampleMeta& meta) {

@@ -77,6 +77,11 @@ void Supervisor::on_joint_state(const JointStateInput& in, std::int64_t now_ns) 
   if (verdict_.state == SafetyStateId::kRunning) {
     if (w.enabled) {
       w.enabled_in_run = true;
+    } else if (w.enabled_in_run && in.controller_lost) {
+      // A short quick-stop ramp can end between two samples: Quick stop active never shows.
+      raise(Reason::kControllerSilent, in.joint_id,
+            joint_text(in.joint_id, "stopped by the gateway (late commands)"), now_ns);
+      return;
     } else if (w.enabled_in_run) {
       raise(Reason::kDriveLeftOperation, in.joint_id,
             joint_text(in.joint_id, "drive left Operation enabled (state " +

@@ -195,6 +195,16 @@ TEST(Supervisor, ADriveThatLeavesOperationEnabledWhileRunningFaults) {
   EXPECT_EQ(s.verdict().offending_joint, 2);
 }
 
+TEST(Supervisor, ADriveTheGatewayStoppedForLateCommandsIsASilentController) {
+  auto s = running();
+  healthy_cycle(s, 30 * kMs);
+  JointStateInput in{3, 2, 0, 0, 0, 1 /* switch on disabled: the ramp already ended */, false};
+  in.controller_lost = true;
+  s.on_joint_state(in, 40 * kMs);
+  EXPECT_EQ(s.verdict().reason, Reason::kControllerSilent);
+  EXPECT_EQ(s.verdict().offending_joint, 3);
+}
+
 TEST(Supervisor, ADriveNotYetEnabledAfterRunningStartsIsNotAFault) {
   auto s = running();
   healthy_cycle(s, 30 * kMs, 2 /* switched on: not enabled yet */);

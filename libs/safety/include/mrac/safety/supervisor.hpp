@@ -43,6 +43,9 @@ struct JointStateInput {
   double position_rad = 0, velocity_rad_s = 0, voltage_v = 0;
   std::uint8_t drive_state = 255;  ///< CiA 402 state number (docs/topics.md), 7 = fault
   bool all_enabled = false;
+  /// The gateway stopped this drive itself: its controller missed more commands than allowed
+  /// (JointState flags bit 2).
+  bool controller_lost = false;
 };
 
 struct Verdict {
