@@ -5,6 +5,7 @@
 #include <string>
 
 #include "mrac/drive/cia301.hpp"
+#include "mrac/drive/sdo_client.hpp"
 
 namespace mrac::arm_sim {
 namespace {
@@ -179,6 +180,16 @@ bool ArmSimCore::inject_pdo_fault(std::uint8_t node_id, std::int64_t now_ns) noe
   d.handle(malformed, now_ns);
   return d.state() == drive::DriveState::kFaultReactionActive ||
          d.state() == drive::DriveState::kFault;
+}
+
+bool ArmSimCore::inject_parameter_change(std::uint8_t node_id, std::int64_t now_ns) noexcept {
+  if (node_id < 1 || node_id > kDriveCount) {
+    return false;
+  }
+  drive::SdoClient other_client(node_id, 0);
+  const auto request = other_client.write(0x6007, 0, 0, 2, now_ns);
+  return request && drives_[static_cast<std::size_t>(node_id - 1)].handle(*request, now_ns) ==
+                        drive::RxResult::kAccepted;
 }
 
 std::size_t ArmSimCore::take_tx(std::span<drive::CanFrame> out) noexcept {

@@ -83,6 +83,9 @@ class ArmSimCore {
   /// Makes drive `node_id` (1-4) fault as after a malformed RPDO: EMCY 0x8210 and Fault. Only
   /// in NMT operational; returns whether the fault was raised (for fault injection).
   bool inject_pdo_fault(std::uint8_t node_id, std::int64_t now_ns) noexcept;
+  /// Another SDO client sets drive `node_id`'s 0x6007 to 0 ("no action" on a lost master), as
+  /// the outside probe did; its answer goes out on the bus. False when the drive refused it.
+  bool inject_parameter_change(std::uint8_t node_id, std::int64_t now_ns) noexcept;
 
   /// Moves every drive's queued frames to `out` (node order) and clears the outboxes. Returns
   /// the number written; frames that do not fit stay queued.

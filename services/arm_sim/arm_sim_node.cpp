@@ -259,6 +259,18 @@ void ArmSimNode::inject_faults(std::int64_t now_ns) noexcept {
     spdlog::warn("fault injection: drive {} faults (EMCY 0x8210) at {:.3f} s", f.emcy_node,
                  elapsed_s);
   }
+  if (f.tamper_at_s && !tampered_ && elapsed_s >= *f.tamper_at_s) {
+    tampered_ = true;
+    const bool accepted = core_->inject_parameter_change(f.tamper_node, now_ns);
+    spdlog::warn("fault injection: another SDO client sets drive {}'s 0x6007 to 0 at {:.3f} s ({})",
+                 f.tamper_node, elapsed_s, accepted ? "accepted" : "refused");
+  }
+  if (f.other_master_at_s && !other_master_sent_ && elapsed_s >= *f.other_master_at_s) {
+    other_master_sent_ = true;
+    // On a shared bus every node sees it; here the simulator shows the gateway what it saw.
+    bus_->send(drive::encode_rpdo1(1, {.controlword = 0x000F, .target_voltage_mv = 5000}));
+    spdlog::warn("fault injection: another master's RPDO to drive 1 at {:.3f} s", elapsed_s);
+  }
   if (f.stop_after_s && !muted_ && elapsed_s >= *f.stop_after_s) {
     muted_ = true;
     spdlog::warn("fault injection: the drives fall silent at {:.3f} s (the physics goes on)",

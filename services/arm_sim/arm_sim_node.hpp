@@ -22,6 +22,10 @@ struct FaultInjection {
   std::optional<double> emcy_at_s;  ///< drive `emcy_node` faults (EMCY 0x8210) at this time
   std::uint8_t emcy_node = 1;
   std::optional<double> stop_after_s;  ///< the drives fall silent (send nothing) from then on
+  std::optional<double> tamper_at_s;   ///< drive `tamper_node`'s 0x6007 set to 0 by another client
+  std::uint8_t tamper_node = 2;
+  /// An RPDO to drive 1 that the gateway did not send appears on the bus (another master).
+  std::optional<double> other_master_at_s;
   /// Applied by a FaultyBus to every frame sent (drop, corrupt, DLC, duplicate, delay, ...).
   std::optional<can::FaultConfig> tx_faults;
 };
@@ -94,6 +98,8 @@ class ArmSimNode {
   bool seen_sync_ = false;
   bool muted_ = false;
   bool emcy_injected_ = false;
+  bool tampered_ = false;
+  bool other_master_sent_ = false;
 
   struct SeenDrive {
     drive::NmtState nmt = drive::NmtState::kBootUp;

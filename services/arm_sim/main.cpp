@@ -40,7 +40,9 @@ struct TxFaultPercents {
 };
 
 void add_fault_options(CLI::App& app, arm_sim::FaultInjection& f, TxFaultPercents& tx,
-                       std::optional<double>& emcy_at_s, std::optional<double>& stop_after_s) {
+                       std::optional<double>& emcy_at_s, std::optional<double>& stop_after_s,
+                       std::optional<double>& tamper_at_s,
+                       std::optional<double>& other_master_at_s) {
   const auto percent = service::finite_range(0.0, 100.0);
   app.add_option("--fault-seed", f.seed, "Seed of every injected random fault");
   app.add_option("--drop-tpdo-percent", f.drop_tpdo_percent, "Drop this % of the TPDOs")
@@ -50,6 +52,14 @@ void add_fault_options(CLI::App& app, arm_sim::FaultInjection& f, TxFaultPercent
                  "malformed RPDO), once it is NMT operational")
       ->check(service::finite_range(0.0, 1e6));
   app.add_option("--emcy-node", f.emcy_node, "Drive (1-4) of --emcy-at-s")->check(CLI::Range(1, 4));
+  app.add_option("--tamper-at-s", tamper_at_s,
+                 "Another SDO client sets drive --tamper-node's 0x6007 to 0 at this time")
+      ->check(service::finite_range(0.0, 1e6));
+  app.add_option("--tamper-node", f.tamper_node, "Drive (1-4) of --tamper-at-s")
+      ->check(CLI::Range(1, 4));
+  app.add_option("--other-master-at-s", other_master_at_s,
+                 "Show the gateway an RPDO it did not send (another master) at this time")
+      ->check(service::finite_range(0.0, 1e6));
   app.add_option("--stop-after-s", stop_after_s,
                  "The drives fall silent (send nothing) after this time; the physics goes on")
       ->check(service::finite_range(0.0, 1e6));
@@ -96,6 +106,8 @@ int run(int argc, char** argv) {
   TxFaultPercents tx;
   std::optional<double> emcy_at_s;
   std::optional<double> stop_after_s;
+  std::optional<double> tamper_at_s;
+  std::optional<double> other_master_at_s;
   app.add_option("--root", root, "Repository root (default: found from the executable)");
   app.add_option("--robot", robot, "Robot YAML: arm:, drives: and bus: sections");
   app.add_option("--bus", config.bus_uri, std::string("CAN bus: ") + std::string(can::kBusUriForms))
@@ -118,7 +130,8 @@ int run(int argc, char** argv) {
   app.add_option("--domain", domain, "Accepted for uniform launch files; the simulator uses no DDS")
       ->check(CLI::Range(0, 232));
   service::add_rt_options(app, rt_options);
-  add_fault_options(app, config.faults, tx, emcy_at_s, stop_after_s);
+  add_fault_options(app, config.faults, tx, emcy_at_s, stop_after_s, tamper_at_s,
+                    other_master_at_s);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -165,6 +178,8 @@ int run(int argc, char** argv) {
   }
   config.faults.emcy_at_s = emcy_at_s;
   config.faults.stop_after_s = stop_after_s;
+  config.faults.tamper_at_s = tamper_at_s;
+  config.faults.other_master_at_s = other_master_at_s;
   config.faults.tx_faults = tx_fault_config(tx, config.faults.seed);
 
   service::install_stop_handlers();

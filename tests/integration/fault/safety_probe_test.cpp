@@ -218,5 +218,42 @@ TEST(SafetyProbe, AfterAnArmSimulatorRestartAResetBringsTheDrivesBack) {
   EXPECT_NE(run.log("gateway").find("configuring it again"), std::string::npos);
 }
 
+TEST(SafetyProbe, ADriveParameterChangedBehindTheGatewaysBackIsAFault) {
+  FaultRunOptions options{"probe_parameter_change", {"--law", "mrac", "--duration", "120"}, 67};
+  options.arm_sim_args = {"--tamper-at-s", "6", "--tamper-node", "3"};
+  FaultRun run(options);
+  ASSERT_TRUE(run.wait_for_state(2, 60s));
+  ASSERT_TRUE(run.wait_for_state(5, 20s)) << "no FAULT after the 0x6007 change";
+  std::this_thread::sleep_for(500ms);
+  ASSERT_TRUE(run.finish().has_value());
+  const auto tamper = run.log("arm_sim").find("sets drive 3's 0x6007 to 0");
+  ASSERT_NE(tamper, std::string::npos) << "the simulator did not inject the change";
+  const auto fault = first_fault(run.rows("SafetyState"), 0);
+  ASSERT_TRUE(fault);
+  EXPECT_EQ(fault->at("reason_code"), 13.0);
+  EXPECT_EQ(fault->at("offending_joint"), 3.0);
+  const auto line = run.log("arm_sim").rfind('\n', tamper);
+  const auto tamper_ns = log_line_time_ns(run.log("arm_sim").substr(line + 1));
+  ASSERT_TRUE(tamper_ns);
+  const double ms = (fault->at("stamp_ns") - static_cast<double>(*tamper_ns)) * 1e-6;
+  report_ms("probe_parameter_change", "fault_after_change", ms);
+  // The stray SDO answer, or at the latest the next round of the audit (3.6 s).
+  EXPECT_LE(ms, 4500.0);
+}
+
+TEST(SafetyProbe, AnRpdoTheGatewayDidNotSendIsAnotherMaster) {
+  FaultRunOptions options{"probe_other_master", {"--law", "mrac", "--duration", "120"}, 68};
+  options.arm_sim_args = {"--other-master-at-s", "6"};
+  FaultRun run(options);
+  ASSERT_TRUE(run.wait_for_state(2, 60s));
+  ASSERT_TRUE(run.wait_for_state(5, 20s)) << "no FAULT after another master's RPDO";
+  std::this_thread::sleep_for(500ms);
+  ASSERT_TRUE(run.finish().has_value());
+  const auto fault = first_fault(run.rows("SafetyState"), 0);
+  ASSERT_TRUE(fault);
+  EXPECT_EQ(fault->at("reason_code"), 14.0);
+  EXPECT_NE(run.log("gateway").find("COB-ID 0x201"), std::string::npos) << run.log("gateway");
+}
+
 }  // namespace
 }  // namespace mrac::test
