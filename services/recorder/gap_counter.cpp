@@ -12,6 +12,7 @@ GapCounter::Verdict GapCounter::observe(const SampleIds& sample, bool restored) 
     w.joint_id = sample.joint_id;
     w.first_writer_sequence = sample.writer_sequence;
     w.last_writer_sequence = sample.writer_sequence - 1;
+    w.first_receive_ns = sample.receive_ns;
     w.last_receive_ns = sample.receive_ns;
     writers_.push_back(w);
   }
@@ -45,10 +46,24 @@ GapCounter::Verdict GapCounter::observe(const SampleIds& sample, bool restored) 
     }
   }
   ++w.samples;
+  if (sample.participant != 0) {
+    w.participant = sample.participant;
+  }
   w.last_writer_sequence = sample.writer_sequence;
   w.last_receive_ns = sample.receive_ns;
   w.last_restored = restored;
   return Verdict::kNew;
+}
+
+Silence silence_of(const WriterGaps& w, std::int64_t now_ns) {
+  Silence s;
+  s.silent_ns = std::max<std::int64_t>(0, now_ns - w.last_receive_ns);
+  const std::int64_t span_ns = w.last_receive_ns - w.first_receive_ns;
+  if (w.samples >= 2 && span_ns > 0) {
+    const double per_ns = static_cast<double>(w.samples - 1) / static_cast<double>(span_ns);
+    s.estimated_missing = static_cast<std::uint64_t>(per_ns * static_cast<double>(s.silent_ns));
+  }
+  return s;
 }
 
 GapTotals GapCounter::totals() const {

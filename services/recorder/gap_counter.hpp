@@ -15,6 +15,7 @@ namespace mrac::recorder {
 /// What the gap count needs of one sample.
 struct SampleIds {
   std::uint64_t writer_id = 0;
+  std::uint64_t participant = 0;     ///< the writer's participant; 0: unknown (a restored row)
   std::int64_t writer_sequence = 0;  ///< RTPS sequence number
   std::uint32_t joint_id = 0;        ///< 0: the topic has none
   bool has_sequence = false;         ///< the topic has its own sequence field
@@ -33,10 +34,12 @@ struct Gap {
 /// One writer's samples and gaps.
 struct WriterGaps {
   std::uint64_t writer_id = 0;
-  std::uint32_t joint_id = 0;  ///< of its first sample
-  std::uint64_t samples = 0;   ///< recorded (duplicates excluded)
+  std::uint64_t participant = 0;  ///< of its latest live sample
+  std::uint32_t joint_id = 0;     ///< of its first sample
+  std::uint64_t samples = 0;      ///< recorded (duplicates excluded)
   std::int64_t first_writer_sequence = 0;
   std::int64_t last_writer_sequence = 0;
+  std::int64_t first_receive_ns = 0;
   std::int64_t last_receive_ns = 0;
   std::uint64_t missing = 0;                 ///< RTPS sequence numbers skipped
   std::uint64_t gaps = 0;                    ///< runs of them
@@ -57,6 +60,17 @@ struct GapTotals {
   std::uint64_t sequence_missing = 0;
   std::uint64_t duplicates = 0;
 };
+
+/// A writer that went silent: no sample for `silent_ns`. While its participant is alive its
+/// samples since are lost with no later sample to show the gap (e.g. a transport that stopped
+/// delivering); `estimated_missing` is that time at the writer's rate so far.
+struct Silence {
+  std::int64_t silent_ns = 0;
+  std::uint64_t estimated_missing = 0;
+};
+
+/// `w` at `now_ns` (estimated_missing 0 with fewer than 2 samples or no time between them).
+Silence silence_of(const WriterGaps& w, std::int64_t now_ns);
 
 class GapCounter {
  public:

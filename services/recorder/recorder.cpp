@@ -7,6 +7,7 @@
 #include <system_error>
 #include <thread>
 
+#include "mrac/common/clock.hpp"
 #include "mrac/service/signals.hpp"
 
 namespace mrac::recorder {
@@ -45,7 +46,7 @@ Result<std::unique_ptr<Recorder>> Recorder::create(dds::Participant& participant
   if (ec) {
     return fail("--out: cannot create '" + options.out_dir.string() + "': " + ec.message());
   }
-  std::unique_ptr<Recorder> self(new Recorder(options));
+  std::unique_ptr<Recorder> self(new Recorder(options, participant.known_peers()));
   self->summary_path_ = (options.out_dir / "summary.json").string();
   self->parent_ = parent_identity();
   const auto previous = read_previous_run(self->summary_path_);
@@ -124,16 +125,21 @@ bool Recorder::flush_all() {
   return ok;
 }
 
+void Recorder::note_liveness() {
+  std::apply([&](auto&... topic) { (topic->note_liveness(*peers_), ...); }, topics_);
+}
+
 RecordingSummary Recorder::summary() const {
   RecordingSummary s;
   s.parent = parent_;
   s.starts = starts_;
   s.complete = complete_;
   s.flush_interval_s = options_.flush_interval_s;
+  const std::int64_t now_ns = stop_ns_.value_or(realtime_ns());
   std::apply(
       [&](const auto&... topic) {
         const auto add = [&](const auto& t) {
-          TopicSummary ts = t->summary();
+          TopicSummary ts = t->summary(now_ns);
           ts.dds_lost += carried(carried_.dds_lost, ts.topic);
           ts.queue_dropped += carried(carried_.queue_dropped, ts.topic);
           s.topics.push_back(std::move(ts));
@@ -158,9 +164,18 @@ std::string Recorder::counts_line(const RecordingSummary& s) const {
   std::uint64_t gaps = 0;
   std::uint64_t dds_lost = 0;
   std::uint64_t dropped = 0;
+  std::uint64_t silent = 0;
+  std::uint64_t silent_missing = 0;
   std::string per_topic;
+  std::string silent_topics;
   const TopicSummary* largest = nullptr;
   for (const auto& t : s.topics) {
+    silent += t.silent_writers;
+    silent_missing += t.estimated_missing_silent;
+    if (t.silent_writers > 0) {
+      silent_topics +=
+          fmt::format("{}{} {}", silent_topics.empty() ? "" : ", ", t.topic, t.silent_writers);
+    }
     missing += t.gaps.missing;
     gaps += t.gaps.gaps;
     dds_lost += t.dds_lost;
@@ -204,17 +219,24 @@ void Recorder::log_status(bool final_report) {
   spdlog::log(level, "recorded {}; {}", recorded, counts_line(s));
   std::size_t lines = 0;
   for (const auto& t : s.topics) {
-    for (const auto& w : t.writers) {
-      if ((w.missing == 0 && w.sequence_missing == 0) || lines >= kMaxWriterLines) {
+    for (const auto& r : t.writers) {
+      const WriterGaps& w = r.gaps;
+      if ((w.missing == 0 && w.sequence_missing == 0 && !r.silent_while_alive) ||
+          lines >= kMaxWriterLines) {
         continue;
       }
       ++lines;
       spdlog::warn(
           "{} writer {:016x} (joint {}): {} samples missing in {} gaps ({} across a restart), "
-          "the largest {} samples over {:.0f} ms; {} {} values skipped",
+          "the largest {} samples over {:.0f} ms; {} {} values skipped{}",
           t.topic, w.writer_id, w.joint_id, w.missing, w.gaps, w.missing_across_restart,
           w.largest.missing, static_cast<double>(w.largest.span_ns) * 1e-6, w.sequence_missing,
-          t.sequence_field.empty() ? "sequence" : t.sequence_field);
+          t.sequence_field.empty() ? "sequence" : t.sequence_field,
+          r.silent_while_alive
+              ? fmt::format("; alive but silent for the last {:.1f} s: about {} samples lost",
+                            static_cast<double>(r.silence.silent_ns) * 1e-9,
+                            r.silence.estimated_missing)
+              : std::string());
     }
   }
 }
@@ -231,6 +253,7 @@ int Recorder::run() {
     const auto now = std::chrono::steady_clock::now();
     if (now >= next_flush) {
       flush_all();
+      note_liveness();
       write_summary_file();
       next_flush = std::max(next_flush + interval, now);
     }
@@ -239,6 +262,9 @@ int Recorder::run() {
       next_status = std::max(next_status + kStatusInterval, now);
     }
   }
+  // Silence is judged at the stop, with the peers alive then (they are stopping too).
+  stop_ns_ = realtime_ns();
+  note_liveness();
   std::apply([](auto&... topic) { (topic->stop_reading(), ...); }, topics_);
   complete_ = flush_all();
   write_summary_file();

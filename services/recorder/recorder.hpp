@@ -6,6 +6,7 @@
 #include <chrono>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <tuple>
 
 #include "mrac/common/error.hpp"
@@ -33,8 +34,10 @@ class Recorder {
   int run();
 
  private:
-  explicit Recorder(RecorderOptions options) : options_(std::move(options)) {}
+  Recorder(RecorderOptions options, const dds::NamedPeers& peers)
+      : options_(std::move(options)), peers_(&peers) {}
   bool flush_all();
+  void note_liveness();
   RecordingSummary summary() const;
   void write_summary_file();
   /// One line: rows, missing samples and gaps per topic, Fast DDS losses, queue drops.
@@ -42,11 +45,13 @@ class Recorder {
   void log_status(bool final_report);
 
   RecorderOptions options_;
+  const dds::NamedPeers* peers_;  ///< the participant's alive peers
   std::string summary_path_;
   ParentIdentity parent_;
   int starts_ = 1;
   bool complete_ = false;
-  PreviousRun carried_;  ///< counts of earlier runs into this recording
+  std::optional<std::int64_t> stop_ns_;  ///< when the stop was requested
+  PreviousRun carried_;                  ///< counts of earlier runs into this recording
   std::uint64_t missing_at_last_status_ = 0;
   std::tuple<std::unique_ptr<TopicRecorder<msg::JointState>>,
              std::unique_ptr<TopicRecorder<msg::JointCommand>>,

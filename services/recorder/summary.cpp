@@ -31,7 +31,8 @@ std::string largest_json(const Gap& g) {
          field("largest_gap_after_receive_ns", g.after_receive_ns);
 }
 
-std::string writer_json(const WriterGaps& w) {
+std::string writer_json(const WriterReport& r) {
+  const WriterGaps& w = r.gaps;
   return "        {" + field("writer_id", w.writer_id) + ", " +
          field("joint_id", static_cast<std::uint64_t>(w.joint_id)) + ", " +
          field("samples", w.samples) + ", " +
@@ -40,7 +41,14 @@ std::string writer_json(const WriterGaps& w) {
          field("missing", w.missing) + ", " + field("gaps", w.gaps) + ", " +
          field("missing_across_restart", w.missing_across_restart) + ", " +
          largest_json(w.largest) + ", " + field("sequence_missing", w.sequence_missing) + ", " +
-         field("duplicates", w.duplicates) + "}";
+         field("duplicates", w.duplicates) + ",\n         " +
+         field("last_receive_ns", w.last_receive_ns) +
+         ", \"participant_alive\": " + (r.participant_alive ? "true" : "false") +
+         ", \"silent_ms\": " + ms(r.silence.silent_ns) +
+         ", \"silent_while_alive\": " + (r.silent_while_alive ? "true" : "false") + ", " +
+         field("estimated_missing_while_silent",
+               r.silent_while_alive ? r.silence.estimated_missing : std::uint64_t{0}) +
+         "}";
 }
 
 std::string topic_json(const TopicSummary& t) {
@@ -52,7 +60,10 @@ std::string topic_json(const TopicSummary& t) {
                     field("sequence_missing", t.gaps.sequence_missing) + ", " +
                     field("dds_lost", t.dds_lost) + ", " + field("queue_dropped", t.queue_dropped) +
                     ", " + field("duplicates", t.gaps.duplicates) + ", " +
-                    field("partial_rows_cut", t.partial_rows_cut) + ",\n     \"writers\": [";
+                    field("partial_rows_cut", t.partial_rows_cut) + ",\n     " +
+                    field("silent_writers", t.silent_writers) + ", " +
+                    field("estimated_missing_while_silent", t.estimated_missing_silent) +
+                    ",\n     \"writers\": [";
   for (std::size_t i = 0; i < t.writers.size(); ++i) {
     out += (i == 0 ? "\n" : ",\n") + writer_json(t.writers[i]);
   }
@@ -77,6 +88,15 @@ std::optional<Int> number_after(const std::string& text, std::size_t from, const
 }
 
 }  // namespace
+
+WriterReport report_writer(const WriterGaps& gaps, bool participant_alive, std::int64_t now_ns) {
+  WriterReport r;
+  r.gaps = gaps;
+  r.participant_alive = participant_alive;
+  r.silence = silence_of(gaps, now_ns);
+  r.silent_while_alive = participant_alive && r.silence.silent_ns > kSilentWhileAliveNs;
+  return r;
+}
 
 ParentIdentity parent_identity() {
   ParentIdentity id;
@@ -103,8 +123,12 @@ std::string to_json(const RecordingSummary& s) {
   std::uint64_t recorded = 0;
   std::uint64_t dds_lost = 0;
   std::uint64_t queue_dropped = 0;
+  std::uint64_t silent_writers = 0;
+  std::uint64_t estimated_missing_silent = 0;
   for (const auto& t : s.topics) {
     recorded += t.recorded;
+    silent_writers += t.silent_writers;
+    estimated_missing_silent += t.estimated_missing_silent;
     all.missing += t.gaps.missing;
     all.gaps += t.gaps.gaps;
     all.missing_across_restart += t.gaps.missing_across_restart;

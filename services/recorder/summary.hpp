@@ -27,6 +27,19 @@ struct ParentIdentity {
 /// This process's parent (start_ticks 0 when /proc is unreadable).
 ParentIdentity parent_identity();
 
+/// A writer silent this long while its participant is alive is reported as losing samples.
+inline constexpr std::int64_t kSilentWhileAliveNs = 1'000'000'000;
+
+/// One writer in the summary: its gaps, and whether it went silent while alive.
+struct WriterReport {
+  WriterGaps gaps;
+  bool participant_alive = false;   ///< its participant is still discovered
+  Silence silence;                  ///< at the summary's time
+  bool silent_while_alive = false;  ///< alive and silent for more than kSilentWhileAliveNs
+};
+
+WriterReport report_writer(const WriterGaps& gaps, bool participant_alive, std::int64_t now_ns);
+
 struct TopicSummary {
   std::string topic;
   std::string sequence_field;  ///< "" when only the RTPS sequence number is checked
@@ -35,7 +48,9 @@ struct TopicSummary {
   std::uint64_t dds_lost = 0;       ///< Fast DDS's sample-lost status, summed over the runs
   std::uint64_t queue_dropped = 0;  ///< over the queue limit, summed over the runs
   std::uint64_t partial_rows_cut = 0;
-  std::vector<WriterGaps> writers;
+  std::uint64_t silent_writers = 0;            ///< silent_while_alive
+  std::uint64_t estimated_missing_silent = 0;  ///< their estimated_missing, summed
+  std::vector<WriterReport> writers;
 };
 
 struct RecordingSummary {

@@ -18,6 +18,7 @@
 #include "csv_file.hpp"
 #include "gap_counter.hpp"
 #include "mrac/common/clock.hpp"
+#include "mrac/dds/named_peers.hpp"
 #include "mrac/dds/subscriber.hpp"
 #include "sample_ids.hpp"
 #include "summary.hpp"
@@ -92,8 +93,9 @@ class TopicRecorder {
       dds_lost_ = subscriber_->stats().samples_lost;
     }
     for (const auto& entry : draining_) {
-      const SampleIds ids =
+      SampleIds ids =
           sample_ids(entry.sample, entry.writer_id, entry.writer_sequence, entry.receive_ns);
+      ids.participant = entry.writer_participant;
       if (gaps_.observe(ids) == GapCounter::Verdict::kDuplicate) {
         continue;
       }
@@ -119,9 +121,19 @@ class TopicRecorder {
   const GapCounter& gaps() const { return gaps_; }
   const CsvFile& file() const { return file_; }
 
-  /// The topic's part of summary.json (the counts of this run only, for dds_lost and
-  /// queue_dropped).
-  TopicSummary summary() const {
+  /// Notes which writers' participants are alive now (`peers`), for summary(): called at
+  /// every flush and when the stop is requested, before the other processes leave.
+  void note_liveness(const dds::NamedPeers& peers) {
+    const auto& writers = gaps_.writers();
+    alive_.resize(writers.size());
+    for (std::size_t i = 0; i < writers.size(); ++i) {
+      alive_[i] = writers[i].participant != 0 && peers.contains(writers[i].participant);
+    }
+  }
+
+  /// The topic's part of summary.json at `now_ns` (the counts of this run only, for dds_lost
+  /// and queue_dropped), with the liveness last noted.
+  TopicSummary summary(std::int64_t now_ns) const {
     TopicSummary s;
     s.topic = dds::TopicTraits<T>::kName;
     s.sequence_field = id_columns<T>().sequence;
@@ -130,7 +142,14 @@ class TopicRecorder {
     s.dds_lost = dds_lost_;
     s.queue_dropped = dropped();
     s.partial_rows_cut = file_.partial_bytes > 0 ? 1 : 0;
-    s.writers = gaps_.writers();
+    const auto& writers = gaps_.writers();
+    for (std::size_t i = 0; i < writers.size(); ++i) {
+      s.writers.push_back(report_writer(writers[i], i < alive_.size() && alive_[i], now_ns));
+      if (s.writers.back().silent_while_alive) {
+        ++s.silent_writers;
+        s.estimated_missing_silent += s.writers.back().silence.estimated_missing;
+      }
+    }
     return s;
   }
 
@@ -139,6 +158,7 @@ class TopicRecorder {
     T sample;
     std::int64_t receive_ns;
     std::uint64_t writer_id;
+    std::uint64_t writer_participant;
     std::int64_t writer_sequence;
   };
 
@@ -155,7 +175,8 @@ class TopicRecorder {
       dropped_.fetch_add(1, std::memory_order_relaxed);
       return;
     }
-    pending_.push_back(Entry{sample, receive_ns, meta.writer_id, meta.writer_sequence});
+    pending_.push_back(
+        Entry{sample, receive_ns, meta.writer_id, meta.writer_participant, meta.writer_sequence});
   }
 
   template <class Int>
@@ -185,6 +206,7 @@ class TopicRecorder {
   std::uint64_t recorded_ = 0;
   std::uint64_t dds_lost_ = 0;
   GapCounter gaps_;
+  std::vector<bool> alive_;  // per gaps_.writers(), as last noted
   std::string path_;
   CsvFile file_;
   std::string buffer_;

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <utility>
 
 namespace mrac::recorder {
 namespace {
@@ -15,14 +16,23 @@ TEST(Summary, ARestartReadsBackTheParentTheStartsAndTheCountsOnlyDdsKnows) {
   s.starts = 2;
   s.flush_interval_s = 0.5;
   GapCounter gaps;
-  gaps.observe({11, 1, 2, true, 1, 1000});
-  gaps.observe({11, 5, 2, true, 5, 41'000'000});
+  SampleIds ids;
+  ids.writer_id = 11;
+  ids.joint_id = 2;
+  ids.has_sequence = true;
+  for (const auto& [rtps, receive_ns] : {std::pair<std::int64_t, std::int64_t>{1, 1000},
+                                         std::pair<std::int64_t, std::int64_t>{5, 41'000'000}}) {
+    ids.writer_sequence = rtps;
+    ids.sequence = static_cast<std::uint64_t>(rtps);
+    ids.receive_ns = receive_ns;
+    gaps.observe(ids);
+  }
   TopicSummary state;
   state.topic = "JointState";
   state.sequence_field = "seq";
   state.recorded = 2;
   state.gaps = gaps.totals();
-  state.writers = gaps.writers();
+  state.writers = {report_writer(gaps.writers()[0], true, 41'000'000)};
   state.dds_lost = 3;
   state.queue_dropped = 4;
   TopicSummary safety;
@@ -45,6 +55,29 @@ TEST(Summary, ARestartReadsBackTheParentTheStartsAndTheCountsOnlyDdsKnows) {
   EXPECT_EQ(previous->dds_lost.at("JointState"), 3u);
   EXPECT_EQ(previous->queue_dropped.at("JointState"), 4u);
   EXPECT_EQ(previous->dds_lost.at("SafetyState"), 5u);
+}
+
+TEST(Summary, AWriterSilentForMoreThanASecondWhileAliveIsLosingSamples) {
+  GapCounter gaps;
+  SampleIds ids;
+  ids.writer_id = 3;
+  ids.participant = 77;
+  for (std::int64_t k = 1; k <= 101; ++k) {  // 100 Hz for 1 s
+    ids.writer_sequence = k;
+    ids.receive_ns = (k - 1) * 10'000'000;
+    gaps.observe(ids);
+  }
+  const WriterGaps& w = gaps.writers()[0];
+  EXPECT_EQ(w.participant, 77u);
+  const std::int64_t last_ns = 1'000'000'000;
+  const WriterReport quiet = report_writer(w, true, last_ns + 900'000'000);
+  EXPECT_FALSE(quiet.silent_while_alive) << "0.9 s is not yet silent";
+  const WriterReport silent = report_writer(w, true, last_ns + 3'000'000'000);
+  EXPECT_TRUE(silent.silent_while_alive);
+  EXPECT_EQ(silent.silence.silent_ns, 3'000'000'000);
+  EXPECT_EQ(silent.silence.estimated_missing, 300u) << "3 s at 100 Hz";
+  EXPECT_FALSE(report_writer(w, false, last_ns + 3'000'000'000).silent_while_alive)
+      << "a writer whose participant left has finished, not lost samples";
 }
 
 TEST(Summary, NoFileOrAnotherFileIsNoPreviousRun) {
