@@ -28,3 +28,10 @@ add_dependencies(bad_data_test fault_pub)
 mrac_add_test(safety_probe_test SOURCES safety_probe_test.cpp
   DEPS mrac_fault_test_support mrac_common LABELS integration fault fault_system TIMEOUT 300 RUN_SERIAL)
 add_dependencies(safety_probe_test fault_pub)
+
+# The recorder and the planner killed, stopped and restarted (issue 11).
+mrac_add_test(recorder_fault_test SOURCES recorder_fault_test.cpp
+  DEPS mrac_fault_test_support mrac_system_test_support mrac_common
+  LABELS integration fault fault_system TIMEOUT 300 RUN_SERIAL)
+mrac_add_test(planner_restart_test SOURCES planner_restart_test.cpp
+  DEPS mrac_fault_test_support mrac_common LABELS integration fault fault_system TIMEOUT 300 RUN_SERIAL)
