@@ -6,6 +6,7 @@ if(TARGET mrac_service_dds)
   set(tool_tests
     launcher:mrac_launcher
     recorder:mrac_recorder
+    recorder_restart:mrac_recorder
     monitor:mrac_monitor
     move:mrac_move)
   foreach(pair IN LISTS tool_tests)
