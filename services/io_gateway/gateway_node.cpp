@@ -34,7 +34,10 @@ GatewayNode::GatewayNode(dds::Participant& participant, BusMaster& bus, const Ga
       bus_(bus),
       config_(config),
       period_ns_(static_cast<std::int64_t>(1e9 / config.rate_hz)),
-      gate_({.safety_timeout_ns = static_cast<std::int64_t>(config.safety_timeout_s * 1e9)}) {
+      gate_({.safety_timeout_ns = static_cast<std::int64_t>(config.safety_timeout_s * 1e9)}),
+      policy_({.max_late_cycles = config.max_late_cycles,
+               .stop_timeout_ns = static_cast<std::int64_t>(config.stop_timeout_s * 1e9),
+               .still_velocity_rad_s = config.still_velocity_rad_s}) {
   for (int i = 0; i < kDriveCount; ++i) {
     auto& name = config_.controller_names[static_cast<std::size_t>(i)];
     if (name.empty()) {
@@ -138,14 +141,9 @@ Result<void> GatewayNode::configure() {
 
 bool GatewayNode::drive_lost(int index, std::int64_t now_ns) const noexcept {
   const auto& proxy = bus_.proxy(index);
-  if (!proxy.state()) {
-    return false;  // never seen yet: not lost, just not there
-  }
-  if (static_cast<int>(proxy.gap_cycles()) > config_.tpdo_gap_cycles) {
-    return true;
-  }
-  const auto age = proxy.heartbeat_age_ns(now_ns);
-  return age && *age > static_cast<std::int64_t>(config_.drive_heartbeat_timeout_s * 1e9);
+  return gateway::drive_lost(proxy.state().has_value(), proxy.gap_cycles(), config_.tpdo_gap_cycles,
+                             proxy.heartbeat_age_ns(now_ns),
+                             static_cast<std::int64_t>(config_.drive_heartbeat_timeout_s * 1e9));
 }
 
 void GatewayNode::publish_states(std::uint64_t seq, std::int64_t sync_stamp_ns) noexcept {
@@ -161,7 +159,9 @@ void GatewayNode::publish_states(std::uint64_t seq, std::int64_t sync_stamp_ns) 
     auto& s = states_[static_cast<std::size_t>(i)];
     const double rad_per_count = rad_from_deg(bus_.resolution_deg(i));
     const bool lost = drive_lost(i, now);
-    bus_fault_ |= lost;
+    cycle_in_.joints[static_cast<std::size_t>(i)].lost = lost;
+    cycle_in_.joints[static_cast<std::size_t>(i)].velocity_rad_s =
+        fb.velocity_counts_s * rad_per_count;
     s.seq(seq);
     s.sync_stamp_ns(sync_stamp_ns);
     s.position_counts(fb.position_counts);
@@ -173,9 +173,8 @@ void GatewayNode::publish_states(std::uint64_t seq, std::int64_t sync_stamp_ns) 
     s.statusword(fb.statusword);
     s.drive_state(lost || !proxy.state() ? kUnknownState
                                          : static_cast<std::uint8_t>(*proxy.state()));
-    s.flags(static_cast<std::uint8_t>(
-        (bus_.fresh(i) ? 0U : 1U) | (all_enabled ? 2U : 0U) |
-        (joints_[static_cast<std::size_t>(i)].controller_lost ? 4U : 0U)));
+    s.flags(static_cast<std::uint8_t>((bus_.fresh(i) ? 0U : 1U) | (all_enabled ? 2U : 0U) |
+                                      (policy_.controller_lost(i) ? 4U : 0U)));
     s.stamp_ns(realtime_ns());
     state_pubs_[static_cast<std::size_t>(i)]->write(s);
   }
@@ -282,86 +281,25 @@ void GatewayNode::log_fault_once() {
                     : std::string());
 }
 
-bool GatewayNode::all_still() const noexcept {
-  for (int i = 0; i < kDriveCount; ++i) {
-    const double v = states_[static_cast<std::size_t>(i)].velocity_rad_s();
-    if (std::abs(v) > config_.still_velocity_rad_s) {
-      return false;
-    }
-  }
-  return true;
-}
-
 void GatewayNode::decide(std::uint64_t seq, Mode mode,
                          std::array<std::uint16_t, kDriveCount>& controlwords,
                          std::array<std::int16_t, kDriveCount>& voltages_mv) noexcept {
-  const std::int64_t now = monotonic_ns();
-  if (mode != last_mode_) {
-    if (mode == Mode::kStopCat1 || mode == Mode::kStopCat2 || mode == Mode::kStopCat0 ||
-        mode == Mode::kNoSafety) {
-      stop_started_ns_ = now;
-      stop_done_ = false;
-    }
-    if (mode == Mode::kRun) {
-      bus_fault_ = false;
-      for (auto& j : joints_) {
-        j.controller_lost = false;
-        j.late_in_row = 0;
-      }
-    }
-    last_mode_ = mode;
+  cycle_in_.now_ns = monotonic_ns();
+  cycle_in_.mode = mode;
+  for (int i = 0; i < kDriveCount; ++i) {
+    auto& j = cycle_in_.joints[static_cast<std::size_t>(i)];
+    j.command_arrived = inbox_.take(i, seq, j.command_mv);
+    j.drive_state = bus_.proxy(i).state();
   }
-  if (mode == Mode::kStopCat1 && !stop_done_ &&
-      (all_still() ||
-       now - stop_started_ns_ > static_cast<std::int64_t>(config_.stop_timeout_s * 1e9))) {
-    stop_done_ = true;
-  }
-  const bool stop_everything = bus_fault_ && mode == Mode::kRun;
+  policy_.step(cycle_in_, cycle_out_);
   for (int i = 0; i < kDriveCount; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    auto& joint = joints_[k];
-    auto& proxy = bus_.proxy(i);
-    std::int16_t mv = 0;
-    const bool arrived = inbox_.take(i, seq, mv);
-    const bool follow =
-        mode == Mode::kRun || mode == Mode::kStopCat2 || (mode == Mode::kStopCat1 && !stop_done_);
-    if (arrived) {
-      joint.late_in_row = 0;
-    } else if (proxy.state() == DriveState::kOperationEnabled) {
-      ++joint.late;
-      ++late_commands_;
-      ++joint.late_in_row;
-    }
-    if (follow && !arrived && joint.late_in_row > 0) {
-      if (joint.late_in_row <= config_.max_late_cycles) {
-        mv = joint.last_mv;
-        ++joint.substituted;
-      } else {
-        joint.controller_lost = true;
-      }
-    }
-    DriveRequest request = DriveRequest::kDisableVoltage;
-    if (mode == Mode::kNoSafety || stop_everything || (follow && joint.controller_lost)) {
-      request = DriveRequest::kQuickStop;
-      mv = 0;
-    } else if (follow) {
-      request = proxy.state() == DriveState::kFault ? DriveRequest::kFaultReset
-                                                    : DriveRequest::kEnableOperation;
-    } else if (mode == Mode::kStopCat1 && stop_done_) {
-      request = DriveRequest::kShutdown;  // brake engages
-      mv = 0;
-    } else {
-      request = proxy.state() == DriveState::kFault && mode == Mode::kHold
-                    ? DriveRequest::kFaultReset
-                    : DriveRequest::kDisableVoltage;
-      mv = 0;
-    }
-    if (proxy.state() != DriveState::kOperationEnabled) {
-      mv = 0;
-    }
-    joint.last_mv = mv;
-    voltages_mv[k] = mv;
-    controlwords[k] = proxy.next_controlword(request);
+    const JointCycleOutput& o = cycle_out_.joints[k];
+    joints_[k].late += o.late ? 1U : 0U;
+    late_commands_ += o.late ? 1U : 0U;
+    joints_[k].substituted += o.substituted ? 1U : 0U;
+    voltages_mv[k] = o.voltage_mv;
+    controlwords[k] = bus_.proxy(i).next_controlword(o.request);
   }
 }
 
@@ -400,7 +338,7 @@ void GatewayNode::publish_status(std::uint64_t seq) noexcept {
   status_.cycle_time_max_ns(window_cycle_cpu_max_ns_);
   status_.jitter_max_ns(window_jitter_max_ns_);
   status_.safety_input_state(safety_state_.load());
-  status_.stopping(last_mode_ == Mode::kRun || last_mode_ == Mode::kHold ? 0 : 1);
+  status_.stopping(policy_.mode() == Mode::kRun || policy_.mode() == Mode::kHold ? 0 : 1);
   status_.latched(gate_.latched() ? 1 : 0);
   status_.fault_reason(static_cast<std::uint32_t>(gate_.fault_reason()));
   status_.fault_joint(static_cast<std::uint8_t>(gate_.fault_joint()));

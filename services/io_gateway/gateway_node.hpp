@@ -16,6 +16,7 @@
 #include "mrac/dds/publisher.hpp"
 #include "mrac/dds/subscriber.hpp"
 #include "mrac/gateway/safety_gate.hpp"
+#include "mrac/gateway/stop_policy.hpp"
 #include "mrac/rt/latency_stats.hpp"
 #include "mrac/rt/periodic_clock.hpp"
 
@@ -64,10 +65,7 @@ class GatewayNode {
   std::uint64_t late_commands() const noexcept { return late_commands_; }
 
  private:
-  struct JointCycle {
-    std::int16_t last_mv = 0;
-    int late_in_row = 0;
-    bool controller_lost = false;
+  struct JointCounters {
     std::uint64_t late = 0, substituted = 0;
   };
 
@@ -81,7 +79,6 @@ class GatewayNode {
   void bring_up_rebooted_drives(std::int64_t now_ns);
   void decide(std::uint64_t seq, Mode mode, std::array<std::uint16_t, kDriveCount>& controlwords,
               std::array<std::int16_t, kDriveCount>& voltages_mv) noexcept;
-  bool all_still() const noexcept;
   bool drive_lost(int index, std::int64_t now_ns) const noexcept;
   void publish_status(std::uint64_t seq) noexcept;
   void shutdown_drives() noexcept;
@@ -93,7 +90,7 @@ class GatewayNode {
   GatewayConfig config_;
   std::int64_t period_ns_;
   CommandInbox inbox_;
-  std::array<JointCycle, kDriveCount> joints_{};
+  std::array<JointCounters, kDriveCount> joints_{};
   std::array<msg::JointState, kDriveCount> states_{};
   msg::GatewayStatus status_;
 
@@ -111,10 +108,9 @@ class GatewayNode {
   safety::Reason logged_fault_ = safety::Reason::kNone;
   BusFinding last_finding_;
   std::int64_t next_rebring_up_ns_ = 0;
-  Mode last_mode_ = Mode::kHold;
-  std::int64_t stop_started_ns_ = 0;
-  bool stop_done_ = false;
-  bool bus_fault_ = false;
+  StopPolicy policy_;
+  CycleInput cycle_in_;
+  CycleOutput cycle_out_;
   std::uint64_t cycles_ = 0, missed_cycles_ = 0, late_commands_ = 0, status_seq_ = 0;
   std::int64_t next_status_ns_ = 0;
   std::int64_t window_cycle_cpu_max_ns_ = 0, window_jitter_max_ns_ = 0;
