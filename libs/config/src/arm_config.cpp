@@ -1,6 +1,8 @@
 #include "mrac/config/arm_config.hpp"
 
 #include <array>
+#include <cstdint>
+#include <limits>
 #include <optional>
 
 namespace mrac::config {
@@ -37,11 +39,29 @@ class NumberReader {
 };
 
 Result<void> load_joint(const ConfigNode& node, sim::JointParameters& joint) {
-  if (auto known = node.allow_only(
-          {"id", "resistance_ohm", "torque_constant_nm_per_a", "rotor_inertia_kg_m2", "gear_ratio",
-           "current_limit_a", "coulomb_friction_nm", "viscous_friction_nm_s_per_rad",
-           "friction_smoothing_deg_s", "encoder_resolution_deg", "brake_torque_nm",
-           "min_position_deg", "max_position_deg", "velocity_limit_deg_s", "initial_position_deg"});
+  if (auto known = node.allow_only({"id",
+                                    "resistance_ohm",
+                                    "torque_constant_nm_per_a",
+                                    "rotor_inertia_kg_m2",
+                                    "gear_ratio",
+                                    "current_limit_a",
+                                    "coulomb_friction_nm",
+                                    "viscous_friction_nm_s_per_rad",
+                                    "friction_smoothing_deg_s",
+                                    "encoder_resolution_deg",
+                                    "brake_torque_nm",
+                                    "min_position_deg",
+                                    "max_position_deg",
+                                    "velocity_limit_deg_s",
+                                    "initial_position_deg",
+                                    "position_noise_deg",
+                                    "drive_time_constant_s",
+                                    "drive_dead_time_s",
+                                    "joint_stiffness_nm_per_rad",
+                                    "joint_damping_nm_s_per_rad",
+                                    "backlash_deg",
+                                    "static_friction_nm",
+                                    "stribeck_velocity_deg_s"});
       !known) {
     return known;
   }
@@ -60,8 +80,34 @@ Result<void> load_joint(const ConfigNode& node, sim::JointParameters& joint) {
   read.required("max_position_deg", -360.0, 360.0, joint.max_position_deg);
   read.required("velocity_limit_deg_s", 1.0, 1e4, joint.velocity_limit_deg_s);
   read.required("initial_position_deg", -360.0, 360.0, joint.initial_position_deg);
+  // The non-ideal effects of issue 12, each off when absent (docs/arm.md).
+  read.optional("position_noise_deg", 0.0, 1.0, joint.position_noise_deg);
+  read.optional("drive_time_constant_s", 0.0, 0.1, joint.drive_time_constant_s);
+  read.optional("drive_dead_time_s", 0.0, 0.05, joint.drive_dead_time_s);
+  read.optional("joint_stiffness_nm_per_rad", 0.0, 1e6, joint.joint_stiffness_nm_per_rad);
+  read.optional("joint_damping_nm_s_per_rad", 0.0, 1e4, joint.joint_damping_nm_s_per_rad);
+  read.optional("backlash_deg", 0.0, 5.0, joint.backlash_deg);
+  read.optional("static_friction_nm", 0.0, 100.0, joint.static_friction_nm);
+  read.optional("stribeck_velocity_deg_s", 1e-3, 1000.0, joint.stribeck_velocity_deg_s);
   if (read.error()) {
     return std::unexpected(*read.error());
+  }
+  if (joint.backlash_deg > 0.0 && joint.joint_stiffness_nm_per_rad == 0.0) {
+    return std::unexpected(node.error_at(
+        "backlash_deg", std::to_string(joint.backlash_deg) +
+                            " needs joint_stiffness_nm_per_rad > 0 (the free play is a dead zone "
+                            "in the joint's spring)"));
+  }
+  if (joint.joint_stiffness_nm_per_rad > 0.0 && joint.rotor_inertia_kg_m2 == 0.0) {
+    return std::unexpected(node.error_at(
+        "joint_stiffness_nm_per_rad",
+        "a compliant joint needs rotor_inertia_kg_m2 > 0 (its motor side is a separate body)"));
+  }
+  if (joint.static_friction_nm > 0.0 && joint.static_friction_nm < joint.coulomb_friction_nm) {
+    return std::unexpected(
+        node.error_at("static_friction_nm", std::to_string(joint.static_friction_nm) +
+                                                " must be 0 (off) or >= coulomb_friction_nm " +
+                                                std::to_string(joint.coulomb_friction_nm)));
   }
   if (joint.min_position_deg >= joint.max_position_deg) {
     return std::unexpected(node.error_at("max_position_deg", "must be above min_position_deg"));
@@ -143,7 +189,7 @@ Result<sim::ArmModel> load_arm_model(const ConfigNode& root) {
   }
   if (auto known = arm->allow_only({"shoulder_height_m", "turret_inertia_kg_m2", "gear_efficiency",
                                     "driver_gain_v_per_v", "command_limit_v", "max_step_s",
-                                    "payload_kg", "gravity_m_s2", "links", "joints"});
+                                    "payload_kg", "gravity_m_s2", "seed", "links", "joints"});
       !known) {
     return std::unexpected(known.error());
   }
@@ -160,6 +206,11 @@ Result<sim::ArmModel> load_arm_model(const ConfigNode& root) {
   if (read.error()) {
     return std::unexpected(*read.error());
   }
+  auto seed = arm->integer_or("seed", 1, 0, std::numeric_limits<std::int64_t>::max());
+  if (!seed) {
+    return std::unexpected(seed.error());
+  }
+  model.seed = static_cast<std::uint64_t>(*seed);
   if (auto links = load_by_id(*arm, "links", 2, model.links, load_link); !links) {
     return std::unexpected(links.error());
   }

@@ -11,7 +11,7 @@ namespace mrac::config {
 namespace {
 
 std::string reference_text() {
-  std::ifstream file(sim::testing::kArmFile);
+  std::ifstream file(sim::testing::kIdealArmFile);
   std::stringstream text;
   text << file.rdbuf();
   return text.str();
@@ -37,7 +37,7 @@ Result<sim::ArmModel> load_text(const std::string& text) {
 }
 
 TEST(ArmConfig, ReferenceFileLoads) {
-  auto model = load_arm_model_file(sim::testing::kArmFile);
+  auto model = load_arm_model_file(sim::testing::kIdealArmFile);
 
   ASSERT_TRUE(model.has_value()) << model.error().message;
   EXPECT_DOUBLE_EQ(model->joints[0].gear_ratio, 53.0);
@@ -49,6 +49,74 @@ TEST(ArmConfig, ReferenceFileLoads) {
   EXPECT_DOUBLE_EQ(model->driver_gain_v_per_v, 4.8);
   EXPECT_DOUBLE_EQ(model->gear_efficiency, 0.70);
   EXPECT_LE(model->max_step_s, 0.5e-3);
+}
+
+TEST(ArmConfig, IdealFileHasEveryEffectOff) {
+  auto model = load_arm_model_file(sim::testing::kIdealArmFile);
+
+  ASSERT_TRUE(model.has_value()) << model.error().message;
+  EXPECT_EQ(model->seed, 1U);
+  for (const sim::JointParameters& joint : model->joints) {
+    EXPECT_EQ(joint.position_noise_deg, 0.0);
+    EXPECT_EQ(joint.drive_time_constant_s, 0.0);
+    EXPECT_EQ(joint.drive_dead_time_s, 0.0);
+    EXPECT_EQ(joint.joint_stiffness_nm_per_rad, 0.0);
+    EXPECT_EQ(joint.backlash_deg, 0.0);
+    EXPECT_EQ(joint.static_friction_nm, 0.0);
+  }
+}
+
+TEST(ArmConfig, EffectKeysAreReadWithTheirUnits) {
+  auto model = load_text(edited("initial_position_deg: 0\n",
+                                "initial_position_deg: 0\n      position_noise_deg: 0.002\n"
+                                "      drive_time_constant_s: 0.003\n"
+                                "      drive_dead_time_s: 0.004\n"
+                                "      joint_stiffness_nm_per_rad: 250\n"
+                                "      joint_damping_nm_s_per_rad: 0.6\n"
+                                "      backlash_deg: 0.05\n      static_friction_nm: 0.3\n"
+                                "      stribeck_velocity_deg_s: 1.5\n"));
+
+  ASSERT_TRUE(model.has_value()) << model.error().message;
+  const sim::JointParameters& joint = model->joints[0];
+  EXPECT_DOUBLE_EQ(joint.position_noise_deg, 0.002);
+  EXPECT_DOUBLE_EQ(joint.drive_time_constant_s, 0.003);
+  EXPECT_DOUBLE_EQ(joint.drive_dead_time_s, 0.004);
+  EXPECT_DOUBLE_EQ(joint.joint_stiffness_nm_per_rad, 250.0);
+  EXPECT_DOUBLE_EQ(joint.joint_damping_nm_s_per_rad, 0.6);
+  EXPECT_DOUBLE_EQ(joint.backlash_deg, 0.05);
+  EXPECT_DOUBLE_EQ(joint.static_friction_nm, 0.3);
+  EXPECT_DOUBLE_EQ(joint.stribeck_velocity_deg_s, 1.5);
+  EXPECT_EQ(model->joints[1].joint_stiffness_nm_per_rad, 0.0);
+}
+
+TEST(ArmConfig, BacklashWithoutStiffnessIsRejected) {
+  auto model = load_text(
+      edited("initial_position_deg: 0\n", "initial_position_deg: 0\n      backlash_deg: 0.1\n"));
+
+  ASSERT_FALSE(model.has_value());
+  EXPECT_NE(model.error().message.find("backlash_deg"), std::string::npos);
+  EXPECT_NE(model.error().message.find("joint_stiffness_nm_per_rad > 0"), std::string::npos);
+}
+
+TEST(ArmConfig, StaticFrictionBelowCoulombIsRejected) {
+  auto model = load_text(edited("initial_position_deg: 0\n",
+                                "initial_position_deg: 0\n      static_friction_nm: 0.1\n"));
+
+  ASSERT_FALSE(model.has_value());
+  EXPECT_NE(model.error().message.find("static_friction_nm: 0.1"), std::string::npos)
+      << model.error().message;
+  EXPECT_NE(model.error().message.find("coulomb_friction_nm 0.2"), std::string::npos);
+}
+
+TEST(ArmConfig, SeedIsAWholeNumber) {
+  auto seeded = load_text(edited("gravity_m_s2: 9.80665", "gravity_m_s2: 9.80665\n  seed: 42"));
+  auto fractional =
+      load_text(edited("gravity_m_s2: 9.80665", "gravity_m_s2: 9.80665\n  seed: 4.5"));
+
+  ASSERT_TRUE(seeded.has_value()) << seeded.error().message;
+  EXPECT_EQ(seeded->seed, 42U);
+  ASSERT_FALSE(fractional.has_value());
+  EXPECT_NE(fractional.error().message.find("seed"), std::string::npos);
 }
 
 TEST(ArmConfig, BadValueNamesTheKey) {

@@ -1,5 +1,6 @@
 #pragma once
-// The reference arm of deploy/robots/arm4.yaml, for the sim tests and benchmark.
+// The arms of deploy/robots/ for the sim tests and benchmark: arm4.yaml (calibrated to the
+// paper's lab arm) and arm4_ideal.yaml (rigid, noise-free: the maths checks use it).
 #include <cstdlib>
 #include <iostream>
 #include <string>
@@ -10,14 +11,21 @@
 namespace mrac::sim::testing {
 
 inline const std::string kArmFile = std::string(MRAC_SOURCE_DIR) + "/deploy/robots/arm4.yaml";
+inline const std::string kIdealArmFile =
+    std::string(MRAC_SOURCE_DIR) + "/deploy/robots/arm4_ideal.yaml";
 
-inline ArmModel reference_arm_model() {
-  auto model = config::load_arm_model_file(kArmFile);
+inline ArmModel load_or_abort(const std::string& file) {
+  auto model = config::load_arm_model_file(file);
   if (!model) {
     std::cerr << model.error().message << '\n';
     std::abort();
   }
   return *model;
 }
+
+inline ArmModel ideal_arm_model() { return load_or_abort(kIdealArmFile); }
+inline ArmModel calibrated_arm_model() { return load_or_abort(kArmFile); }
+/// The arm the maths checks of issue 3 run on: the ideal one.
+inline ArmModel reference_arm_model() { return ideal_arm_model(); }
 
 }  // namespace mrac::sim::testing

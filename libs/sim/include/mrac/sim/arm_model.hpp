@@ -3,6 +3,7 @@
 /// Joint indices in code are 0..3 (joints 1..4 of the YAML and the paper).
 #include <Eigen/Core>
 #include <array>
+#include <cstdint>
 
 #include "mrac/common/units.hpp"
 
@@ -36,6 +37,26 @@ struct JointParameters {
   /// Rated joint speed, for drives and safety; the plant itself does not enforce it.
   double velocity_limit_deg_s = 180.0;
   double initial_position_deg = 0.0;
+
+  // Non-ideal effects (issue 12); each is off at its default, which leaves the rigid,
+  // noise-free plant of issue 3 bit for bit.
+  /// Standard deviation of the Gaussian position-sensor noise, added before quantisation [deg].
+  double position_noise_deg = 0.0;
+  /// The drive's voltage loop as a first-order lag: motor voltage' = (g u - V) / tau [s].
+  double drive_time_constant_s = 0.0;
+  /// Transport delay from the applied command to the voltage loop [s].
+  double drive_dead_time_s = 0.0;
+  /// Torsional stiffness between the motor (gear output) and the link [N m/rad]; 0 = rigid.
+  /// With it on, the encoder reads the link and the rotor inertia moves with the motor side.
+  double joint_stiffness_nm_per_rad = 0.0;
+  /// Damping in parallel with that spring [N m s/rad].
+  double joint_damping_nm_s_per_rad = 0.0;
+  /// Total free play of the gear output [deg]: a dead zone in the spring (needs stiffness).
+  double backlash_deg = 0.0;
+  /// Breakaway friction at zero speed [N m] (Stribeck); 0 = none, else >= coulomb_friction_nm.
+  double static_friction_nm = 0.0;
+  /// Velocity scale of the Stribeck decay from static to Coulomb friction.
+  double stribeck_velocity_deg_s = 1.0;
 };
 
 /// One pitch link: a rigid body whose centre of mass lies on its long axis.
@@ -72,6 +93,8 @@ struct ArmModel {
   /// Point mass at the tool point at start-up.
   double payload_kg = 0.0;
   double gravity_m_s2 = kGravity_m_s2;
+  /// Seed of the position-sensor noise; the same seed gives the same sequence.
+  std::uint64_t seed = 1;
 };
 
 }  // namespace mrac::sim
