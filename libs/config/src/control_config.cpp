@@ -183,12 +183,26 @@ Result<control::MracDrParams> read_mrac_dr(const ConfigNode& node,
   if (auto ok = node.allow_only({"gamma1", "gamma2", "p12", "p22", "initial_gains",
                                  "reference_hold", "sigma_leakage", "freeze_on_saturation",
                                  "projection", "disturbance_bandwidth_rad_s", "disturbance_limit_v",
-                                 "adaptation_filter_time_constant_s"});
+                                 "adaptation_filter_time_constant_s", "nominal_gain_deg_s2_per_v",
+                                 "nominal_damping_per_s", "nominal_gravity_stiffness_per_s2"});
       !ok) {
     return std::unexpected(ok.error());
   }
   control::MracDrParams params;
-  auto mrac = read_mrac_common(node, defaults);
+  // mrac_dr's own nominal model (a datasheet-level estimate); the joint's when absent.
+  control::MracParams own_defaults = defaults;
+  control::NominalJointModel& nominal = own_defaults.nominal;
+  if (auto ok = read_numbers(
+          node, {{"nominal_gain_deg_s2_per_v", &nominal.gain_deg_s2_per_v, 1.0, 1e7,
+                  defaults.nominal.gain_deg_s2_per_v},
+                 {"nominal_damping_per_s", &nominal.damping_per_s, 0.0, 1e4,
+                  defaults.nominal.damping_per_s},
+                 {"nominal_gravity_stiffness_per_s2", &nominal.gravity_stiffness_per_s2, -1e4, 1e4,
+                  defaults.nominal.gravity_stiffness_per_s2}});
+      !ok) {
+    return std::unexpected(ok.error());
+  }
+  auto mrac = read_mrac_common(node, own_defaults);
   if (!mrac) {
     return std::unexpected(mrac.error());
   }
@@ -205,8 +219,9 @@ Result<control::MracDrParams> read_mrac_dr(const ConfigNode& node,
 }
 
 Result<LawParams> read_joint(const ConfigNode& node, const ControlConfig& shared) {
-  if (auto ok = node.allow_only({"nominal_gain_deg_s2_per_v", "nominal_damping_per_s", "pid",
-                                 "tde_ntsm", "mrac", "mrac_dr"});
+  if (auto ok = node.allow_only({"nominal_gain_deg_s2_per_v", "nominal_damping_per_s",
+                                 "nominal_gravity_stiffness_per_s2", "pid", "tde_ntsm", "mrac",
+                                 "mrac_dr"});
       !ok) {
     return std::unexpected(ok.error());
   }
@@ -215,7 +230,9 @@ Result<LawParams> read_joint(const ConfigNode& node, const ControlConfig& shared
   defaults.voltage_limit_v = shared.voltage_limit_v;
   if (auto ok = read_numbers(
           node, {{"nominal_gain_deg_s2_per_v", &defaults.nominal.gain_deg_s2_per_v, 1.0, 1e7},
-                 {"nominal_damping_per_s", &defaults.nominal.damping_per_s, 0.0, 1e4}});
+                 {"nominal_damping_per_s", &defaults.nominal.damping_per_s, 0.0, 1e4},
+                 {"nominal_gravity_stiffness_per_s2", &defaults.nominal.gravity_stiffness_per_s2,
+                  -1e4, 1e4, 0.0}});
       !ok) {
     return std::unexpected(ok.error());
   }

@@ -24,6 +24,16 @@ AdaptiveGains ideal_gains(double gain_deg_s2_per_v, double damping_per_s,
           .phi_v_per_deg = wn * wn / gain_deg_s2_per_v};
 }
 
+AdaptiveGains ideal_gains(const NominalJointModel& nominal, double natural_frequency_rad_s,
+                          double damping_ratio) noexcept {
+  const double wn = natural_frequency_rad_s;
+  const double k = nominal.gain_deg_s2_per_v;
+  // g_s θ + K k1 θ = −ωn² θ: the feedback must also cancel the gravity stiffness.
+  return {.k1_v_per_deg = -(wn * wn + nominal.gravity_stiffness_per_s2) / k,
+          .k2_v_s_per_deg = (nominal.damping_per_s - 2.0 * damping_ratio * wn) / k,
+          .phi_v_per_deg = wn * wn / k};
+}
+
 Result<void> validate(const AdaptationParams& params) {
   for (const auto& [name, value] : {std::pair{"gamma1", params.gamma1},
                                     {"gamma2", params.gamma2},

@@ -16,6 +16,11 @@ Result<void> validate(const MracParams& params) {
   if (auto ok = detail::check_finite("nominal_damping_per_s", params.nominal.damping_per_s); !ok) {
     return ok;
   }
+  if (auto ok = detail::check_finite("nominal_gravity_stiffness_per_s2",
+                                     params.nominal.gravity_stiffness_per_s2);
+      !ok) {
+    return ok;
+  }
   if (auto ok = validate(params.adaptation); !ok) {
     return ok;
   }
@@ -34,8 +39,7 @@ AdaptiveGains initial_gains(const MracParams& params) noexcept {
   if (params.adaptation.initial_gains == InitialGains::kZero) {
     return {};
   }
-  return ideal_gains(params.nominal.gain_deg_s2_per_v, params.nominal.damping_per_s,
-                     params.reference_model.natural_frequency_rad_s,
+  return ideal_gains(params.nominal, params.reference_model.natural_frequency_rad_s,
                      params.reference_model.damping_ratio);
 }
 

@@ -60,6 +60,24 @@ TEST(ControlConfig, LoadsThePaperParameters) {
   EXPECT_DOUBLE_EQ(j4.mrac_dr.disturbance_bandwidth_rad_s, 150.0);
 }
 
+TEST(ControlConfig, GravityStiffnessIsTheJointsAndMracDrMayHaveItsOwnNominalModel) {
+  auto config = load_edited(
+      "  - nominal_gain_deg_s2_per_v: 6770.3\n",
+      "  - nominal_gain_deg_s2_per_v: 6770.3\n    nominal_gravity_stiffness_per_s2: 12.5\n");
+  auto own = load_edited("    mrac_dr:                  # docs/mrac_dr.md\n",
+                         "    mrac_dr:\n      nominal_gain_deg_s2_per_v: 5000\n"
+                         "      nominal_damping_per_s: 60\n");
+
+  ASSERT_TRUE(config.has_value()) << config.error().message;
+  EXPECT_DOUBLE_EQ(config->joints[0].mrac.nominal.gravity_stiffness_per_s2, 12.5);
+  EXPECT_DOUBLE_EQ(config->joints[0].mrac_dr.mrac.nominal.gravity_stiffness_per_s2, 12.5);
+  EXPECT_DOUBLE_EQ(config->joints[1].mrac.nominal.gravity_stiffness_per_s2, 0.0);
+  ASSERT_TRUE(own.has_value()) << own.error().message;
+  EXPECT_DOUBLE_EQ(own->joints[0].mrac_dr.mrac.nominal.gain_deg_s2_per_v, 5000.0);
+  EXPECT_DOUBLE_EQ(own->joints[0].mrac_dr.mrac.nominal.damping_per_s, 60.0);
+  EXPECT_DOUBLE_EQ(own->joints[0].mrac.nominal.gain_deg_s2_per_v, 6770.3);
+}
+
 TEST(ControlConfig, EveryLawOfEveryJointCreatesAtBothRates) {
   auto config = load_control_config_file(kPaperYaml);
   ASSERT_TRUE(config.has_value()) << config.error().message;

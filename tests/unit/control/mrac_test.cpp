@@ -45,6 +45,37 @@ TEST(IdealGains, MatchReferenceModelForNominalPlant) {
   EXPECT_NEAR(kGain * gains.k1_v_per_deg, -kOmega * kOmega, 1e-12);
 }
 
+TEST(IdealGains, IncludeTheLinearisedGravityOfEquation4) {
+  // Joint 2 upright, by hand: K = 5000 deg/s^2/V, a = 30 /s, g_s = 26 /s^2, ωn = 16.5 rad/s,
+  // ξ = 0.9103: k1 = −(272.25 + 26)/5000 = −0.05965, k2 = (30 − 30.03990)/5000 = −7.98e−6,
+  // φ = 272.25/5000 = 0.05445.
+  const NominalJointModel joint2{
+      .gain_deg_s2_per_v = 5000.0, .damping_per_s = 30.0, .gravity_stiffness_per_s2 = 26.0};
+
+  const AdaptiveGains gains = ideal_gains(joint2, kOmega, kDamping);
+
+  EXPECT_NEAR(gains.k1_v_per_deg, -0.05965, 1e-12);
+  EXPECT_NEAR(gains.k2_v_s_per_deg, -7.98e-6, 1e-12);
+  EXPECT_NEAR(gains.phi_v_per_deg, 0.05445, 1e-12);
+  // θ̈ = −a·θ̇ + g_s·θ + K·(k1·θ + k2·θ̇ + φ·r) has the reference model's poles.
+  EXPECT_NEAR(26.0 + 5000.0 * gains.k1_v_per_deg, -kOmega * kOmega, 1e-9);
+  EXPECT_NEAR(-30.0 + 5000.0 * gains.k2_v_s_per_deg, -2.0 * kDamping * kOmega, 1e-9);
+  // Without gravity it is the textbook formula.
+  const AdaptiveGains flat =
+      ideal_gains({.gain_deg_s2_per_v = 5000.0, .damping_per_s = 30.0}, kOmega, kDamping);
+  EXPECT_DOUBLE_EQ(flat.k1_v_per_deg, ideal_gains(5000.0, 30.0, kOmega, kDamping).k1_v_per_deg);
+}
+
+TEST(Mrac, NominalInitialGainsCancelTheGravityStiffness) {
+  MracParams p = params(InitialGains::kNominal);
+  p.nominal.gravity_stiffness_per_s2 = 40.0;
+
+  const Mrac law = make(p, 0.01);
+
+  EXPECT_DOUBLE_EQ(law.gains().k1_v_per_deg, -(kOmega * kOmega + 40.0) / kGain);
+  EXPECT_DOUBLE_EQ(law.gains().phi_v_per_deg, kOmega * kOmega / kGain);
+}
+
 TEST(Mrac, StartsFromConfiguredInitialGains) {
   const Mrac nominal = make(params(InitialGains::kNominal), 0.01);
   const Mrac zero = make(params(InitialGains::kZero), 0.01);

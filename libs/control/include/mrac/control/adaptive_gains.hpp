@@ -7,10 +7,13 @@
 
 namespace mrac::control {
 
-/// A joint seen as θ̈ = −a·θ̇ + K·u (deg, volts): the nominal model at q = 0.
+/// A joint seen as θ̈ = −a·θ̇ + g_s·θ + K·u (deg, volts): the nominal model at the initial pose,
+/// eq. (4) with the gravity term linearised there (g_s > 0 when gravity pulls the joint away
+/// from upright).
 struct NominalJointModel {
-  double gain_deg_s2_per_v = 0.0;  ///< K
-  double damping_per_s = 0.0;      ///< a
+  double gain_deg_s2_per_v = 0.0;         ///< K
+  double damping_per_s = 0.0;             ///< a
+  double gravity_stiffness_per_s2 = 0.0;  ///< g_s
 };
 
 /// u = k1·θ + k2·θ̇ + φ·r, eq. (9).
@@ -24,6 +27,9 @@ struct AdaptiveGains {
 /// k1 = −ωn²/K, k2 = (a − 2ξωn)/K, φ = ωn²/K.
 AdaptiveGains ideal_gains(double gain_deg_s2_per_v, double damping_per_s,
                           double natural_frequency_rad_s, double damping_ratio) noexcept;
+/// The same for θ̈ = −a·θ̇ + g_s·θ + K·u: k1 = −(ωn² + g_s)/K, k2 = (a − 2ξωn)/K, φ = ωn²/K.
+AdaptiveGains ideal_gains(const NominalJointModel& nominal, double natural_frequency_rad_s,
+                          double damping_ratio) noexcept;
 
 enum class InitialGains {
   kZero,     ///< the paper's textbook start: far too slow with the Table 1 rates
