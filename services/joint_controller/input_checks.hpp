@@ -1,11 +1,13 @@
 #pragma once
-/// Checks a joint controller applies to every DDS sample before it trusts it (issue 6).
+/// Checks a joint controller applies to every DDS sample before it trusts it
+/// (docs/safety.md, bad data). Pure: plain values in, a verdict out; no DDS types.
 #include <cstdint>
 
 namespace mrac::joint {
 
 enum class Verdict : std::uint8_t {
   kAccept,
+  kOtherJoint,  ///< a valid sample of another joint: ignored, not a rejection
   kWrongJoint,
   kNonFinite,
   kOutOfLimits,
@@ -55,5 +57,48 @@ constexpr Verdict check_stamp(std::int64_t stamp_ns, std::int64_t now_ns,
   }
   return Verdict::kAccept;
 }
+
+/// The fields of a JointState that the checks read.
+struct StateSample {
+  std::uint32_t joint_id = 0;
+  std::uint64_t seq = 0;
+  std::int64_t stamp_ns = 0;
+  double position_rad = 0.0, velocity_rad_s = 0.0;
+};
+
+/// The fields of a JointSetpoint that the checks read.
+struct SetpointSample {
+  std::uint32_t joint_id = 0;
+  std::uint64_t seq = 0;
+  std::int64_t stamp_ns = 0;
+  double position_rad = 0.0, velocity_rad_s = 0.0, acceleration_rad_s2 = 0.0;
+};
+
+struct CheckLimits {
+  int joint_id = 1;  ///< 1-4: the controller's own joint
+  double min_position_rad = -3.2;
+  double max_position_rad = 3.2;
+  double max_setpoint_velocity_rad_s = 10.0;
+  std::int64_t max_sample_age_ns = 500'000'000;
+};
+
+/// Every check of one controller's inputs, in order: joint id, finite values, limits
+/// (setpoints), stamp age, then the writer's sequence.
+class InputChecks {
+ public:
+  explicit InputChecks(const CheckLimits& limits) noexcept : limits_(limits) {}
+  /// Real-time: no allocation, locks or I/O.
+  Verdict check_state(const StateSample& s, std::uint64_t writer_id, std::int64_t now_ns) noexcept;
+  /// Real-time: no allocation, locks or I/O.
+  Verdict check_setpoint(const SetpointSample& s, std::uint64_t writer_id,
+                         std::int64_t now_ns) noexcept;
+
+ private:
+  Verdict check_joint(std::uint32_t joint_id) const noexcept;
+
+  CheckLimits limits_;
+  SequenceGuard state_guard_;
+  SequenceGuard setpoint_guard_;
+};
 
 }  // namespace mrac::joint

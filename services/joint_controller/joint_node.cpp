@@ -21,7 +21,9 @@ constexpr std::uint16_t kBitSetpointHeld = 1U << 1;
 constexpr std::uint16_t kBitStateRejected = 1U << 3;
 constexpr std::uint16_t kBitSetpointRejected = 1U << 4;
 
-double round_to_millivolt(double voltage_v) noexcept { return std::round(voltage_v * 1000.0) / 1000.0; }
+double round_to_millivolt(double voltage_v) noexcept {
+  return std::round(voltage_v * 1000.0) / 1000.0;
+}
 
 void store_max(std::atomic<std::int64_t>& target, std::int64_t value) noexcept {
   std::int64_t current = target.load(std::memory_order_relaxed);
@@ -39,7 +41,12 @@ JointNode::JointNode(dds::Participant& participant, const JointNodeConfig& confi
       law_(std::move(law)),
       period_s_(1.0 / config.rate_hz),
       status_every_(std::max<std::uint64_t>(
-          1, static_cast<std::uint64_t>(std::llround(config.rate_hz / config.status_rate_hz)))) {
+          1, static_cast<std::uint64_t>(std::llround(config.rate_hz / config.status_rate_hz)))),
+      checks_({.joint_id = config.joint_id,
+               .min_position_rad = config.min_position_rad,
+               .max_position_rad = config.max_position_rad,
+               .max_setpoint_velocity_rad_s = config.max_setpoint_velocity_rad_s,
+               .max_sample_age_ns = static_cast<std::int64_t>(config.max_sample_age_s * 1e9)}) {
   command_.joint_id(static_cast<std::uint32_t>(config.joint_id));
   command_.law_id(static_cast<std::uint8_t>(law_.id()));
   status_.joint_id(static_cast<std::uint32_t>(config.joint_id));
@@ -105,21 +112,14 @@ void JointNode::reject_setpoint(Verdict verdict) noexcept {
 
 void JointNode::on_state(const msg::JointState& s, const dds::SampleMeta& meta) noexcept {
   const std::int64_t received = realtime_ns();
-  if (s.joint_id() < 1 || s.joint_id() > 4) {
-    return reject_state(Verdict::kWrongJoint);
-  }
-  if (static_cast<int>(s.joint_id()) != config_.joint_id) {
+  const Verdict verdict = checks_.check_state(
+      {s.joint_id(), s.seq(), s.stamp_ns(), s.position_rad(), s.velocity_rad_s()}, meta.writer_id,
+      received);
+  if (verdict == Verdict::kOtherJoint) {
     return;  // another joint's instance
   }
-  if (!std::isfinite(s.position_rad()) || !std::isfinite(s.velocity_rad_s())) {
-    return reject_state(Verdict::kNonFinite);
-  }
-  const auto max_age = static_cast<std::int64_t>(config_.max_sample_age_s * 1e9);
-  if (const Verdict v = check_stamp(s.stamp_ns(), received, max_age); v != Verdict::kAccept) {
-    return reject_state(v);
-  }
-  if (const Verdict v = state_guard_.check(meta.writer_id, s.seq()); v != Verdict::kAccept) {
-    return reject_state(v);
+  if (verdict != Verdict::kAccept) {
+    return reject_state(verdict);
   }
   ParkedState parked;
   parked.seq = s.seq();
@@ -134,26 +134,15 @@ void JointNode::on_state(const msg::JointState& s, const dds::SampleMeta& meta) 
 }
 
 void JointNode::on_setpoint(const msg::JointSetpoint& s, const dds::SampleMeta& meta) noexcept {
-  if (s.joint_id() < 1 || s.joint_id() > 4) {
-    return reject_setpoint(Verdict::kWrongJoint);
-  }
-  if (static_cast<int>(s.joint_id()) != config_.joint_id) {
+  const Verdict verdict =
+      checks_.check_setpoint({s.joint_id(), s.seq(), s.stamp_ns(), s.position_rad(),
+                              s.velocity_rad_s(), s.acceleration_rad_s2()},
+                             meta.writer_id, realtime_ns());
+  if (verdict == Verdict::kOtherJoint) {
     return;  // another joint's instance
   }
-  if (!std::isfinite(s.position_rad()) || !std::isfinite(s.velocity_rad_s()) ||
-      !std::isfinite(s.acceleration_rad_s2())) {
-    return reject_setpoint(Verdict::kNonFinite);
-  }
-  if (s.position_rad() < config_.min_position_rad || s.position_rad() > config_.max_position_rad ||
-      std::abs(s.velocity_rad_s()) > config_.max_setpoint_velocity_rad_s) {
-    return reject_setpoint(Verdict::kOutOfLimits);
-  }
-  const auto max_age = static_cast<std::int64_t>(config_.max_sample_age_s * 1e9);
-  if (const Verdict v = check_stamp(s.stamp_ns(), realtime_ns(), max_age); v != Verdict::kAccept) {
-    return reject_setpoint(v);
-  }
-  if (const Verdict v = setpoint_guard_.check(meta.writer_id, s.seq()); v != Verdict::kAccept) {
-    return reject_setpoint(v);
+  if (verdict != Verdict::kAccept) {
+    return reject_setpoint(verdict);
   }
   SetpointSlot slot{s.seq(), s.position_rad(), s.velocity_rad_s(), s.acceleration_rad_s2(), true};
   ring_[s.seq() % kRing].store(slot);
@@ -291,7 +280,7 @@ void JointNode::publish_status(const ParkedState& st, const SetpointSlot& sp) no
 }
 
 JointNodeCounters JointNode::counters() const noexcept {
-  return {commands_sent_.load(), rejected_states_.load(), rejected_setpoints_.load(),
+  return {commands_sent_.load(),     rejected_states_.load(),  rejected_setpoints_.load(),
           missing_setpoints_.load(), step_time_max_ns_.load(), path_time_max_ns_.load()};
 }
 

@@ -18,7 +18,7 @@ namespace mrac::joint {
 struct JointNodeConfig {
   int joint_id = 1;  ///< 1-4
   double rate_hz = 100.0;
-  bool lockstep = false;  ///< wait for the exact setpoint of each cycle instead of holding
+  bool lockstep = false;           ///< wait for the exact setpoint of each cycle instead of holding
   double min_position_rad = -3.2;  ///< setpoints outside the joint limits are rejected
   double max_position_rad = 3.2;
   double max_setpoint_velocity_rad_s = 10.0;
@@ -92,8 +92,7 @@ class JointNode {
   msg::ControllerStatus status_;
 
   // Touched only by the state (resp. setpoint) listener.
-  SequenceGuard state_guard_;
-  SequenceGuard setpoint_guard_;
+  InputChecks checks_;
 
   std::atomic<std::uint64_t> commands_sent_{0};
   std::atomic<std::uint64_t> rejected_states_{0};
