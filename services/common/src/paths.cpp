@@ -28,8 +28,13 @@ Result<fs::path> project_root(const std::string& root_override) {
       break;
     }
   }
+  // An out-of-tree build (cmake -S . -B /elsewhere): the source tree it was built from.
+  const fs::path source = MRAC_SOURCE_DIR;
+  if (fs::exists(source / "deploy" / "dds" / "loopback.xml")) {
+    return source;
+  }
   return fail("cannot find the project's deploy/ folder above " + executable_dir().string() +
-              "; pass --root <repository>");
+              " nor in the source tree " + source.string() + "; pass --root <repository>");
 }
 
 fs::path sibling_executable(const std::string& name) { return executable_dir() / name; }
