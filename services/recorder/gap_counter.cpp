@@ -55,6 +55,12 @@ GapCounter::Verdict GapCounter::observe(const SampleIds& sample, bool restored) 
   return Verdict::kNew;
 }
 
+void GapCounter::set_participant(std::uint64_t writer_id, std::uint64_t participant) {
+  if (const auto it = index_.find(writer_id); it != index_.end()) {
+    writers_[it->second].participant = participant;
+  }
+}
+
 Silence silence_of(const WriterGaps& w, std::int64_t now_ns) {
   Silence s;
   s.silent_ns = std::max<std::int64_t>(0, now_ns - w.last_receive_ns);

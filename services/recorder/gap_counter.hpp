@@ -84,6 +84,9 @@ class GapCounter {
   /// restart). A writer's first sample is a baseline: what it wrote before is not counted.
   Verdict observe(const SampleIds& sample, bool restored = false);
 
+  /// Sets the participant of a writer known from restored rows (which do not carry it).
+  void set_participant(std::uint64_t writer_id, std::uint64_t participant);
+
   /// In the order first seen.
   const std::vector<WriterGaps>& writers() const { return writers_; }
   GapTotals totals() const;

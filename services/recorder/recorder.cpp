@@ -66,7 +66,8 @@ Result<std::unique_ptr<Recorder>> Recorder::create(dds::Participant& participant
           }
           dds::TopicQos qos;
           qos.preset = preset_for<typename Topic::Sample>();
-          auto made = Topic::create(participant, qos, options.out_dir, options.queue_limit, append);
+          auto made = Topic::create(participant, qos, options.out_dir, options.queue_limit,
+                                    append ? &self->carried_ : nullptr);
           if (!made) {
             created = std::unexpected(made.error());
             return;
@@ -262,9 +263,9 @@ int Recorder::run() {
       next_status = std::max(next_status + kStatusInterval, now);
     }
   }
-  // Silence is judged at the stop, with the peers alive then (they are stopping too).
+  // Silence is judged at the stop, with the peers alive at the last flush: by the time the stop
+  // is seen here the others, stopped by the same launcher, may have left.
   stop_ns_ = realtime_ns();
-  note_liveness();
   std::apply([](auto&... topic) { (topic->stop_reading(), ...); }, topics_);
   complete_ = flush_all();
   write_summary_file();

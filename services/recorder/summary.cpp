@@ -34,6 +34,7 @@ std::string largest_json(const Gap& g) {
 std::string writer_json(const WriterReport& r) {
   const WriterGaps& w = r.gaps;
   return "        {" + field("writer_id", w.writer_id) + ", " +
+         field("participant", w.participant) + ", " +
          field("joint_id", static_cast<std::uint64_t>(w.joint_id)) + ", " +
          field("samples", w.samples) + ", " +
          field("first_writer_sequence", w.first_writer_sequence) + ", " +
@@ -147,7 +148,9 @@ std::string to_json(const RecordingSummary& s) {
       ", " + field("gaps", all.gaps) + ", " +
       field("missing_across_restart", all.missing_across_restart) + ", " +
       field("sequence_missing", all.sequence_missing) + ", " + field("dds_lost", dds_lost) + ", " +
-      field("queue_dropped", queue_dropped) + "},\n  \"topics\": [\n";
+      field("queue_dropped", queue_dropped) + ", " + field("silent_writers", silent_writers) +
+      ", " + field("estimated_missing_while_silent", estimated_missing_silent) +
+      "},\n  \"topics\": [\n";
   for (std::size_t i = 0; i < s.topics.size(); ++i) {
     out += topic_json(s.topics[i]) + (i + 1 < s.topics.size() ? ",\n" : "\n");
   }
@@ -191,6 +194,15 @@ std::optional<PreviousRun> read_previous_run(const std::string& path) {
     const std::string name = text.substr(name_begin, text.find('"', name_begin) - name_begin);
     run.dds_lost[name] = number_after<std::uint64_t>(text, at, "dds_lost").value_or(0);
     run.queue_dropped[name] = number_after<std::uint64_t>(text, at, "queue_dropped").value_or(0);
+    const std::size_t end = text.find(topic_key, name_begin);
+    const std::string writer_key = "{\"writer_id\": ";
+    for (std::size_t w = text.find(writer_key, at); w < end; w = text.find(writer_key, w + 1)) {
+      const auto id = number_after<std::uint64_t>(text, w, "writer_id");
+      const auto participant = number_after<std::uint64_t>(text, w, "participant");
+      if (id && participant && *participant != 0) {
+        run.participants[name][*id] = *participant;
+      }
+    }
   }
   return run;
 }

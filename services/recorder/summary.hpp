@@ -72,6 +72,9 @@ struct PreviousRun {
   int starts = 0;
   std::map<std::string, std::uint64_t> dds_lost;       ///< per topic
   std::map<std::string, std::uint64_t> queue_dropped;  ///< per topic
+  /// Per topic, writer_id -> its participant: a writer of the earlier run that stays silent
+  /// while its participant is alive is reported like any other.
+  std::map<std::string, std::map<std::uint64_t, std::uint64_t>> participants;
 };
 
 /// Parses what to_json() wrote; nullopt when `path` is missing or not such a summary.

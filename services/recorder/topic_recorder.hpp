@@ -31,12 +31,15 @@ class TopicRecorder {
   using Sample = T;
 
   /// Opens `<dir>/<Topic>.csv` and creates the reader. A new recording truncates the file and
-  /// writes the header; `append` (a restart into the same recording) keeps every whole row,
-  /// reads them back into the gap count and appends after them.
+  /// writes the header; `previous` (a restart into the same recording) keeps every whole row,
+  /// reads them back into the gap count, with the writers' participants from the previous
+  /// summary, and appends after them.
   static Result<std::unique_ptr<TopicRecorder>> create(dds::Participant& participant,
                                                        const dds::TopicQos& qos,
                                                        const std::filesystem::path& dir,
-                                                       std::size_t queue_limit, bool append) {
+                                                       std::size_t queue_limit,
+                                                       const PreviousRun* previous) {
+    const bool append = previous != nullptr;
     std::unique_ptr<TopicRecorder> self(new TopicRecorder(queue_limit));
     self->path_ = (dir / (std::string(dds::TopicTraits<T>::kName) + ".csv")).string();
     std::string header = "receive_ns,writer_id,writer_sequence";
@@ -53,6 +56,14 @@ class TopicRecorder {
     }
     self->file_ = *file;
     self->recorded_ = file->rows;
+    if (previous != nullptr) {
+      if (const auto it = previous->participants.find(dds::TopicTraits<T>::kName);
+          it != previous->participants.end()) {
+        for (const auto& [writer_id, key] : it->second) {
+          self->gaps_.set_participant(writer_id, key);
+        }
+      }
+    }
     dds::SubscriberCallbacks<T> callbacks;
     callbacks.on_sample = [raw = self.get()](const T& sample, const dds::SampleMeta& meta) {
       raw->enqueue(sample, meta);
@@ -121,8 +132,8 @@ class TopicRecorder {
   const GapCounter& gaps() const { return gaps_; }
   const CsvFile& file() const { return file_; }
 
-  /// Notes which writers' participants are alive now (`peers`), for summary(): called at
-  /// every flush and when the stop is requested, before the other processes leave.
+  /// Notes which writers' participants are alive now (`peers`), for summary(): called after
+  /// every flush while running.
   void note_liveness(const dds::NamedPeers& peers) {
     const auto& writers = gaps_.writers();
     alive_.resize(writers.size());

@@ -109,5 +109,18 @@ TEST(GapCounter, TheGapAfterTheRowsOfAnEarlierRunIsAcrossTheRestart) {
   EXPECT_EQ(gaps.totals().missing_across_restart, 145u);
 }
 
+TEST(GapCounter, ARestoredWriterGetsItsParticipantFromTheSummaryAndKeepsALiveOne) {
+  GapCounter gaps;
+  gaps.observe(sample(1, 1, 0), true);
+  gaps.set_participant(1, 42);
+  gaps.set_participant(2, 43);  // unknown writer: ignored
+  EXPECT_EQ(gaps.writers()[0].participant, 42u);
+  auto live = sample(1, 2, 0);
+  live.participant = 44;
+  gaps.observe(live);
+  EXPECT_EQ(gaps.writers()[0].participant, 44u);
+  EXPECT_EQ(gaps.writers().size(), 1u);
+}
+
 }  // namespace
 }  // namespace mrac::recorder

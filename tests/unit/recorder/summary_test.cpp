@@ -18,6 +18,7 @@ TEST(Summary, ARestartReadsBackTheParentTheStartsAndTheCountsOnlyDdsKnows) {
   GapCounter gaps;
   SampleIds ids;
   ids.writer_id = 11;
+  ids.participant = 0xABCDEF;
   ids.joint_id = 2;
   ids.has_sequence = true;
   for (const auto& [rtps, receive_ns] : {std::pair<std::int64_t, std::int64_t>{1, 1000},
@@ -47,6 +48,8 @@ TEST(Summary, ARestartReadsBackTheParentTheStartsAndTheCountsOnlyDdsKnows) {
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("\"missing\": 3, \"gaps\": 1"), std::string::npos) << text;
   EXPECT_NE(text.find("\"largest_gap_ms\": 40.999"), std::string::npos) << text;
+  EXPECT_NE(text.find("\"queue_dropped\": 4, \"silent_writers\": 0, "), std::string::npos)
+      << "the totals: " << text;
   const auto previous = read_previous_run(path.string());
   std::filesystem::remove(path);
   ASSERT_TRUE(previous.has_value());
@@ -55,6 +58,8 @@ TEST(Summary, ARestartReadsBackTheParentTheStartsAndTheCountsOnlyDdsKnows) {
   EXPECT_EQ(previous->dds_lost.at("JointState"), 3u);
   EXPECT_EQ(previous->queue_dropped.at("JointState"), 4u);
   EXPECT_EQ(previous->dds_lost.at("SafetyState"), 5u);
+  EXPECT_EQ(previous->participants.at("JointState").at(11), 0xABCDEFu);
+  EXPECT_FALSE(previous->participants.contains("SafetyState")) << "it had no writer";
 }
 
 TEST(Summary, AWriterSilentForMoreThanASecondWhileAliveIsLosingSamples) {
