@@ -2,11 +2,18 @@
 # Angles in degrees, commands in volts (the paper's units). Loaded and validated by
 # mrac::config::load_control_config_file(); unknown keys are errors.
 #
-# Nominal joint models θ̈ = −a·θ̇ + K·u at q = 0 (arm straight up), from issue 3's motor table:
-#   K = η·N·kt·4.8/(R·J)·(180/π),  a = (η·N²·kt²/R + viscous)/J,  J = M_ii(0) (rotor included),
-# the values of mrac::sim::nominal_joint_model() for deploy/robots/arm4.yaml (docs/arm.md).
-# The mrac_dr values, tuned on a scratch model, were confirmed on libs/sim by mrac-experiment
-# (docs/experiment.md).
+# Two nominal joint models θ̈ = −a·θ̇ + g_s·θ + K·u at q = 0 (arm straight up):
+# - per joint (nominal_*): the paper's MRAC, whose authors determined the plant "through
+#   simulation and trial and error". These are the identified, linearised plant of
+#   deploy/robots/arm4.yaml (mrac::sim::nominal_joint_model(): rigid joints, rotor included,
+#   gear drag, the gravity stiffness g_s of eq. (4) at the pose; docs/arm.md);
+# - under mrac_dr: a DATASHEET-LEVEL ESTIMATE, what a user has before commissioning: the
+#   catalogue motor (kt, R at 25 °C, rotor inertia), the gear ratio, the gearhead's catalogue
+#   maximum efficiency 0.75 (the real gear is not on the datasheet), link inertias and masses
+#   from CAD, no gear drag (unknown), no compliance, lag or dead time. mrac_dr never reads the
+#   simulator's model; mrac-experiment prints this estimate's error against the linearised
+#   plant (K0 +7%, a0 -2% to +6%).
+#   K0 = 0.75·N·kt·4.8/(R·J)·(180/π),  a0 = 0.75·N²·kt²/(R·J),  g_s0 = g·Σe/J (CAD).
 
 voltage_limit_v: 5.0          # ±5 V drive command, as in the paper
 
@@ -16,8 +23,9 @@ reference_model:              # eq. (6), the paper's values for every joint
 
 joints:
   # ---------------------------------------------------------------- joint 1 (yaw, RE 40)
-  - nominal_gain_deg_s2_per_v: 6770.3
-    nominal_damping_per_s: 79.95
+  - nominal_gain_deg_s2_per_v: 2386.4
+    nominal_damping_per_s: 84.4
+    nominal_gravity_stiffness_per_s2: 0.0
     pid:                      # Table 1 (Ziegler–Nichols, second method)
       kp_v_per_deg: 0.552
       ki_v_per_deg_s: 0.0
@@ -40,6 +48,9 @@ joints:
       sigma_leakage: 0.0
       freeze_on_saturation: false
     mrac_dr:                  # docs/mrac_dr.md
+      nominal_gain_deg_s2_per_v: 2556.9     # datasheet estimate (above)
+      nominal_damping_per_s: 84.31
+      nominal_gravity_stiffness_per_s2: 0.0
       gamma1: 1.5e-2
       gamma2: 3.0e-3
       p12: 2.0e-2
@@ -48,17 +59,18 @@ joints:
       reference_hold: first_order
       sigma_leakage: 30.0     # the 0.03° encoder's velocity noise would bias k̂2
       freeze_on_saturation: true
-      projection:             # [¼, 4]× the nominal k1 and φ; k2 within ±120/s of damping
-        k1_v_per_deg: [-0.165, -0.0103]
-        k2_v_s_per_deg: [-0.0111, 0.0253]
-        phi_v_per_deg: [0.0103, 0.165]
+      projection:             # [¼, 4]× the nominal k1 and φ; k2 ±120/s of damping
+        k1_v_per_deg: [-0.426, -0.0266]
+        k2_v_s_per_deg: [-0.0257, 0.0682]
+        phi_v_per_deg: [0.0266, 0.426]
       disturbance_bandwidth_rad_s: 100.0
       disturbance_limit_v: 3.0
       adaptation_filter_time_constant_s: 0.02
 
   # ---------------------------------------------------------------- joint 2 (pitch, RE 35)
-  - nominal_gain_deg_s2_per_v: 5015.4
-    nominal_damping_per_s: 30.61
+  - nominal_gain_deg_s2_per_v: 7791.6
+    nominal_damping_per_s: 32.16
+    nominal_gravity_stiffness_per_s2: 26.0
     pid:
       kp_v_per_deg: 0.17
       ki_v_per_deg_s: 0.0
@@ -81,6 +93,9 @@ joints:
       sigma_leakage: 0.0
       freeze_on_saturation: false
     mrac_dr:
+      nominal_gain_deg_s2_per_v: 8348.1     # datasheet estimate (above)
+      nominal_damping_per_s: 31.58
+      nominal_gravity_stiffness_per_s2: 26.0
       gamma1: 3.0e-3
       gamma2: 1.5e-3
       p12: 6.0e-3
@@ -90,16 +105,17 @@ joints:
       sigma_leakage: 0.0
       freeze_on_saturation: true
       projection:
-        k1_v_per_deg: [-0.217, -0.0136]
-        k2_v_s_per_deg: [-0.0238, 0.0240]
-        phi_v_per_deg: [0.0136, 0.217]
+        k1_v_per_deg: [-0.143, -0.00893]
+        k2_v_s_per_deg: [-0.0142, 0.0146]
+        phi_v_per_deg: [0.00815, 0.13]
       disturbance_bandwidth_rad_s: 150.0
       disturbance_limit_v: 3.0
       adaptation_filter_time_constant_s: 0.02
 
   # ---------------------------------------------------------------- joint 3 (pitch, RE 30)
-  - nominal_gain_deg_s2_per_v: 9775.7
-    nominal_damping_per_s: 98.93
+  - nominal_gain_deg_s2_per_v: 13694.0
+    nominal_damping_per_s: 98.08
+    nominal_gravity_stiffness_per_s2: 30.9
     pid:
       kp_v_per_deg: 0.15
       ki_v_per_deg_s: 0.0
@@ -122,6 +138,9 @@ joints:
       sigma_leakage: 0.0
       freeze_on_saturation: false
     mrac_dr:
+      nominal_gain_deg_s2_per_v: 14672.1     # datasheet estimate (above)
+      nominal_damping_per_s: 104.40
+      nominal_gravity_stiffness_per_s2: 30.9
       gamma1: 1.5e-2
       gamma2: 3.0e-3
       p12: 5.0e-3
@@ -131,16 +150,17 @@ joints:
       sigma_leakage: 0.0
       freeze_on_saturation: true
       projection:
-        k1_v_per_deg: [-0.111, -0.00696]
-        k2_v_s_per_deg: [-0.00523, 0.0193]
-        phi_v_per_deg: [0.00696, 0.111]
+        k1_v_per_deg: [-0.0826, -0.00517]
+        k2_v_s_per_deg: [-0.00311, 0.0132]
+        phi_v_per_deg: [0.00464, 0.0742]
       disturbance_bandwidth_rad_s: 150.0
       disturbance_limit_v: 3.0
       adaptation_filter_time_constant_s: 0.02
 
   # ---------------------------------------------------------------- joint 4 (pitch, RE 25)
-  - nominal_gain_deg_s2_per_v: 20517.9
-    nominal_damping_per_s: 112.51
+  - nominal_gain_deg_s2_per_v: 31875.4
+    nominal_damping_per_s: 121.22
+    nominal_gravity_stiffness_per_s2: 45.0
     pid:
       kp_v_per_deg: 0.122
       ki_v_per_deg_s: 0.0
@@ -163,6 +183,9 @@ joints:
       sigma_leakage: 0.0
       freeze_on_saturation: false
     mrac_dr:
+      nominal_gain_deg_s2_per_v: 34152.2     # datasheet estimate (above)
+      nominal_damping_per_s: 118.68
+      nominal_gravity_stiffness_per_s2: 45.0
       gamma1: 6.0e-3
       gamma2: 1.5e-3
       p12: 2.0e-3
@@ -172,9 +195,9 @@ joints:
       sigma_leakage: 0.0
       freeze_on_saturation: true
       projection:
-        k1_v_per_deg: [-0.0531, -0.00331]
-        k2_v_s_per_deg: [-0.00183, 0.00987]
-        phi_v_per_deg: [0.00331, 0.0531]
+        k1_v_per_deg: [-0.0372, -0.00232]
+        k2_v_s_per_deg: [-0.000918, 0.00611]
+        phi_v_per_deg: [0.00199, 0.0319]
       disturbance_bandwidth_rad_s: 150.0
       disturbance_limit_v: 3.0
       adaptation_filter_time_constant_s: 0.02

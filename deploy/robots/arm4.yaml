@@ -1,4 +1,9 @@
-# The reference 4-DOF lab arm (docs/arm.md): the plant that mrac-arm-sim simulates.
+# The reference 4-DOF lab arm (docs/arm.md): the plant that mrac-arm-sim simulates, calibrated to
+# the paper's lab arm (issue 12): sensor noise, the drives' lag and dead time, compliant joints
+# with backlash, Stribeck static friction. The motor windings, gear drag, dead times and lags
+# are fitted by `mrac-calibrate --fit` (docs/arm.md records its residuals); the other effects
+# are set from catalogue-level values. deploy/robots/arm4_ideal.yaml is the idealised arm of
+# issue 3.
 # Every key carries its unit as a suffix. Loaded and validated by libs/config.
 #
 # Sections:
@@ -17,6 +22,7 @@ arm:
   max_step_s: 0.0005                # largest internal RK4 step
   payload_kg: 0.0                   # point mass at the tool point at start-up
   gravity_m_s2: 9.80665
+  seed: 1                           # of the position-sensor noise
   # Pitch links; inertias are principal, about the centre of mass: x in the arm plane,
   # y the pitch axis, z the long axis. com_m is measured from the proximal joint.
   links:
@@ -26,17 +32,20 @@ arm:
        inertia_x_kg_m2: 1.6e-3, inertia_y_kg_m2: 1.5e-3, inertia_z_kg_m2: 2.0e-4}
     - {id: 4, mass_kg: 0.20, length_m: 0.12, com_m: 0.040,   # length: joint 4 to the tool point
        inertia_x_kg_m2: 3.5e-4, inertia_y_kg_m2: 3.0e-4, inertia_z_kg_m2: 1.0e-4}
-  # Motors: approximate maxon RE catalogue values; kt is also the back-EMF constant.
+  # Motors: maxon RE frames of the paper; the windings (kt, R at one motor constant), the gear
+  # drag (viscous), dead times and lags are fitted by mrac-calibrate --fit (docs/arm.md). The
+  # dead time stands for the lab's whole output path (LabVIEW loop, DAQ, drive input), one to
+  # two 10 ms samples. kt is also the back-EMF constant.
   # Brakes hold 2.5-3x the worst-case gravity torque with a 0.5 kg payload.
   joints:
     - id: 1                         # maxon RE 40
-      resistance_ohm: 1.16
-      torque_constant_nm_per_a: 0.0603
+      resistance_ohm: 9.338
+      torque_constant_nm_per_a: 0.1711
       rotor_inertia_kg_m2: 1.34e-5
       gear_ratio: 53
-      current_limit_a: 6.4
+      current_limit_a: 2.26
       coulomb_friction_nm: 0.20
-      viscous_friction_nm_s_per_rad: 0.10
+      viscous_friction_nm_s_per_rad: 0.4474
       friction_smoothing_deg_s: 0.3
       encoder_resolution_deg: 0.03
       brake_torque_nm: 5.0
@@ -44,14 +53,22 @@ arm:
       max_position_deg: 170
       velocity_limit_deg_s: 180
       initial_position_deg: 0
+      position_noise_deg: 0.01         # sensor noise (1 sigma), before quantisation
+      drive_dead_time_s: 0.02172
+      drive_time_constant_s: 0.002236
+      joint_stiffness_nm_per_rad: 645
+      joint_damping_nm_s_per_rad: 1.0
+      backlash_deg: 0.05
+      static_friction_nm: 0.3
+      stribeck_velocity_deg_s: 1.0
     - id: 2                         # maxon RE 35
-      resistance_ohm: 0.70
-      torque_constant_nm_per_a: 0.0305
+      resistance_ohm: 0.29
+      torque_constant_nm_per_a: 0.01963
       rotor_inertia_kg_m2: 6.7e-6
       gear_ratio: 53
-      current_limit_a: 7.0
+      current_limit_a: 10.9
       coulomb_friction_nm: 0.12
-      viscous_friction_nm_s_per_rad: 0.10
+      viscous_friction_nm_s_per_rad: 0.2379
       friction_smoothing_deg_s: 0.3
       encoder_resolution_deg: 0.0035
       brake_torque_nm: 12.0
@@ -59,14 +76,22 @@ arm:
       max_position_deg: 120
       velocity_limit_deg_s: 180
       initial_position_deg: 0
+      position_noise_deg: 0.002         # sensor noise (1 sigma), before quantisation
+      drive_dead_time_s: 0.003953
+      drive_time_constant_s: 0.008026
+      joint_stiffness_nm_per_rad: 1100
+      joint_damping_nm_s_per_rad: 1.75
+      backlash_deg: 0.03
+      static_friction_nm: 0.18
+      stribeck_velocity_deg_s: 1.0
     - id: 3                         # maxon RE 30
-      resistance_ohm: 2.52
-      torque_constant_nm_per_a: 0.0538
+      resistance_ohm: 1.283
+      torque_constant_nm_per_a: 0.03837
       rotor_inertia_kg_m2: 3.33e-6
       gear_ratio: 51
-      current_limit_a: 3.3
+      current_limit_a: 4.62
       coulomb_friction_nm: 0.08
-      viscous_friction_nm_s_per_rad: 0.03
+      viscous_friction_nm_s_per_rad: 0.01378
       friction_smoothing_deg_s: 0.3
       encoder_resolution_deg: 0.0035
       brake_torque_nm: 6.0
@@ -74,14 +99,22 @@ arm:
       max_position_deg: 120
       velocity_limit_deg_s: 180
       initial_position_deg: 0
+      position_noise_deg: 0.002         # sensor noise (1 sigma), before quantisation
+      drive_dead_time_s: 0.02172
+      drive_time_constant_s: 0.01532
+      joint_stiffness_nm_per_rad: 203
+      joint_damping_nm_s_per_rad: 0.32
+      backlash_deg: 0.03
+      static_friction_nm: 0.12
+      stribeck_velocity_deg_s: 1.0
     - id: 4                         # maxon RE 25
-      resistance_ohm: 8.00
-      torque_constant_nm_per_a: 0.0450
+      resistance_ohm: 3.314
+      torque_constant_nm_per_a: 0.02896
       rotor_inertia_kg_m2: 1.03e-6
       gear_ratio: 33
-      current_limit_a: 1.25
+      current_limit_a: 1.94
       coulomb_friction_nm: 0.015
-      viscous_friction_nm_s_per_rad: 0.003
+      viscous_friction_nm_s_per_rad: 0.01821
       friction_smoothing_deg_s: 0.3
       encoder_resolution_deg: 0.0055
       brake_torque_nm: 2.0
@@ -89,6 +122,14 @@ arm:
       max_position_deg: 120
       velocity_limit_deg_s: 180
       initial_position_deg: 0
+      position_noise_deg: 0.003         # sensor noise (1 sigma), before quantisation
+      drive_dead_time_s: 0.01089
+      drive_time_constant_s: 0.00128
+      joint_stiffness_nm_per_rad: 9.8
+      joint_damping_nm_s_per_rad: 0.0156
+      backlash_deg: 0.03
+      static_friction_nm: 0.0225
+      stribeck_velocity_deg_s: 1.0
 
 # The simulated CiA 402 drives and the CANopen timing (docs/can-protocol.md).
 drives:

@@ -6,3 +6,7 @@ mrac_add_executable(mrac_experiment OUTPUT mrac-experiment
 mrac_add_executable(mrac_zn_tune OUTPUT mrac-zn-tune
   SOURCES zn_tune_main.cpp
   DEPS mrac_experiment_core mrac_control mrac_sim mrac_config_arm mrac_service)
+
+mrac_add_executable(mrac_calibrate OUTPUT mrac-calibrate
+  SOURCES calibrate_main.cpp scenario.cpp
+  DEPS mrac_experiment_core mrac_control mrac_sim mrac_config_control mrac_config_arm mrac_service)

@@ -1,12 +1,16 @@
 // mrac-experiment: the paper's experiment in one process (issue 3, docs/experiment.md). Every
 // law on the simulated arm, RMS beside the paper's Tables 2 and 3, a CSV per run, figures.
+// `pid_zn` is the PID with classic Ziegler-Nichols gains from the ultimate-gain experiment run
+// first on the same plant (issue 12).
 //   mrac-experiment [--scenario paper|payload|rate1k] [--out DIR] [--json FILE] [--laws a,b]
 //                   [--robot deploy/robots/arm4.yaml] [--control deploy/control/paper.yaml]
 //                   [--root R] [--no-figures]
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -14,9 +18,11 @@
 #include "mrac/config/arm_config.hpp"
 #include "mrac/config/control_config.hpp"
 #include "mrac/experiment/run_format.hpp"
+#include "mrac/experiment/zn_tuning.hpp"
 #include "mrac/service/guarded_main.hpp"
 #include "mrac/service/options.hpp"
 #include "mrac/service/paths.hpp"
+#include "mrac/sim/nominal_joint_model.hpp"
 #include "rms_table.hpp"
 #include "scenario.hpp"
 
@@ -30,22 +36,31 @@ struct Options {
   std::string scenario = "paper";
   std::string out_dir = "out/experiment";
   std::string json_path;
-  std::string laws = "pid,tde_ntsm,mrac,mrac_dr";
+  std::string laws = "pid,pid_zn,tde_ntsm,mrac,mrac_dr";
   std::string robot = "deploy/robots/arm4.yaml";
   std::string control = "deploy/control/paper.yaml";
   std::string root;
   bool no_figures = false;
 };
 
-Result<std::vector<control::LawId>> parse_laws(const std::string& list) {
-  std::vector<control::LawId> laws;
+constexpr const char* kPidZn = "pid_zn";
+
+/// One law of the comparison: a control law and its name ("pid_zn" is the PID law).
+struct ExperimentLaw {
+  std::string name;
+  control::LawId id;
+};
+
+Result<std::vector<ExperimentLaw>> parse_laws(const std::string& list) {
+  std::vector<ExperimentLaw> laws;
   std::stringstream items(list);
   for (std::string item; std::getline(items, item, ',');) {
-    const auto id = control::parse_law_id(item);
+    const auto id =
+        item == kPidZn ? std::optional(control::LawId::kPid) : control::parse_law_id(item);
     if (!id) {
-      return fail("--laws: unknown law '" + item + "' (pid, tde_ntsm, mrac, mrac_dr)");
+      return fail("--laws: unknown law '" + item + "' (pid, pid_zn, tde_ntsm, mrac, mrac_dr)");
     }
-    laws.push_back(*id);
+    laws.push_back({item, *id});
   }
   if (laws.empty()) {
     return fail("--laws: no law given");
@@ -93,6 +108,76 @@ Result<RunSummary> run_and_write(const sim::ArmModel& arm, const JointLawParams&
     return fail("error while writing " + csv.string());
   }
   return result->summary;
+}
+
+sim::JointVector initial_pose_rad(const sim::ArmModel& arm) {
+  sim::JointVector q;
+  for (int j = 0; j < kJointCount; ++j) {
+    q(j) = rad_from_deg(arm.joints[static_cast<std::size_t>(j)].initial_position_deg);
+  }
+  return q;
+}
+
+/// Ziegler-Nichols on the plant itself: Ku and Tu per joint at the scenario's control period,
+/// then Kp = 0.6 Ku, Ti = Tu/2, Td = Tu/8 with a derivative filter Td/10 (at least one period)
+/// and the PID's conditional-integration anti-windup.
+Result<JointLawParams> zn_laws(const sim::ArmModel& arm, JointLawParams laws,
+                               const Scenario& scenario, ExperimentContext& context) {
+  OscillationTest test;
+  test.control_period_s = scenario.control_period_s;
+  std::printf("pid_zn: Ziegler-Nichols ultimate-gain experiment on this plant at %g Hz\n",
+              1.0 / scenario.control_period_s);
+  std::printf("  joint  Ku [V/deg]  Tu [s]   Kp [V/deg]  Ki [V/(deg s)]  Kd [V s/deg]\n");
+  for (int j = 0; j < kJointCount; ++j) {
+    const auto i = static_cast<std::size_t>(j);
+    const UltimateGain ult = find_ultimate_gain(arm, j, test);
+    if (!ult.found) {
+      return fail("pid_zn: joint " + std::to_string(j + 1) +
+                  ": no sustained oscillation found in the gain range");
+    }
+    const control::PidGains gains = control::ziegler_nichols(ult.ku_v_per_deg, ult.tu_s);
+    context.zn_ku_v_per_deg[i] = ult.ku_v_per_deg;
+    context.zn_tu_s[i] = ult.tu_s;
+    laws[i].pid.gains = gains;
+    laws[i].pid.derivative_filter_time_constant_s =
+        std::max(ult.tu_s / 8.0 / 10.0, scenario.control_period_s);
+    std::printf("  %5d  %10.4f  %6.3f   %10.4f  %14.4f  %12.5f\n", j + 1, ult.ku_v_per_deg,
+                ult.tu_s, gains.kp_v_per_deg, gains.ki_v_per_deg_s, gains.kd_v_s_per_deg);
+  }
+  context.has_zn = true;
+  std::printf("\n");
+  return laws;
+}
+
+/// mrac_dr's nominal model (the control YAML's datasheet estimate) against the plant's own
+/// linearisation at the initial pose, which no law reads.
+void print_nominal_errors(const sim::ArmModel& arm, const JointLawParams& laws) {
+  std::printf(
+      "mrac_dr nominal model (control YAML, datasheet estimate) vs the plant linearised "
+      "at the initial pose:\n");
+  std::printf(
+      "  joint  K0 [deg/s^2/V]  K true   error   a0 [1/s]  a true   error   g_s0  g_s true\n");
+  for (int j = 0; j < kJointCount; ++j) {
+    const control::NominalJointModel& own = laws[static_cast<std::size_t>(j)].mrac_dr.mrac.nominal;
+    const sim::NominalJointModel truth = sim::nominal_joint_model(arm, j, initial_pose_rad(arm));
+    std::printf("  %5d  %14.1f  %7.1f  %+5.0f%%  %9.2f  %6.2f  %+5.0f%%  %5.1f  %7.1f\n", j + 1,
+                own.gain_deg_s2_per_v, truth.gain_deg_s2_per_v,
+                100.0 * (own.gain_deg_s2_per_v / truth.gain_deg_s2_per_v - 1.0), own.damping_per_s,
+                truth.damping_per_s, 100.0 * (own.damping_per_s / truth.damping_per_s - 1.0),
+                own.gravity_stiffness_per_s2, truth.gravity_stiffness_per_s2);
+  }
+  std::printf("\n");
+}
+
+/// The grouped bar chart: our RMS beside the paper's, per law and joint, both speeds.
+void plot_bars(const fs::path& root, const fs::path& json, const fs::path& png) {
+  const std::string command = "/usr/bin/python3 " +
+                              shell_quoted((root / "tools/plot_rms_bars.py").string()) + " " +
+                              shell_quoted(json.string()) + " --out " + shell_quoted(png.string());
+  if (std::system(command.c_str()) != 0) {
+    std::fprintf(stderr, "mrac-experiment: warning: figure %s could not be made\n",
+                 png.string().c_str());
+  }
 }
 
 /// One figure per speed, all laws overlaid; a failure is only a warning.
@@ -146,20 +231,47 @@ int run_experiment(const Options& options) {
     return 1;
   }
 
+  ExperimentContext context;
+  context.robot = options.robot;
+  for (control::LawId id :
+       {control::LawId::kPid, control::LawId::kTdeNtsm, control::LawId::kMrac}) {
+    context.paper.push_back({.law = std::string(control::law_name(id)),
+                             .table2_deg = *paper_rms_deg(id, kSpeeds[0]),
+                             .table3_deg = *paper_rms_deg(id, kSpeeds[1])});
+  }
+  JointLawParams zn = *laws;
+  for (const ExperimentLaw& law : *law_ids) {
+    if (law.name == kPidZn) {
+      auto tuned = zn_laws(*arm, *laws, *scenario, context);
+      if (!tuned) {
+        std::fprintf(stderr, "mrac-experiment: %s\n", tuned.error().message.c_str());
+        return 1;
+      }
+      zn = *tuned;
+      break;
+    }
+  }
+  for (const ExperimentLaw& law : *law_ids) {
+    if (law.id == control::LawId::kMracDr) {
+      print_nominal_errors(*arm, *laws);
+      break;
+    }
+  }
+
   std::vector<RunEntry> runs;
   std::vector<RunEntry> extra_runs;
   for (const Speed& speed : kSpeeds) {
     std::vector<fs::path> csvs;
-    for (control::LawId id : *law_ids) {
-      const std::string law(control::law_name(id));
-      const fs::path csv = out_dir / (scenario->name + "_" + law + "_" + speed.name + ".csv");
-      auto summary = run_and_write(*arm, *laws, run_spec(*scenario, id, speed), csv);
+    for (const ExperimentLaw& law : *law_ids) {
+      const fs::path csv = out_dir / (scenario->name + "_" + law.name + "_" + speed.name + ".csv");
+      auto summary = run_and_write(*arm, law.name == kPidZn ? zn : *laws,
+                                   run_spec(*scenario, law.id, speed), csv);
       if (!summary) {
-        std::fprintf(stderr, "mrac-experiment: %s %s: %s\n", law.c_str(), speed.name,
+        std::fprintf(stderr, "mrac-experiment: %s %s: %s\n", law.name.c_str(), speed.name,
                      summary.error().message.c_str());
         return 1;
       }
-      runs.push_back({.law = law,
+      runs.push_back({.law = law.name,
                       .speed = speed.name,
                       .period_s = speed.trajectory_period_s,
                       .summary = *summary,
@@ -168,15 +280,15 @@ int run_experiment(const Options& options) {
                       .nominal_damping_scale = 1.0});
       csvs.push_back(csv);
     }
-    for (control::LawId id : *law_ids) {
-      if (id != control::LawId::kMracDr) {
+    for (const ExperimentLaw& law : *law_ids) {
+      if (law.id != control::LawId::kMracDr) {
         continue;
       }
       for (const NominalVariant& variant : kNominalVariants) {
         const fs::path csv = out_dir / (scenario->name + "_mrac_dr_" + variant_tag(variant) + "_" +
                                         speed.name + ".csv");
         auto summary = run_and_write(*arm, with_nominal_scaled(*laws, variant),
-                                     run_spec(*scenario, id, speed), csv);
+                                     run_spec(*scenario, law.id, speed), csv);
         if (!summary) {
           std::fprintf(stderr, "mrac-experiment: mrac_dr %s %s: %s\n",
                        variant_label(variant).c_str(), speed.name, summary.error().message.c_str());
@@ -197,13 +309,19 @@ int run_experiment(const Options& options) {
   }
 
   print_rms_table(stdout, *scenario, runs, extra_runs);
-  if (!options.json_path.empty()) {
-    std::ofstream json(options.json_path);
-    json << experiment_json(scenario->name, runs, extra_runs);
-    if (!json) {
-      std::fprintf(stderr, "mrac-experiment: cannot write %s\n", options.json_path.c_str());
-      return 1;
-    }
+  const std::string summary = experiment_json(scenario->name, context, runs, extra_runs);
+  const fs::path json_path = options.json_path.empty()
+                                 ? out_dir / (scenario->name + "_summary.json")
+                                 : fs::path(options.json_path);
+  std::ofstream json(json_path);
+  json << summary;
+  json.close();
+  if (!json) {
+    std::fprintf(stderr, "mrac-experiment: cannot write %s\n", json_path.string().c_str());
+    return 1;
+  }
+  if (!options.no_figures) {
+    plot_bars(*root, json_path, out_dir / (scenario->name + "_rms_bars.png"));
   }
   return 0;
 }
@@ -214,8 +332,9 @@ int run(int argc, char** argv) {
   app.add_option("--scenario", options.scenario, "paper, payload (+0.5 kg at 20 s) or rate1k")
       ->check(CLI::IsMember({"paper", "payload", "rate1k"}));
   app.add_option("--out", options.out_dir, "Folder for the CSV files and figures");
-  app.add_option("--json", options.json_path, "Write the RMS summary as JSON here");
-  app.add_option("--laws", options.laws, "Comma-separated laws (pid,tde_ntsm,mrac,mrac_dr)");
+  app.add_option("--json", options.json_path,
+                 "Write the RMS summary as JSON here (default: OUT/<scenario>_summary.json)");
+  app.add_option("--laws", options.laws, "Comma-separated laws (pid,pid_zn,tde_ntsm,mrac,mrac_dr)");
   app.add_option("--robot", options.robot, "Robot file (its arm: section)");
   app.add_option("--control", options.control, "Control-law parameters");
   app.add_option("--root", options.root, "Repository root (default: found from the executable)");

@@ -43,7 +43,8 @@ int run(int argc, char** argv) {
   constexpr double kPaperKd[4] = {0.006, 0.004, 0.0039, 0.0015};
   std::printf("Ziegler-Nichols (closed loop) on the simulated arm at %.0f Hz, step %.2f deg\n",
               rate_hz, test.step_deg);
-  std::printf("joint   Ku [V/deg]  Tu [s]   Kp [V/deg]  Ki [V/(deg s)]  Kd [V s/deg]   paper Kp, Ki, Kd\n");
+  std::printf(
+      "joint   Ku [V/deg]  Tu [s]   Kp [V/deg]  Ki [V/(deg s)]  Kd [V s/deg]   paper Kp, Ki, Kd\n");
   int failures = 0;
   for (int j = 0; j < 4; ++j) {
     const auto ult = experiment::find_ultimate_gain(*model, j, test);

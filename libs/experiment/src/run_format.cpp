@@ -120,4 +120,28 @@ std::string experiment_json(const std::string& scenario, const std::vector<RunEn
          ",\n  \"extra_runs\": " + json_runs(extra_runs, true) + "\n}\n";
 }
 
+std::string experiment_json(const std::string& scenario, const ExperimentContext& context,
+                            const std::vector<RunEntry>& runs,
+                            const std::vector<RunEntry>& extra_runs) {
+  std::string out = "{\n  \"scenario\": " + json_string(scenario);
+  out += ",\n  \"robot\": " + json_string(context.robot);
+  if (context.has_zn) {
+    out += ",\n  \"zn\": {\"ku_v_per_deg\": " + json_array(context.zn_ku_v_per_deg) +
+           ", \"tu_s\": " + json_array(context.zn_tu_s) + "}";
+  }
+  const auto table = [&](JointValues PaperRow::*values) {
+    std::string rows = "{";
+    for (std::size_t i = 0; i < context.paper.size(); ++i) {
+      rows += (i > 0 ? ", " : "") + json_string(context.paper[i].law) + ": " +
+              json_array(context.paper[i].*values);
+    }
+    return rows + "}";
+  };
+  out += ",\n  \"paper\": {\"table2\": " + table(&PaperRow::table2_deg) +
+         ", \"table3\": " + table(&PaperRow::table3_deg) + "}";
+  out += ",\n  \"runs\": " + json_runs(runs, false);
+  out += ",\n  \"extra_runs\": " + json_runs(extra_runs, true) + "\n}\n";
+  return out;
+}
+
 }  // namespace mrac::experiment

@@ -11,8 +11,16 @@ NominalJointModel nominal_joint_model(const ArmModel& model, int joint_index,
     return {};
   }
   const JointParameters& joint = model.joints[static_cast<std::size_t>(joint_index)];
-  const double inertia_kg_m2 =
-      ArmDynamics(model, model.payload_kg).mass_matrix(q_rad)(joint_index, joint_index);
+  const ArmDynamics dynamics(model, model.payload_kg);
+  const double inertia_kg_m2 = dynamics.mass_matrix(q_rad)(joint_index, joint_index);
+  // G is a sum of sines of the absolute pitch angles: central differences are exact to 1e-10.
+  constexpr double kStep_rad = 1e-5;
+  JointVector step = JointVector::Zero();
+  step(joint_index) = kStep_rad;
+  const double gravity_slope_nm_per_rad =
+      (dynamics.gravity_torque(JointVector(q_rad + step))(joint_index) -
+       dynamics.gravity_torque(JointVector(q_rad - step))(joint_index)) /
+      (2.0 * kStep_rad);
   const double torque_per_a_nm =
       model.gear_efficiency * joint.gear_ratio * joint.torque_constant_nm_per_a;
   const double back_emf_v_s_per_rad = joint.torque_constant_nm_per_a * joint.gear_ratio;
@@ -21,7 +29,8 @@ NominalJointModel nominal_joint_model(const ArmModel& model, int joint_index,
   const double damping_nm_s_per_rad =
       torque_per_a_nm * back_emf_v_s_per_rad / joint.resistance_ohm +
       joint.viscous_friction_nm_s_per_rad;
-  return {deg_from_rad(gain_rad_s2_per_v), damping_nm_s_per_rad / inertia_kg_m2};
+  return {deg_from_rad(gain_rad_s2_per_v), damping_nm_s_per_rad / inertia_kg_m2,
+          -gravity_slope_nm_per_rad / inertia_kg_m2};
 }
 
 }  // namespace mrac::sim

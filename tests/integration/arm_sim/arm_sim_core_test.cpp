@@ -37,7 +37,8 @@ using drive::CanFrame;
 using drive::DriveState;
 
 constexpr std::int64_t kMs = 1'000'000;
-const std::string kRobot = std::string(MRAC_SOURCE_DIR) + "/deploy/robots/arm4.yaml";
+// The idealised arm (no sensor noise): the reference arm below must see the same samples.
+const std::string kRobot = std::string(MRAC_SOURCE_DIR) + "/deploy/robots/arm4_ideal.yaml";
 
 sim::ArmModel arm_model() {
   auto arm = config::load_arm_model_file(kRobot);

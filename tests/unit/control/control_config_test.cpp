@@ -48,7 +48,11 @@ TEST(ControlConfig, LoadsThePaperParameters) {
   EXPECT_EQ(j1.tde_ntsm.exponent_a, 19);
   EXPECT_EQ(j1.tde_ntsm.exponent_b, 15);
   EXPECT_DOUBLE_EQ(j1.mrac.adaptation.gamma1, 5e-3);
-  EXPECT_DOUBLE_EQ(j1.mrac.nominal.gain_deg_s2_per_v, 6770.3);
+  EXPECT_DOUBLE_EQ(j1.mrac.nominal.gain_deg_s2_per_v, 2386.4);
+  EXPECT_DOUBLE_EQ(config->joints[1].mrac.nominal.gravity_stiffness_per_s2, 26.0);
+  // mrac_dr's own, datasheet-level nominal model.
+  EXPECT_DOUBLE_EQ(j1.mrac_dr.mrac.nominal.gain_deg_s2_per_v, 2556.9);
+  EXPECT_DOUBLE_EQ(config->joints[3].mrac_dr.mrac.nominal.damping_per_s, 118.68);
   EXPECT_EQ(j1.mrac.reference_model.hold, control::InputHold::kZeroOrder);
   EXPECT_FALSE(j1.mrac.adaptation.projection.has_value());
   EXPECT_EQ(j1.mrac_dr.mrac.reference_model.hold, control::InputHold::kFirstOrder);
@@ -60,22 +64,22 @@ TEST(ControlConfig, LoadsThePaperParameters) {
   EXPECT_DOUBLE_EQ(j4.mrac_dr.disturbance_bandwidth_rad_s, 150.0);
 }
 
-TEST(ControlConfig, GravityStiffnessIsTheJointsAndMracDrMayHaveItsOwnNominalModel) {
-  auto config = load_edited(
-      "  - nominal_gain_deg_s2_per_v: 6770.3\n",
-      "  - nominal_gain_deg_s2_per_v: 6770.3\n    nominal_gravity_stiffness_per_s2: 12.5\n");
-  auto own = load_edited("    mrac_dr:                  # docs/mrac_dr.md\n",
-                         "    mrac_dr:\n      nominal_gain_deg_s2_per_v: 5000\n"
-                         "      nominal_damping_per_s: 60\n");
+TEST(ControlConfig, GravityStiffnessIsReadAndMracDrHasItsOwnNominalModel) {
+  auto config = load_edited("    nominal_gravity_stiffness_per_s2: 0.0\n",
+                            "    nominal_gravity_stiffness_per_s2: 12.5\n");
+  auto own = load_edited(
+      "      nominal_gain_deg_s2_per_v: 2556.9     # datasheet estimate (above)\n"
+      "      nominal_damping_per_s: 84.31\n",
+      "      nominal_gain_deg_s2_per_v: 2500\n      nominal_damping_per_s: 60\n");
 
   ASSERT_TRUE(config.has_value()) << config.error().message;
   EXPECT_DOUBLE_EQ(config->joints[0].mrac.nominal.gravity_stiffness_per_s2, 12.5);
-  EXPECT_DOUBLE_EQ(config->joints[0].mrac_dr.mrac.nominal.gravity_stiffness_per_s2, 12.5);
-  EXPECT_DOUBLE_EQ(config->joints[1].mrac.nominal.gravity_stiffness_per_s2, 0.0);
+  EXPECT_DOUBLE_EQ(config->joints[0].mrac_dr.mrac.nominal.gravity_stiffness_per_s2, 0.0);
+  EXPECT_DOUBLE_EQ(config->joints[1].mrac.nominal.gravity_stiffness_per_s2, 26.0);
   ASSERT_TRUE(own.has_value()) << own.error().message;
-  EXPECT_DOUBLE_EQ(own->joints[0].mrac_dr.mrac.nominal.gain_deg_s2_per_v, 5000.0);
+  EXPECT_DOUBLE_EQ(own->joints[0].mrac_dr.mrac.nominal.gain_deg_s2_per_v, 2500.0);
   EXPECT_DOUBLE_EQ(own->joints[0].mrac_dr.mrac.nominal.damping_per_s, 60.0);
-  EXPECT_DOUBLE_EQ(own->joints[0].mrac.nominal.gain_deg_s2_per_v, 6770.3);
+  EXPECT_DOUBLE_EQ(own->joints[0].mrac.nominal.gain_deg_s2_per_v, 2386.4);
 }
 
 TEST(ControlConfig, EveryLawOfEveryJointCreatesAtBothRates) {
@@ -143,7 +147,7 @@ TEST(ControlConfig, CrossFieldErrorsNameJointAndLaw) {
 }
 
 TEST(ControlConfig, ProjectionMustHoldTheInitialGains) {
-  auto config = load_edited("k1_v_per_deg: [-0.165, -0.0103]", "k1_v_per_deg: [-0.03, -0.0103]");
+  auto config = load_edited("k1_v_per_deg: [-0.426, -0.0266]", "k1_v_per_deg: [-0.05, -0.0266]");
 
   ASSERT_FALSE(config.has_value());
   EXPECT_NE(config.error().message.find("joints[0]: mrac_dr: initial gains"), std::string::npos)
@@ -151,7 +155,7 @@ TEST(ControlConfig, ProjectionMustHoldTheInitialGains) {
 }
 
 TEST(ControlConfig, ProjectionMinAboveMaxIsAnError) {
-  auto config = load_edited("phi_v_per_deg: [0.0103, 0.165]", "phi_v_per_deg: [0.165, 0.0103]");
+  auto config = load_edited("phi_v_per_deg: [0.0266, 0.426]", "phi_v_per_deg: [0.426, 0.0266]");
 
   ASSERT_FALSE(config.has_value());
   EXPECT_EQ(config.error().message,

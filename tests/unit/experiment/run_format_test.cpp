@@ -104,6 +104,47 @@ TEST(ExperimentJson, FollowsTheSchemaOfIssue3) {
             "}\n");
 }
 
+TEST(ExperimentJson, CarriesTheRobotTheZnResultAndThePapersTables) {
+  const RunEntry run{.law = "pid_zn",
+                     .speed = "slow",
+                     .period_s = 20.0,
+                     .summary = example_summary(),
+                     .variant = "",
+                     .nominal_gain_scale = 1.0,
+                     .nominal_damping_scale = 1.0};
+  ExperimentContext context{.robot = "deploy/robots/arm4.yaml",
+                            .has_zn = true,
+                            .zn_ku_v_per_deg = {0.9, 0.3, 0.25, 0.2},
+                            .zn_tu_s = {0.09, 0.19, 0.21, 0.1},
+                            .paper = {{.law = "pid",
+                                       .table2_deg = {0.6125, 0.4219, 0.5584, 0.547},
+                                       .table3_deg = {1.238, 0.8374, 1.1138, 0.963}},
+                                      {.law = "mrac",
+                                       .table2_deg = {0.196, 0.1458, 0.1701, 0.1687},
+                                       .table3_deg = {0.3156, 0.1448, 0.2724, 0.2321}}}};
+
+  const std::string json = experiment_json("paper", context, {run}, {});
+
+  EXPECT_EQ(
+      json,
+      "{\n"
+      "  \"scenario\": \"paper\",\n"
+      "  \"robot\": \"deploy/robots/arm4.yaml\",\n"
+      "  \"zn\": {\"ku_v_per_deg\": [0.9, 0.3, 0.25, 0.2], \"tu_s\": [0.09, 0.19, 0.21, 0.1]},\n"
+      "  \"paper\": {\"table2\": {\"pid\": [0.6125, 0.4219, 0.5584, 0.547], "
+      "\"mrac\": [0.196, 0.1458, 0.1701, 0.1687]}, \"table3\": {\"pid\": "
+      "[1.238, 0.8374, 1.1138, 0.963], \"mrac\": [0.3156, 0.1448, 0.2724, 0.2321]}},\n"
+      "  \"runs\": [\n"
+      "    {\"law\": \"pid_zn\", \"speed\": \"slow\", \"period_s\": 20, "
+      "\"rms_deg\": [0.5, 0.25, 0.125, 1], \"rms_full_deg\": [1.5, 2, 3, 4], "
+      "\"max_abs_u_v\": [0.2, 0.3, 0.4, 5]}\n"
+      "  ],\n"
+      "  \"extra_runs\": []\n"
+      "}\n");
+  context.has_zn = false;
+  EXPECT_EQ(experiment_json("paper", context, {}, {}).find("\"zn\""), std::string::npos);
+}
+
 TEST(ExperimentJson, EmptyListsAndNonFiniteNumbersStayValidJson) {
   RunEntry diverged{.law = "tde_ntsm",
                     .speed = "fast",

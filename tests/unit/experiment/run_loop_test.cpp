@@ -12,7 +12,8 @@
 namespace mrac::experiment {
 namespace {
 
-const std::string kArmFile = std::string(MRAC_SOURCE_DIR) + "/deploy/robots/arm4.yaml";
+// The idealised arm: these tests check the loop's sampling and quantisation, not the plant.
+const std::string kArmFile = std::string(MRAC_SOURCE_DIR) + "/deploy/robots/arm4_ideal.yaml";
 
 sim::ArmModel reference_arm() {
   auto model = config::load_arm_model_file(kArmFile);

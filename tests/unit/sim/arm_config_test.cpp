@@ -66,6 +66,16 @@ TEST(ArmConfig, IdealFileHasEveryEffectOff) {
   }
 }
 
+TEST(ArmConfig, CalibratedFileLoadsWithItsEffectsOn) {
+  auto model = load_arm_model_file(sim::testing::kArmFile);
+
+  ASSERT_TRUE(model.has_value()) << model.error().message;
+  for (const sim::JointParameters& joint : model->joints) {
+    EXPECT_GT(joint.position_noise_deg, 0.0);
+    EXPECT_GT(joint.drive_time_constant_s + joint.drive_dead_time_s, 0.0);
+  }
+}
+
 TEST(ArmConfig, EffectKeysAreReadWithTheirUnits) {
   auto model = load_text(edited("initial_position_deg: 0\n",
                                 "initial_position_deg: 0\n      position_noise_deg: 0.002\n"

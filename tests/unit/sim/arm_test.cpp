@@ -257,6 +257,20 @@ TEST(NominalJointModel, MatchesHandCalculationForJointOneUpright) {
   EXPECT_NEAR(nominal.damping_per_s, damping, 1e-9 * damping);
 }
 
+TEST(NominalJointModel, GravityStiffnessMatchesHandCalculationForJointFourUpright) {
+  // Joint 4 upright: G4 = -g m4 c4 sin(q4), so g_s = g m4 c4 / M44 with
+  // M44 = m4 c4^2 + Iy4 + N^2 Jm = 0.2 * 0.04^2 + 3.0e-4 + 33^2 * 1.03e-6.
+  const ArmModel model = testing::reference_arm_model();
+  const double inertia = 0.2 * 0.04 * 0.04 + 3.0e-4 + 33.0 * 33.0 * 1.03e-6;
+  const double stiffness = model.gravity_m_s2 * 0.2 * 0.04 / inertia;  // 45.05 /s^2
+
+  const NominalJointModel nominal = nominal_joint_model(model, 3, JointVector::Zero());
+  const NominalJointModel yaw = nominal_joint_model(model, 0, JointVector::Zero());
+
+  EXPECT_NEAR(nominal.gravity_stiffness_per_s2, stiffness, 1e-6 * stiffness);
+  EXPECT_NEAR(yaw.gravity_stiffness_per_s2, 0.0, 1e-12);
+}
+
 TEST(NominalJointModel, PredictsJointOneWhereThePlantIsLinear) {
   // Upright and without Coulomb friction, joint 1 is exactly theta'' = -a theta' + K u.
   ArmModel model = testing::reference_arm_model();

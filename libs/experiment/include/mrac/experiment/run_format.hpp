@@ -34,4 +34,26 @@ struct RunEntry {
 std::string experiment_json(const std::string& scenario, const std::vector<RunEntry>& runs,
                             const std::vector<RunEntry>& extra_runs);
 
+/// The paper's RMS errors of one law [deg]: Table 2 (slow) and Table 3 (fast).
+struct PaperRow {
+  std::string law;
+  JointValues table2_deg{};
+  JointValues table3_deg{};
+};
+
+/// What mrac-experiment adds to the issue 3 summary (issue 12).
+struct ExperimentContext {
+  std::string robot;    ///< path of the robot YAML
+  bool has_zn = false;  ///< the ultimate-gain experiment ran (pid_zn)
+  JointValues zn_ku_v_per_deg{};
+  JointValues zn_tu_s{};
+  std::vector<PaperRow> paper;
+};
+
+/// As above, with "robot", "zn": {"ku_v_per_deg", "tu_s"} (when has_zn) and
+/// "paper": {"table2": {law: [4]}, "table3": {law: [4]}} after "scenario".
+std::string experiment_json(const std::string& scenario, const ExperimentContext& context,
+                            const std::vector<RunEntry>& runs,
+                            const std::vector<RunEntry>& extra_runs);
+
 }  // namespace mrac::experiment
