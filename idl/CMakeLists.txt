@@ -1,3 +1,8 @@
 # Topic types. fastddsgen runs at build time; generated code never enters the source tree.
 file(GLOB MRAC_IDLS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.idl)
 mrac_generate_idl(mrac_msgs IDLS ${MRAC_IDLS})
+# The numbers the topics carry (drive states, flag bits, safety ids, joint count, voltage
+# range): header only, no Fast DDS, so that pure libraries use them too.
+add_library(mrac_wire INTERFACE)
+target_include_directories(mrac_wire INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(mrac_msgs PUBLIC mrac_wire)

@@ -11,4 +11,4 @@ mrac_add_library(control
     src/pid.cpp
     src/tde_ntsm.cpp
     src/joint_law.cpp
-  DEPS mrac_common Eigen3::Eigen)
+  DEPS mrac_common mrac_wire Eigen3::Eigen)

@@ -11,4 +11,4 @@ mrac_add_library(drive
     src/sdo_client.cpp
     src/simulated_drive.cpp
     src/simulated_drive_sdo.cpp
-  DEPS mrac_common mrac_can_frame)
+  DEPS mrac_common mrac_can_frame mrac_wire)

@@ -3,4 +3,4 @@
 # No processes, no signals, no DDS: services/launcher and services/move do that.
 mrac_add_library(launch
   SOURCES src/variables.cpp src/operator_args.cpp src/launch_file.cpp src/run_summary.cpp
-  DEPS mrac_common mrac_config)
+  DEPS mrac_common mrac_config mrac_wire)

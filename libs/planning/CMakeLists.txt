@@ -3,4 +3,4 @@
 mrac_add_library(planning
   SOURCES src/sine.cpp src/controlled_stop.cpp src/synchronised_move.cpp src/goal_check.cpp
           src/planner.cpp
-  DEPS mrac_common)
+  DEPS mrac_common mrac_wire)

@@ -10,11 +10,12 @@
 #include "mrac/drive/drive_params.hpp"
 #include "mrac/drive/drive_proxy.hpp"
 #include "mrac/gateway/parameter_audit.hpp"
+#include "mrac/msg/wire.hpp"
 #include "mrac/safety/safety_types.hpp"
 
 namespace mrac::gateway {
 
-inline constexpr int kDriveCount = 4;
+inline constexpr int kDriveCount = wire::kJointCount;  ///< nodes 1..kDriveCount
 inline constexpr std::uint8_t kMasterNodeId = 0x7F;
 
 /// One SDO read of the parameter audit every this long (72 objects, default mapping: 3.6 s).

@@ -20,7 +20,7 @@ CommandVerdict CommandInbox::offer(std::uint32_t joint_id, std::uint64_t seq, do
   if (!std::isfinite(voltage_v)) {
     return reject(CommandVerdict::kNonFinite);
   }
-  if (std::abs(voltage_v) > 5.0005) {
+  if (std::abs(voltage_v) > wire::kMaxVoltage_v + wire::kVoltageTolerance_v) {
     return reject(CommandVerdict::kOutOfRange);
   }
   std::uint64_t owner = slot.owner.load(std::memory_order_relaxed);

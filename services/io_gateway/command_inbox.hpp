@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "mrac/msg/wire.hpp"
 #include "mrac/rt/wake_signal.hpp"
 
 namespace mrac::gateway {
@@ -32,7 +33,7 @@ struct InboxCounters {
 
 class CommandInbox {
  public:
-  static constexpr int kJoints = 4;
+  static constexpr int kJoints = wire::kJointCount;
 
   /// The cycle whose commands are awaited now.
   void open_cycle(std::uint64_t seq) noexcept {

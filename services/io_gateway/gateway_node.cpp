@@ -19,8 +19,7 @@ namespace {
 using drive::DriveRequest;
 using drive::DriveState;
 
-constexpr std::uint8_t kUnknownState = 255;
-constexpr std::uint8_t kResetCommand = 1;  // SafetyCommand.command
+constexpr auto kUnknownState = static_cast<std::uint8_t>(wire::DriveStateId::kUnknown);
 
 constexpr std::int64_t kStatusPeriod_ns = 100'000'000;      // GatewayStatus at 10 Hz
 constexpr std::int64_t kRebringUpRetry_ns = 1'000'000'000;  // a failed re-bring-up, again
@@ -123,7 +122,7 @@ Result<void> GatewayNode::configure() {
   on_reset.on_sample = [this](const msg::SafetyCommand& c, const dds::SampleMeta&) {
     const std::int64_t age_ns = realtime_ns() - c.stamp_ns();
     const auto max_age_ns = static_cast<std::int64_t>(config_.reset_max_age_s * 1e9);
-    if (c.command() != kResetCommand || c.request_id() == 0 || age_ns > max_age_ns ||
+    if (c.command() != wire::kCommandReset || c.request_id() == 0 || age_ns > max_age_ns ||
         age_ns < -max_age_ns) {
       return;
     }
@@ -173,8 +172,9 @@ void GatewayNode::publish_states(std::uint64_t seq, std::int64_t sync_stamp_ns) 
     s.statusword(fb.statusword);
     s.drive_state(lost || !proxy.state() ? kUnknownState
                                          : static_cast<std::uint8_t>(*proxy.state()));
-    s.flags(static_cast<std::uint8_t>((bus_.fresh(i) ? 0U : 1U) | (all_enabled ? 2U : 0U) |
-                                      (policy_.controller_lost(i) ? 4U : 0U)));
+    s.flags(static_cast<std::uint8_t>(
+        (bus_.fresh(i) ? 0U : wire::kFlagHeld) | (all_enabled ? wire::kFlagAllEnabled : 0U) |
+        (policy_.controller_lost(i) ? wire::kFlagControllerLost : 0U)));
     s.stamp_ns(realtime_ns());
     state_pubs_[static_cast<std::size_t>(i)]->write(s);
   }

@@ -14,7 +14,7 @@
 namespace mrac::joint {
 namespace {
 
-constexpr std::uint8_t kOperationEnabled = 4;
+constexpr auto kOperationEnabled = static_cast<std::uint8_t>(wire::DriveStateId::kOperationEnabled);
 constexpr std::uint8_t kAllEnabledFlag = 2;
 constexpr std::uint16_t kBitSaturated = 1U << 0;
 constexpr std::uint16_t kBitSetpointHeld = 1U << 1;

@@ -145,7 +145,9 @@ std::string drive_state_name(std::uint8_t state) {
   if (state < std::size(kNames)) {
     return kNames[state];
   }
-  return state == 255 ? "unknown" : "state-" + std::to_string(state);
+  return state == static_cast<std::uint8_t>(wire::DriveStateId::kUnknown)
+             ? "unknown"
+             : "state-" + std::to_string(state);
 }
 
 std::string law_name(std::uint8_t law_id) {
@@ -165,7 +167,9 @@ std::string render(const View& view, std::int64_t now_ns) {
     const auto& s = view.safety;
     out += "safety: " + safety_state_name(s.state()) + "\n";
     append(out, "  stop category %s  offending joint %s  reason %u%s%s  counter %llu",
-           s.stop_category() == 255 ? "none" : std::to_string(s.stop_category()).c_str(),
+           s.stop_category() == static_cast<std::uint8_t>(wire::StopCategory::kNone)
+               ? "none"
+               : std::to_string(s.stop_category()).c_str(),
            s.offending_joint() == 0 ? "none" : std::to_string(s.offending_joint()).c_str(),
            s.reason_code(), s.reason_text().c_str()[0] != '\0' ? ": " : "", s.reason_text().c_str(),
            static_cast<unsigned long long>(s.counter()));

@@ -7,10 +7,11 @@
 #include <string>
 
 #include "mrac/dds/topics.hpp"
+#include "mrac/msg/wire.hpp"
 
 namespace mrac::monitor {
 
-inline constexpr std::size_t kJoints = 4;
+inline constexpr std::size_t kJoints = wire::kJointCount;
 
 /// Loop latency of one joint: JointCommand.stamp_ns - JointState.sync_stamp_ns of the same seq.
 struct LatencyStats {

@@ -7,10 +7,11 @@
 #include <vector>
 
 #include "mrac/common/error.hpp"
+#include "mrac/msg/wire.hpp"
 
 namespace mrac::report {
 
-inline constexpr int kJoints = 4;
+inline constexpr int kJoints = wire::kJointCount;
 
 struct CycleRow {
   double t_s = 0.0;

@@ -59,7 +59,7 @@ Result<void> SupervisorNode::configure() {
     }
     supervisor_.on_joint_state(
         {j, s.seq(), s.position_rad(), s.velocity_rad_s(), s.applied_voltage_v(), s.drive_state(),
-         (s.flags() & 2U) != 0, (s.flags() & 4U) != 0},
+         (s.flags() & wire::kFlagAllEnabled) != 0, (s.flags() & wire::kFlagControllerLost) != 0},
         monotonic_ns());
   };
   dds::SubscriberCallbacks<msg::JointSetpoint> on_setpoint;
@@ -97,12 +97,12 @@ Result<void> SupervisorNode::configure() {
   on_safety_command.on_sample = [this](const msg::SafetyCommand& c, const dds::SampleMeta&) {
     std::lock_guard lock(mutex_);
     const auto now = monotonic_ns();
-    if (c.command() == 0) {
+    if (c.command() == wire::kCommandStop) {
       const auto cat = c.stop_category() <= 2 ? static_cast<StopCategory>(c.stop_category())
                                               : StopCategory::kCat1;
       spdlog::warn("stop (category {}) requested by '{}'", static_cast<int>(cat), c.source());
       supervisor_.request_stop(cat, now);
-    } else if (c.command() == 1) {
+    } else if (c.command() == wire::kCommandReset) {
       spdlog::info("reset requested by '{}'", c.source());
       supervisor_.request_reset(now);
     } else {

@@ -16,7 +16,6 @@ using planning::kJointCount;
 using planning::MotionMode;
 
 constexpr std::uint8_t kAllJoints = (1U << kJointCount) - 1U;
-constexpr std::uint8_t kAllDrivesEnabledFlag = 1U << 1;
 constexpr std::uint16_t kTrajectoryTimeRunningFlag = 1U << 0;
 // The configured trajectory starts only with the arm this close to its q(0); farther away
 // (a planner restarted mid-run) the planner holds where the arm is.
@@ -167,7 +166,7 @@ void PlannerNode::on_joint_state(const msg::JointState& state) noexcept {
   joints_measured_ |= bit;
   cycle_.seq = seq;
   cycle_.joints_seen |= bit;
-  cycle_.all_enabled = cycle_.all_enabled && (state.flags() & kAllDrivesEnabledFlag) != 0;
+  cycle_.all_enabled = cycle_.all_enabled && (state.flags() & wire::kFlagAllEnabled) != 0;
   if (cycle_.joints_seen == kAllJoints) {
     act(cycle_);
     cycle_ = {};

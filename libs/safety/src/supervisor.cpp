@@ -7,11 +7,13 @@
 namespace mrac::safety {
 namespace {
 
-constexpr std::uint8_t kOperationEnabled = 4;
-constexpr std::uint8_t kQuickStopActive = 5;
-constexpr std::uint8_t kFaultReactionActive = 6;
-constexpr std::uint8_t kFault = 7;
-constexpr std::uint8_t kUnknown = 255;  // the gateway lost the drive (TPDO gap, heartbeat)
+constexpr auto drive_state_of(wire::DriveStateId id) { return static_cast<std::uint8_t>(id); }
+constexpr std::uint8_t kOperationEnabled = drive_state_of(wire::DriveStateId::kOperationEnabled);
+constexpr std::uint8_t kQuickStopActive = drive_state_of(wire::DriveStateId::kQuickStopActive);
+constexpr std::uint8_t kFaultReactionActive =
+    drive_state_of(wire::DriveStateId::kFaultReactionActive);
+constexpr std::uint8_t kFault = drive_state_of(wire::DriveStateId::kFault);
+constexpr std::uint8_t kUnknown = drive_state_of(wire::DriveStateId::kUnknown);
 
 bool valid_joint(int joint_id) { return joint_id >= 1 && joint_id <= kJointCount; }
 

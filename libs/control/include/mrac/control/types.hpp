@@ -4,10 +4,12 @@
 #include <optional>
 #include <string_view>
 
+#include "mrac/msg/wire.hpp"
+
 namespace mrac::control {
 
 /// Default drive command limit of every law: the paper's ±5 V.
-inline constexpr double kDefaultVoltageLimit_v = 5.0;
+inline constexpr double kDefaultVoltageLimit_v = wire::kMaxVoltage_v;
 
 /// What the joint's encoder gives: position and velocity (Δcounts/period on the real arm).
 struct JointMeasurement {

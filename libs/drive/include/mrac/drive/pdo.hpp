@@ -15,6 +15,7 @@
 #include <span>
 
 #include "mrac/drive/cia301.hpp"
+#include "mrac/msg/wire.hpp"
 
 namespace mrac::drive {
 
@@ -23,7 +24,7 @@ enum class Mapping : std::uint8_t { kDefault, kPacked };
 /// The most drives one packed RPDO can carry (nodes 1-4).
 inline constexpr std::uint8_t kPackedDriveCount = 4;
 inline constexpr std::uint32_t kPackedRpdoCobId = kRpdo1Base;  // 0x200: no node uses node id 0
-inline constexpr std::int16_t kMaxVoltage_mV = 5000;
+inline constexpr std::int16_t kMaxVoltage_mV = wire::kMaxVoltage_mV;
 /// Packed TPDO velocity: one LSB is this many counts/s; saturates at +-32767 LSB.
 inline constexpr std::int32_t kPackedVelocityLsb_counts_s = 8;
 

@@ -9,10 +9,11 @@
 
 #include "mrac/drive/drive_proxy.hpp"
 #include "mrac/gateway/safety_gate.hpp"
+#include "mrac/msg/wire.hpp"
 
 namespace mrac::gateway {
 
-inline constexpr int kJointCount = 4;
+inline constexpr int kJointCount = wire::kJointCount;
 
 struct StopPolicyConfig {
   int max_late_cycles = 3;                     ///< a late command is replaced this often in a row

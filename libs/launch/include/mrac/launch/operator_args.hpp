@@ -11,10 +11,11 @@
 #include <vector>
 
 #include "mrac/common/error.hpp"
+#include "mrac/msg/wire.hpp"
 
 namespace mrac::launch {
 
-inline constexpr std::size_t kJointCount = 4;
+inline constexpr std::size_t kJointCount = wire::kJointCount;
 inline constexpr double kMaxSinePeriod_s = 3600.0;
 inline constexpr double kMaxSineAmplitude_deg = 180.0;
 /// The paper's sinusoid amplitude, q_i(t) = 30 sin(2 pi t / T) deg (eq. 19).

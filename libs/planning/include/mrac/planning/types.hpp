@@ -4,9 +4,11 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "mrac/msg/wire.hpp"
+
 namespace mrac::planning {
 
-inline constexpr std::size_t kJointCount = 4;
+inline constexpr std::size_t kJointCount = wire::kJointCount;
 
 using JointArray = std::array<double, kJointCount>;
 

@@ -3,19 +3,12 @@
 /// (values as on the SafetyState topic, docs/topics.md and docs/safety.md).
 #include <cstdint>
 
+#include "mrac/msg/wire.hpp"
+
 namespace mrac::safety {
 
-enum class SafetyStateId : std::uint8_t {
-  kInit = 0,
-  kReady = 1,
-  kRunning = 2,
-  kStopping = 3,
-  kStopped = 4,
-  kFault = 5,
-};
-
-/// IEC 60204-1 stop categories; kNone while no stop is active.
-enum class StopCategory : std::uint8_t { kCat0 = 0, kCat1 = 1, kCat2 = 2, kNone = 255 };
+using wire::SafetyStateId;
+using wire::StopCategory;
 
 enum class Reason : std::uint32_t {
   kNone = 0,

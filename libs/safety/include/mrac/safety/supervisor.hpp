@@ -9,7 +9,7 @@
 
 namespace mrac::safety {
 
-inline constexpr int kJointCount = 4;
+inline constexpr int kJointCount = wire::kJointCount;
 
 struct JointLimits {
   double min_position_rad = 0.0;
