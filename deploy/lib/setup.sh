@@ -6,7 +6,7 @@ MRAC_PACKAGES=(
   libfastrtps-dev libfastcdr-dev fastddsgen
   libeigen3-dev libspdlog-dev libyaml-cpp-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  tshark python3-matplotlib iproute2
+  tshark python3-matplotlib iproute2 tmux
 )
 
 mrac_missing_packages() {

@@ -1,7 +1,10 @@
 #include "monitor.hpp"
 
+#include <sys/ioctl.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cstdlib>
 #include <thread>
 
 #include "mrac/common/clock.hpp"
@@ -160,17 +163,37 @@ int Monitor::run(std::FILE* out) {
            !snapshot().complete()) {
       std::this_thread::sleep_for(kPoll);
     }
-    std::fputs(render(snapshot(), monotonic_ns()).c_str(), out);
+    const View view = snapshot();
+    const std::string text =
+        options_.json ? render_json(view, monotonic_ns()) + "\n" : render(view, monotonic_ns());
+    std::fputs(text.c_str(), out);
     std::fflush(out);
+    if (view.empty()) {
+      std::fprintf(stderr,
+                   "mrac-monitor: nothing received on DDS domain %u within %.1f s: is the arm "
+                   "running on that domain (--domain) with the same DDS profile (--dds-profile, "
+                   "e.g. deploy/dds/loopback.xml)?\n",
+                   view.domain_id, options_.discovery_timeout_s);
+      return 1;
+    }
     return 0;
   }
-  const bool terminal = isatty(fileno(out)) != 0;
+  const bool terminal = !options_.json && isatty(fileno(out)) != 0;
   const auto period = std::chrono::duration<double>(1.0 / options_.refresh_hz);
   auto next = std::chrono::steady_clock::now();
   while (!service::stop_requested()) {
-    const std::string text = render(snapshot(), monotonic_ns());
-    // Home, clear to the end of the screen: no flicker from a full clear.
-    std::fputs(terminal ? ("\x1b[H" + text + "\x1b[J").c_str() : (text + "\n").c_str(), out);
+    const View view = snapshot();
+    std::string frame;
+    if (options_.json) {
+      frame = render_json(view, monotonic_ns()) + "\n";
+    } else if (terminal) {
+      const TerminalSize size = terminal_size(out);  // every frame: follows a resize
+      frame = terminal_frame(
+          render(view, monotonic_ns(), std::max<std::size_t>(size.columns, 20) - 1), size.rows);
+    } else {
+      frame = render(view, monotonic_ns()) + "\n";
+    }
+    std::fputs(frame.c_str(), out);
     std::fflush(out);
     next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
     while (std::chrono::steady_clock::now() < next && !service::stop_requested()) {
@@ -178,6 +201,40 @@ int Monitor::run(std::FILE* out) {
     }
   }
   return 0;
+}
+
+TerminalSize terminal_size(std::FILE* out) {
+  TerminalSize size;
+  winsize ws{};
+  if (ioctl(fileno(out), TIOCGWINSZ, &ws) == 0 && ws.ws_col > 0 && ws.ws_row > 0) {
+    size.columns = ws.ws_col;
+    size.rows = ws.ws_row;
+    return size;
+  }
+  const auto from_env = [](const char* name, std::size_t fallback) {
+    const char* value = std::getenv(name);
+    char* end = nullptr;
+    const long n = value != nullptr ? std::strtol(value, &end, 10) : 0;
+    return n > 0 && end != nullptr && *end == '\0' ? static_cast<std::size_t>(n) : fallback;
+  };
+  size.columns = from_env("COLUMNS", size.columns);
+  size.rows = from_env("LINES", size.rows);
+  return size;
+}
+
+std::string terminal_frame(const std::string& text, std::size_t rows) {
+  // Home, then each line erased to its end (a shorter text leaves nothing behind), then the
+  // rest of the screen cleared. The last row stays empty: writing it would scroll.
+  std::string frame = "\x1b[H";
+  std::size_t row = 0;
+  for (std::size_t start = 0; start < text.size() && row + 1 < rows; ++row) {
+    const std::size_t end = std::min(text.find('\n', start), text.size());
+    frame.append(text, start, end - start);
+    frame += "\x1b[K\r\n";
+    start = end + 1;
+  }
+  frame += "\x1b[J";
+  return frame;
 }
 
 }  // namespace mrac::monitor

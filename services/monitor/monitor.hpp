@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <memory>
 #include <mutex>
+#include <string>
 
 #include "mrac/common/error.hpp"
 #include "mrac/dds/participant.hpp"
@@ -19,7 +20,20 @@ struct MonitorOptions {
   bool once = false;
   double discovery_timeout_s = 5.0;  ///< --once: print after this at the latest
   double refresh_hz = 4.0;           ///< live mode
+  bool json = false;                 ///< one JSON object per snapshot, a line each
 };
+
+struct TerminalSize {
+  std::size_t columns = 80;
+  std::size_t rows = 24;
+};
+
+/// The size of the terminal `out` writes to (TIOCGWINSZ), else $COLUMNS/$LINES, else 80x24.
+TerminalSize terminal_size(std::FILE* out);
+
+/// A live redraw of `text` (lines no wider than the terminal): cursor home, every line erased
+/// to its end, at most `rows` - 1 lines, the rest of the screen cleared.
+std::string terminal_frame(const std::string& text, std::size_t rows);
 
 class Monitor {
  public:

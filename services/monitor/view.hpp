@@ -47,16 +47,25 @@ struct View {
 
   /// True when every topic of every joint, the safety state and the gateway were seen.
   bool complete() const;
+  /// True when nothing at all was received.
+  bool empty() const;
 };
 
 /// "INIT" .. "FAULT" for SafetyState.state, "UNKNOWN(n)" otherwise.
 std::string safety_state_name(std::uint8_t state);
+/// What the operator can do about a stop, with its cause: " latched (joint 2: ...) ->
+/// mrac-move --reset" for FAULT; "" while nothing needs doing.
+std::string safety_remedy(const msg::SafetyState& state);
 /// A short CiA 402 state name ("enabled", "fault", ...).
 std::string drive_state_name(std::uint8_t state);
 /// "mrac", "pid", ... for law_id.
 std::string law_name(std::uint8_t law_id);
 
-/// The snapshot as text; `now_ns` is monotonic (for data ages).
-std::string render(const View& view, std::int64_t now_ns);
+/// The snapshot as text; `now_ns` is monotonic (for data ages). With `columns` > 0 no line is
+/// wider: the least important columns are dropped (never wrapped); 0 = no limit.
+std::string render(const View& view, std::int64_t now_ns, std::size_t columns = 0);
+/// The snapshot as one JSON object on one line (no newline): domain, safety, joints, gateway;
+/// a topic never received is null; ages in seconds.
+std::string render_json(const View& view, std::int64_t now_ns);
 
 }  // namespace mrac::monitor

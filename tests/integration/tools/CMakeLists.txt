@@ -8,6 +8,7 @@ if(TARGET mrac_service_dds)
     recorder:mrac_recorder
     recorder_restart:mrac_recorder
     monitor:mrac_monitor
+    monitor_terminal:mrac_monitor
     move:mrac_move)
   foreach(pair IN LISTS tool_tests)
     string(REPLACE ":" ";" pair ${pair})

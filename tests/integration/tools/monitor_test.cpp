@@ -1,6 +1,7 @@
 // mrac-monitor --once: a snapshot for scripts, discovered purely through DDS.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 
 #include "process.hpp"
@@ -14,7 +15,7 @@ using namespace std::chrono_literals;
 const std::string kMonitor = kBin + "/mrac-monitor";
 const std::string kTopicPub = kBin + "/tools_topic_pub";
 
-TEST(Monitor, OnceWithNothingRunningPrintsSafetyUnknownWithinFiveSeconds) {
+TEST(Monitor, OnceWithNothingRunningPrintsSafetyUnknownAndExits1NamingDomainAndProfile) {
   const std::string dir = fresh_dir("tools_monitor_none");
   const auto start = std::chrono::steady_clock::now();
 
@@ -22,7 +23,9 @@ TEST(Monitor, OnceWithNothingRunningPrintsSafetyUnknownWithinFiveSeconds) {
                           dir + "/monitor.log");
 
   const auto elapsed = std::chrono::steady_clock::now() - start;
-  EXPECT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_EQ(result.exit_code, 1) << result.output;
+  EXPECT_TRUE(contains(result.output, "--domain")) << result.output;
+  EXPECT_TRUE(contains(result.output, "--dds-profile")) << result.output;
   EXPECT_TRUE(contains(result.output, "\nsafety: UNKNOWN\n")) << result.output;
   for (int joint = 1; joint <= 4; ++joint) {
     EXPECT_TRUE(contains(result.output, "\njoint " + std::to_string(joint) + "  no data\n"))
@@ -46,6 +49,68 @@ TEST(Monitor, OncePrintsThePublishedSafetyStateAndJointPosition) {
   EXPECT_TRUE(contains(result.output, "\nsafety: RUNNING\n")) << result.output;
   EXPECT_TRUE(contains(result.output, "\njoint 1  theta    12.500 deg")) << result.output;
   EXPECT_TRUE(contains(result.output, "\njoint 2  no data\n")) << result.output;
+  EXPECT_EQ(pub_code, 0) << read_file(dir + "/pub.log");
+}
+
+TEST(Monitor, TheSafetyLineOfALatchedFaultCarriesItsCauseAndTheRemedy) {
+  const std::string dir = fresh_dir("tools_monitor_fault");
+  const std::string domain = std::to_string(test_domain_id(26));
+  auto publisher =
+      ChildProcess::start({kTopicPub, "--topics", "SafetyState", "--count", "0", "--rate-hz", "20",
+                           "--state", "5", "--reason", "controller silent", "--domain", domain},
+                          dir + "/pub.log");
+
+  const auto result = run({kMonitor, "--once", "--discovery-timeout", "2", "--domain", domain}, 20s,
+                          dir + "/monitor.log");
+  const int pub_code = publisher.stop();
+
+  EXPECT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_TRUE(
+      contains(result.output, "\nsafety: FAULT latched (controller silent) -> mrac-move --reset\n"))
+      << result.output;
+  EXPECT_EQ(pub_code, 0) << read_file(dir + "/pub.log");
+}
+
+TEST(Monitor, JsonPrintsOneObjectPerSnapshotOnOneLine) {
+  const std::string dir = fresh_dir("tools_monitor_json");
+  const std::string domain = std::to_string(test_domain_id(27));
+  auto publisher = ChildProcess::start(
+      {kTopicPub, "--topics", "SafetyState,JointState", "--count", "0", "--rate-hz", "20",
+       "--state", "2", "--position-deg", "12.5", "--domain", domain},
+      dir + "/pub.log");
+
+  const auto once =
+      run({kMonitor, "--once", "--json", "--discovery-timeout", "2", "--domain", domain}, 20s,
+          dir + "/once.log");
+  auto live = ChildProcess::start({kMonitor, "--json", "--refresh-hz", "10", "--domain", domain},
+                                  dir + "/live.log");
+  const bool three_lines = wait_until(
+      [&] {
+        const std::string text = read_file(dir + "/live.log");
+        return std::count(text.begin(), text.end(), '\n') >= 3;
+      },
+      10s);
+  live.signal(SIGINT);
+  EXPECT_EQ(live.wait_for(10s).value_or(-1), 0);
+  const int pub_code = publisher.stop();
+
+  EXPECT_EQ(once.exit_code, 0) << once.output;
+  ASSERT_EQ(std::count(once.output.begin(), once.output.end(), '\n'), 1) << once.output;
+  EXPECT_TRUE(once.output.starts_with("{\"domain\":" + domain + ",")) << once.output;
+  EXPECT_TRUE(contains(once.output, "\"name\":\"RUNNING\"")) << once.output;
+  EXPECT_TRUE(contains(once.output, "\"reason\":\"test, \\\"quoted\\\"\"")) << once.output;
+  EXPECT_TRUE(contains(once.output, "{\"joint\":1,\"state\":{\"position_deg\":12.5,"))
+      << once.output;
+  EXPECT_TRUE(contains(once.output, "{\"joint\":2,\"state\":null,")) << once.output;
+  EXPECT_TRUE(once.output.ends_with("}\n")) << once.output;
+  ASSERT_TRUE(three_lines) << read_file(dir + "/live.log");
+  const std::string text = read_file(dir + "/live.log");
+  EXPECT_EQ(text.find('\x1b'), std::string::npos) << text;
+  for (std::size_t start = 0, end; (end = text.find('\n', start)) != std::string::npos;
+       start = end + 1) {
+    const std::string line = text.substr(start, end - start);
+    EXPECT_TRUE(line.starts_with("{\"domain\":") && line.ends_with("}")) << line;
+  }
   EXPECT_EQ(pub_code, 0) << read_file(dir + "/pub.log");
 }
 

@@ -1,6 +1,6 @@
 // Test publisher of any topic, numbered 1..count (seq, counter or request_id = i).
 //   tools_topic_pub --topics all|JointState,SafetyState,... --count N --rate-hz R
-//                   [--state S] [--position-deg X] --domain D
+//                   [--state S] [--position-deg X] [--reason TEXT] --domain D
 // With --count 0 it publishes until SIGTERM without waiting for subscribers; otherwise it
 // waits for every writer to match, publishes, and waits for reliable acknowledgments.
 #include <chrono>
@@ -25,6 +25,7 @@ namespace msg = mrac::msg;
 struct Options {
   int state = 2;
   double position_deg = 0.0;
+  std::string reason = "test, \"quoted\"";
 };
 
 void fill(msg::JointState& s, std::uint64_t i, const Options& o) {
@@ -62,7 +63,7 @@ void fill(msg::SafetyState& s, std::uint64_t i, const Options& o) {
   s.stamp_ns(mrac::realtime_ns());
   s.state(static_cast<std::uint8_t>(o.state));
   s.stop_category(255);
-  s.reason_text("test, \"quoted\"");
+  s.reason_text(o.reason);
 }
 void fill(msg::MotionRequest& s, std::uint64_t i, const Options&) {
   s.request_id(i);
@@ -153,6 +154,7 @@ int main(int argc, char** argv) {
   app.add_option("--rate-hz", rate_hz)->check(mrac::service::finite_range(1.0, 10000.0));
   app.add_option("--state", options.state)->check(CLI::Range(0, 255));
   app.add_option("--position-deg", options.position_deg)->check(mrac::service::finite());
+  app.add_option("--reason", options.reason, "SafetyState.reason_text (at most 95 characters)");
   if (const int code = mrac::service::parse_cli(app, argc, argv); code >= 0) {
     return code;
   }
