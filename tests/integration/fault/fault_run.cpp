@@ -69,6 +69,7 @@ FaultRun::FaultRun(const FaultRunOptions& options)
                                          "can_port_gw=" + std::to_string(port + 1),
                                          "--root",
                                          MRAC_SOURCE_DIR};
+        argv.insert(argv.end(), {"--set", "robot=" + options.robot});
         argv.insert(argv.end(), options.launch_args.begin(), options.launch_args.end());
         return ChildProcess::start(argv, out_ + "/launch_stdout.log");
       }()) {}

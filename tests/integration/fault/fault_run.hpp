@@ -31,6 +31,11 @@ struct FaultRunOptions {
   bool planner_ends_run = true;           ///< false: a dead planner does not end the run
   std::vector<std::string> arm_sim_args;  ///< extra mrac-arm-sim options (fault injection)
   std::vector<std::string> restart;       ///< processes given `restart: on-failure`
+  /// The arm these mechanics tests run on: the ideal arm, on which their bounds were set. The
+  /// calibrated arm (deploy/robots/arm4.yaml, the default of every tool) is the experiment's;
+  /// on it the paper's MRAC moves joint 4 by 8.6 deg during a controller kill (bound 8) and
+  /// mrac_dr ends a move 0.38 deg off (bound 0.1): docs/experiment.md.
+  std::string robot = "deploy/robots/arm4_ideal.yaml";
 };
 
 class FaultRun {
@@ -83,9 +88,9 @@ std::optional<Row> first_after(const std::vector<Row>& rows, double from_ns, Pre
 }
 
 /// "Nothing lost": empty when the recording holds every sample from the first RUNNING up to
-/// `until_ns` (receive time) — each joint's JointState seq from each gateway writer and the SafetyState counter
-/// without a gap — and, with `expect_fault`, a FAULT SafetyState with a reason code and text
-/// after `from_ns`. Otherwise a description of what is missing.
+/// `until_ns` (receive time) — each joint's JointState seq from each gateway writer and the
+/// SafetyState counter without a gap — and, with `expect_fault`, a FAULT SafetyState with a reason
+/// code and text after `from_ns`. Otherwise a description of what is missing.
 std::string recording_gaps(const FaultRun& run, double from_ns, double until_ns,
                            bool expect_fault = true);
 

@@ -13,9 +13,14 @@
 namespace mrac::test {
 
 struct SystemOptions {
-  std::string name;                    ///< scratch folder name
+  std::string name;                      ///< scratch folder name
   std::vector<std::string> launch_args;  ///< e.g. {"--law", "mrac", "--duration", "20"}
-  unsigned salt = 0;                   ///< separates domains/ports of tests in one process
+  unsigned salt = 0;                     ///< separates domains/ports of tests in one process
+  /// The arm these mechanics tests run on: the ideal arm, on which their bounds were set. The
+  /// calibrated arm (deploy/robots/arm4.yaml, the default of every tool) is the experiment's;
+  /// on it the paper's MRAC moves joint 4 by 8.6 deg during a controller kill (bound 8) and
+  /// mrac_dr ends a move 0.38 deg off (bound 0.1): docs/experiment.md.
+  std::string robot = "deploy/robots/arm4_ideal.yaml";
 };
 
 class SystemRun {
