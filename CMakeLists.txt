@@ -9,6 +9,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(MRAC_STRICT "Treat warnings as errors in our own code" OFF)
 option(MRAC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(MRAC_SANITIZE_THREAD "Build with ThreadSanitizer (where threads meet: rt, dds, services)" OFF)
 option(MRAC_BUILD_TESTS "Build the test suite" ON)
 option(MRAC_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 

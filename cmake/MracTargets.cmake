@@ -11,6 +11,13 @@ if(MRAC_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(MRAC_SANITIZE_THREAD)
+  if(MRAC_SANITIZE)
+    message(FATAL_ERROR "MRAC_SANITIZE and MRAC_SANITIZE_THREAD cannot be combined")
+  endif()
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+endif()
 
 # True when every listed source exists; otherwise warns and sets <out> FALSE, so that one
 # folder's unfinished work never breaks the configure step of the others.
