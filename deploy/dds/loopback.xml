@@ -121,6 +121,27 @@
       </topic>
     </data_reader>
 
+    <!-- Result topics (MotionResult): the last few results reach late joiners (a recorder or
+         an mrac-move that started after the planner answered). -->
+    <data_writer profile_name="result_writer">
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos>
+      </topic>
+    </data_writer>
+    <data_reader profile_name="result_reader">
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos>
+      </topic>
+    </data_reader>
+
     <!-- Command topics (MotionRequest, SafetyCommand): never replayed to late joiners. -->
     <data_writer profile_name="command_writer">
       <qos>

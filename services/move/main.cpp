@@ -1,5 +1,6 @@
 // mrac-move --stop [--category 0|1|2] | --reset | --goal d1,d2,d3,d4 | --sine T=<s>[,A=<deg>]
-// | --hold: publishes one request, waits for it to be acknowledged, and exits.
+// | --hold: publishes one request, waits for it to be acknowledged and (motions, unless
+// --no-wait) for the planner's MotionResult; exits 1 on a rejection or an abort.
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
@@ -16,6 +17,7 @@ namespace {
 
 constexpr int kExitNotDelivered = 1;
 constexpr int kExitBadArguments = 2;
+constexpr int kExitRejected = 1;  ///< the planner rejected or aborted the motion
 
 struct Cli {
   bool stop = false;
@@ -121,7 +123,12 @@ int run(int argc, char** argv) {
   app.add_option("--sine", cli.sine, "The paper's sinusoid: T=<s>[,A=<deg>] (A default 30)");
   app.add_option("--duration", cli.duration, "--sine: seconds to run (0: until the next request)");
   app.add_flag("--hold", cli.hold, "Hold the current position");
-  app.add_option("--wait", cli.wait, "Seconds to wait for a subscriber and its ack (5)");
+  app.add_option("--wait", cli.wait,
+                 "Seconds to wait for a subscriber and its ack, and for the planner's answer (5)");
+  bool no_wait = false;
+  app.add_flag("--no-wait", no_wait,
+               "Motion requests: exit once acknowledged, without waiting for the planner's "
+               "MotionResult (accepted/rejected, then done/aborted)");
   if (const int code = mrac::service::parse_cli(app, argc, argv); code >= 0) {
     return code;
   }
@@ -150,13 +157,32 @@ int run(int argc, char** argv) {
     return kExitNotDelivered;
   }
   const std::string what = mrac::move::describe(*request);
-  if (auto sent = mrac::move::send(**participant, *request, wait); !sent) {
+  const char* topic = mrac::move::topic_of(*request);
+  using mrac::wire::MotionResultStatus;
+  const auto on_accepted = [&](const mrac::move::MotionOutcome& accepted) {
+    std::printf("mrac-move: %s accepted by the planner (%s); waiting for it to finish\n",
+                what.c_str(), accepted.reason.c_str());
+    std::fflush(stdout);
+  };
+  auto outcome = mrac::move::send(**participant, *request, wait, !no_wait, on_accepted);
+  if (!outcome) {
     std::fprintf(stderr, "mrac-move: %s not delivered: %s\n", what.c_str(),
-                 sent.error().message.c_str());
+                 outcome.error().message.c_str());
     return kExitNotDelivered;
   }
-  std::printf("mrac-move: %s sent on %s (domain %u) and acknowledged\n", what.c_str(),
-              mrac::move::topic_of(*request), common.domain_id);
+  if (std::string(topic) == "SafetyCommand" || no_wait) {
+    std::printf("mrac-move: %s sent on %s (domain %u) and acknowledged\n", what.c_str(), topic,
+                common.domain_id);
+    return 0;
+  }
+  if (outcome->status == MotionResultStatus::kRejected ||
+      outcome->status == MotionResultStatus::kAborted) {
+    std::fprintf(stderr, "mrac-move: %s %s by the planner: %s\n", what.c_str(),
+                 mrac::move::status_name(outcome->status), outcome->reason.c_str());
+    return kExitRejected;
+  }
+  std::printf("mrac-move: %s %s (domain %u): %s\n", what.c_str(),
+              mrac::move::status_name(outcome->status), common.domain_id, outcome->reason.c_str());
   return 0;
 }
 

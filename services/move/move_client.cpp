@@ -1,18 +1,26 @@
 #include "move_client.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <condition_variable>
 #include <cstdio>
+#include <mutex>
+#include <optional>
 #include <thread>
 #include <type_traits>
 
 #include "mrac/common/clock.hpp"
+#include "mrac/common/units.hpp"
 #include "mrac/dds/publisher.hpp"
+#include "mrac/dds/subscriber.hpp"
 
 namespace mrac::move {
 namespace {
 
 constexpr const char* kSource = "mrac-move";
 constexpr auto kGatewayWait = std::chrono::milliseconds(1000);
+constexpr auto kLinger = std::chrono::milliseconds(300);
+constexpr auto kRecorderSettle = std::chrono::milliseconds(700);
 
 template <class T>
 Result<void> publish(dds::Participant& participant, const T& sample, std::chrono::milliseconds wait,
@@ -40,6 +48,18 @@ Result<void> publish(dds::Participant& participant, const T& sample, std::chrono
                 " on DDS domain " + domain + " (waited " + std::to_string(wait.count()) +
                 " ms; other readers matched: " + std::to_string((*writer)->matched()) + ")");
   }
+  // The recorder must record every request: wait for its reader too when one runs (best
+  // effort), and for MotionRequest give its side of the match time as well. A writer-side
+  // match alone lost requests in the recorder (about 1 in 20 with 300 ms, none in 24 with 1 s;
+  // 2 of 6 in one run before any wait).
+  bool recorder_reading = false;
+  if (participant.watch_name("mrac-record").alive() > 0) {
+    recorder_reading = (*writer)->wait_for_reader_of("mrac-record", std::min(wait, kGatewayWait));
+    if (!recorder_reading) {
+      std::fprintf(stderr, "mrac-move: the running mrac-record does not subscribe to %s yet\n",
+                   topic.c_str());
+    }
+  }
   // A reset must reach the gateway too: it lifts its own latched stop only on a reset it
   // received itself (docs/safety.md). Best effort: without a gateway there is nothing to lift.
   if constexpr (std::is_same_v<T, msg::SafetyCommand>) {
@@ -62,6 +82,11 @@ Result<void> publish(dds::Participant& participant, const T& sample, std::chrono
       quiet_since = std::chrono::steady_clock::now();
     }
   }
+  if constexpr (std::is_same_v<T, msg::MotionRequest>) {
+    if (recorder_reading) {
+      std::this_thread::sleep_for(kRecorderSettle);
+    }
+  }
   if (!(*writer)->write(sample)) {
     return fail("the DDS write on " + topic + " failed");
   }
@@ -69,6 +94,10 @@ Result<void> publish(dds::Participant& participant, const T& sample, std::chrono
     return fail("the " + topic + " subscriber on domain " + domain +
                 " did not acknowledge within " + std::to_string(wait.count()) + " ms");
   }
+  // An acknowledged sample may still wait in a reader's history for its listener, and Fast DDS
+  // drops the unread samples of a writer whose participant left: exiting at once lost
+  // requests in the recorder (2 of 6 in one run). Stay a little.
+  std::this_thread::sleep_for(kLinger);
   return {};
 }
 
@@ -90,14 +119,22 @@ std::string describe(const Request& request) {
   }
   if (const auto* goal = std::get_if<GoalRequest>(&request)) {
     std::string text = "point-to-point goal";
+    const char* separator = " ";
     for (const double q : goal->position_rad) {
-      text += " " + std::to_string(q);
+      char deg[32];
+      std::snprintf(deg, sizeof deg, "%s%g", separator, deg_from_rad(q));
+      text += deg;
+      separator = ", ";
     }
-    return text + " rad, velocity scale " + std::to_string(goal->velocity_scale);
+    char scale[48];
+    std::snprintf(scale, sizeof scale, " deg, velocity scale %g", goal->velocity_scale);
+    return text + scale;
   }
   if (const auto* sine = std::get_if<SineRequest>(&request)) {
-    return "sine T=" + std::to_string(sine->period_s) + " s, amplitude " +
-           std::to_string(sine->amplitude_rad) + " rad";
+    char text[96];
+    std::snprintf(text, sizeof text, "sine T=%g s, amplitude %g deg", sine->period_s,
+                  deg_from_rad(sine->amplitude_rad));
+    return text;
   }
   return "hold";
 }
@@ -139,16 +176,102 @@ msg::MotionRequest to_motion_request(const Request& request, std::uint64_t reque
   return motion;
 }
 
-Result<void> send(dds::Participant& participant, const Request& request,
-                  std::chrono::milliseconds wait) {
+Result<MotionOutcome> send(dds::Participant& participant, const Request& request,
+                           std::chrono::milliseconds wait, bool wait_for_result,
+                           const std::function<void(const MotionOutcome&)>& on_accepted) {
   const auto request_id = static_cast<std::uint64_t>(realtime_ns());
   const std::int64_t stamp_ns = realtime_ns();
   if (std::string(topic_of(request)) == "SafetyCommand") {
-    return publish(participant, to_safety_command(request, request_id, stamp_ns), wait,
-                   "mrac-supervisor");
+    if (auto sent = publish(participant, to_safety_command(request, request_id, stamp_ns), wait,
+                            "mrac-supervisor");
+        !sent) {
+      return std::unexpected(sent.error());
+    }
+    return MotionOutcome{wire::MotionResultStatus::kDone, "acknowledged", 0.0};
   }
-  return publish(participant, to_motion_request(request, request_id, stamp_ns), wait,
-                 "mrac-planner");
+  // The result reader exists before the request is written: no result can be missed.
+  std::mutex mutex;
+  std::condition_variable changed;
+  std::optional<MotionOutcome> accepted;
+  std::optional<MotionOutcome> final_result;
+  std::unique_ptr<dds::Subscriber<msg::MotionResult>> results;
+  if (wait_for_result) {
+    dds::SubscriberCallbacks<msg::MotionResult> callbacks;
+    callbacks.on_sample = [&](const msg::MotionResult& r, const dds::SampleMeta&) {
+      if (r.request_id() != request_id) {
+        return;  // another request's (replayed to this late joiner), or the run's end
+      }
+      const MotionOutcome outcome{static_cast<wire::MotionResultStatus>(r.status()),
+                                  r.reason().c_str(), r.duration_s()};
+      std::lock_guard lock(mutex);
+      if (outcome.status == wire::MotionResultStatus::kAccepted) {
+        accepted = outcome;
+      } else {
+        final_result = outcome;
+      }
+      changed.notify_all();
+    };
+    dds::TopicQos qos;
+    qos.preset = dds::QosPreset::kResult;
+    auto made = dds::Subscriber<msg::MotionResult>::create(participant, qos, callbacks);
+    if (!made) {
+      return std::unexpected(made.error());
+    }
+    results = std::move(*made);
+  }
+  if (auto sent = publish(participant, to_motion_request(request, request_id, stamp_ns), wait,
+                          "mrac-planner");
+      !sent) {
+    return std::unexpected(sent.error());
+  }
+  if (!wait_for_result) {
+    return MotionOutcome{wire::MotionResultStatus::kAccepted, "acknowledged (not waited for)", 0.0};
+  }
+  const std::string domain = std::to_string(participant.config().domain_id);
+  std::unique_lock lock(mutex);
+  if (!changed.wait_for(lock, wait, [&] { return accepted || final_result; })) {
+    return fail("no MotionResult from mrac-planner on DDS domain " + domain + " within " +
+                std::to_string(wait.count()) + " ms (it acknowledged the request)");
+  }
+  if (!final_result) {
+    const MotionOutcome now_accepted = *accepted;
+    if (!std::isfinite(now_accepted.duration_s)) {
+      return now_accepted;  // runs until the next request: nothing more will come
+    }
+    lock.unlock();
+    if (on_accepted) {
+      on_accepted(now_accepted);
+    }
+    lock.lock();
+    const auto motion = std::chrono::milliseconds(
+        static_cast<std::int64_t>(std::ceil(std::max(0.0, now_accepted.duration_s) * 1000.0)));
+    if (!changed.wait_for(lock, motion + wait, [&] { return final_result.has_value(); })) {
+      lock.unlock();
+      results.reset();
+      return fail("accepted, but no done or aborted from mrac-planner within " +
+                  std::to_string((motion + wait).count()) + " ms");
+    }
+  }
+  const MotionOutcome outcome = *final_result;
+  lock.unlock();
+  results.reset();  // no callback may run into this frame's state after return
+  return outcome;
+}
+
+const char* status_name(wire::MotionResultStatus status) {
+  switch (status) {
+    case wire::MotionResultStatus::kAccepted:
+      return "accepted";
+    case wire::MotionResultStatus::kRejected:
+      return "rejected";
+    case wire::MotionResultStatus::kDone:
+      return "done";
+    case wire::MotionResultStatus::kAborted:
+      return "aborted";
+    case wire::MotionResultStatus::kRunEnded:
+      return "run ended";
+  }
+  return "unknown";
 }
 
 }  // namespace mrac::move

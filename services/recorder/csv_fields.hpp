@@ -116,6 +116,17 @@ void visit_fields(const msg::MotionRequest& s, Visitor& visit) {
 }
 
 template <class Visitor>
+void visit_fields(const msg::MotionResult& s, Visitor& visit) {
+  MRAC_FIELD(request_id);
+  MRAC_FIELD(stamp_ns);
+  MRAC_FIELD(status);
+  MRAC_FIELD(request_kind);
+  MRAC_FIELD(reserved);
+  MRAC_FIELD(duration_s);
+  MRAC_FIELD(reason);
+}
+
+template <class Visitor>
 void visit_fields(const msg::SafetyCommand& s, Visitor& visit) {
   MRAC_FIELD(request_id);
   MRAC_FIELD(stamp_ns);

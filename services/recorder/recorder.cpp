@@ -18,7 +18,8 @@ constexpr auto kStatusInterval = std::chrono::seconds(5);
 constexpr std::size_t kMaxWriterLines = 24;
 
 // Loop and status topics: kRecord keeps a burst; SafetyState: kState, so the latched verdict
-// is recorded on joining; commands: kCommand (reliable, never replayed).
+// is recorded on joining; commands: kCommand (reliable, never replayed); MotionResult:
+// kResult (reliable, the latest results replayed on joining).
 template <class T>
 dds::QosPreset preset_for() {
   if constexpr (std::is_same_v<T, msg::SafetyState>) {
@@ -26,6 +27,8 @@ dds::QosPreset preset_for() {
   } else if constexpr (std::is_same_v<T, msg::MotionRequest> ||
                        std::is_same_v<T, msg::SafetyCommand>) {
     return dds::QosPreset::kCommand;
+  } else if constexpr (std::is_same_v<T, msg::MotionResult>) {
+    return dds::QosPreset::kResult;
   } else {
     return dds::QosPreset::kRecord;
   }

@@ -59,6 +59,7 @@ class Recorder {
              std::unique_ptr<TopicRecorder<msg::ControllerStatus>>,
              std::unique_ptr<TopicRecorder<msg::SafetyState>>,
              std::unique_ptr<TopicRecorder<msg::MotionRequest>>,
+             std::unique_ptr<TopicRecorder<msg::MotionResult>>,
              std::unique_ptr<TopicRecorder<msg::SafetyCommand>>,
              std::unique_ptr<TopicRecorder<msg::GatewayStatus>>>
       topics_;

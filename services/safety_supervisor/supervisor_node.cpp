@@ -14,6 +14,11 @@ namespace mrac::supervisor {
 using safety::SafetyStateId;
 using safety::StopCategory;
 
+namespace {
+/// A planner silence this soon after its announced end is that end.
+constexpr std::int64_t kPlannerEndGrace_ns = 5'000'000'000;
+}  // namespace
+
 dds::TopicQos safety_state_qos(double publish_rate_hz) {
   dds::TopicQos qos;
   qos.preset = dds::QosPreset::kState;
@@ -110,6 +115,23 @@ Result<void> SupervisorNode::configure() {
     }
   };
 
+  dds::SubscriberCallbacks<msg::MotionResult> on_result;
+  on_result.on_sample = [this](const msg::MotionResult& r, const dds::SampleMeta& meta) {
+    if (r.status() != static_cast<std::uint8_t>(wire::MotionResultStatus::kRunEnded)) {
+      return;
+    }
+    std::lock_guard lock(mutex_);
+    if (!planner_peers_->contains(meta.writer_participant)) {
+      ++foreign_samples_;
+      return;
+    }
+    planner_end_ns_ = monotonic_ns();
+    spdlog::info(
+        "the planner announced the end of its run ({}); its silence from now on is "
+        "that end, not a death (the arm still stops)",
+        r.reason().c_str());
+  };
+
   auto s1 = dds::Subscriber<msg::JointState>::create(participant_, loop, on_state);
   auto s2 = dds::Subscriber<msg::JointSetpoint>::create(participant_, loop, on_setpoint);
   auto s3 = dds::Subscriber<msg::JointCommand>::create(participant_, loop, on_command);
@@ -117,9 +139,11 @@ Result<void> SupervisorNode::configure() {
       participant_, {dds::QosPreset::kStatus, {}, {}, {}}, on_gateway);
   auto s5 = dds::Subscriber<msg::SafetyCommand>::create(
       participant_, {dds::QosPreset::kCommand, {}, {}, {}}, on_safety_command);
+  auto s6 = dds::Subscriber<msg::MotionResult>::create(
+      participant_, {dds::QosPreset::kResult, {}, {}, {}}, on_result);
   for (const Error* e :
        {s1 ? nullptr : &s1.error(), s2 ? nullptr : &s2.error(), s3 ? nullptr : &s3.error(),
-        s4 ? nullptr : &s4.error(), s5 ? nullptr : &s5.error()}) {
+        s4 ? nullptr : &s4.error(), s5 ? nullptr : &s5.error(), s6 ? nullptr : &s6.error()}) {
     if (e != nullptr) {
       return std::unexpected(*e);
     }
@@ -129,6 +153,7 @@ Result<void> SupervisorNode::configure() {
   command_sub_ = std::move(*s3);
   gateway_sub_ = std::move(*s4);
   command_in_sub_ = std::move(*s5);
+  result_sub_ = std::move(*s6);
   return {};
 }
 
@@ -172,11 +197,18 @@ int SupervisorNode::run() {
     const bool changed = supervisor_.changes() != published_changes_;
     if (changed) {
       const auto& v = supervisor_.verdict();
-      const auto log_level =
-          v.state == SafetyStateId::kFault ? spdlog::level::err : spdlog::level::info;
-      spdlog::log(log_level, "safety state {} (category {}, reason {}, joint {}): {}",
+      // The same FAULT (the arm stops), but a planner that announced the end of its run
+      // (MotionResult "run ended") and then fell silent ended normally: not an error.
+      const bool planner_ended =
+          v.state == SafetyStateId::kFault && v.reason == safety::Reason::kPlannerSilent &&
+          planner_end_ns_ != 0 && now - planner_end_ns_ < kPlannerEndGrace_ns;
+      const auto log_level = v.state == SafetyStateId::kFault && !planner_ended
+                                 ? spdlog::level::err
+                                 : spdlog::level::info;
+      spdlog::log(log_level, "safety state {} (category {}, reason {}, joint {}): {}{}",
                   safety::to_string(v.state), static_cast<int>(v.category),
-                  safety::to_string(v.reason), v.offending_joint, v.text);
+                  safety::to_string(v.reason), v.offending_joint, v.text,
+                  planner_ended ? " after the planner announced the end of its run" : "");
       published_changes_ = supervisor_.changes();
     }
     if (changed || now - last_publish >= publish_every_ns) {

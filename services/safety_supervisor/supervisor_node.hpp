@@ -44,12 +44,14 @@ class SupervisorNode {
   const dds::NamedPeers* planner_peers_ = nullptr;
   std::array<const dds::NamedPeers*, safety::kJointCount> controller_peers_{};
   std::uint64_t foreign_samples_ = 0;
+  std::int64_t planner_end_ns_ = 0;  ///< monotonic; when the planner announced its end (0: not)
   std::unique_ptr<dds::Publisher<msg::SafetyState>> safety_pub_;
   std::unique_ptr<dds::Subscriber<msg::JointState>> state_sub_;
   std::unique_ptr<dds::Subscriber<msg::JointSetpoint>> setpoint_sub_;
   std::unique_ptr<dds::Subscriber<msg::JointCommand>> command_sub_;
   std::unique_ptr<dds::Subscriber<msg::GatewayStatus>> gateway_sub_;
   std::unique_ptr<dds::Subscriber<msg::SafetyCommand>> command_in_sub_;
+  std::unique_ptr<dds::Subscriber<msg::MotionResult>> result_sub_;
 };
 
 /// SafetyState QoS: published at `publish_rate_hz`; a reader misses its deadline after

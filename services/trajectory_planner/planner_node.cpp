@@ -63,6 +63,63 @@ const char* request_kind_name(std::uint8_t kind) {
   }
 }
 
+// A rejection in degrees, ASCII, short enough for MotionResult.reason (string<96>); the log
+// has planning::describe()'s full text.
+std::string short_rejection(const planning::GoalCheck& check) {
+  using planning::Quantity;
+  using planning::Rejection;
+  const char* what = "rejected";
+  switch (check.rejection) {
+    case Rejection::kNone:
+      return "accepted";
+    case Rejection::kNotFinite:
+      what = "not a finite value";
+      break;
+    case Rejection::kOutsideLimits:
+      what = "goal outside the joint limits";
+      break;
+    case Rejection::kVelocityScale:
+      what = "velocity scale out of range";
+      break;
+    case Rejection::kSinePeriod:
+      what = "sine period too short";
+      break;
+    case Rejection::kSineVelocity:
+      what = "sine peak velocity above the limit";
+      break;
+    case Rejection::kSineAcceleration:
+      what = "sine peak acceleration above the limit";
+      break;
+    case Rejection::kSineOutsideLimits:
+      what = "sine leaves the joint limits";
+      break;
+    case Rejection::kBrakeOutsideLimits:
+      what = "braking would leave the joint limits";
+      break;
+    case Rejection::kDuration:
+      what = "duration out of range";
+      break;
+  }
+  const bool angular = check.quantity == Quantity::kPosition ||
+                       check.quantity == Quantity::kVelocity ||
+                       check.quantity == Quantity::kAcceleration;
+  const char* unit = check.quantity == Quantity::kPosition       ? " deg"
+                     : check.quantity == Quantity::kVelocity     ? " deg/s"
+                     : check.quantity == Quantity::kAcceleration ? " deg/s^2"
+                     : check.quantity == Quantity::kTime         ? " s"
+                                                                 : "";
+  const auto value = [&](double v) {
+    return std::isfinite(v) ? fmt::format("{:.4g}", angular ? deg_from_rad(v) : v)
+                            : std::string(v > 0   ? "inf"
+                                          : v < 0 ? "-inf"
+                                                  : "nan");
+  };
+  std::string text = check.joint == 0 ? std::string() : fmt::format("joint {}: ", check.joint);
+  text += fmt::format("{}: {}{} (allowed [{}, {}]{})", what, value(check.value), unit,
+                      value(check.min), value(check.max), unit);
+  return text;
+}
+
 }  // namespace
 
 PlannerNode::PlannerNode(const NodeConfig& config)
@@ -81,6 +138,14 @@ Result<std::unique_ptr<PlannerNode>> PlannerNode::create(dds::Participant& parti
     return std::unexpected(setpoint_pubs.error());
   }
   self->setpoint_pubs_ = std::move(*setpoint_pubs);
+
+  dds::TopicQos result_qos;
+  result_qos.preset = dds::QosPreset::kResult;
+  auto result_pub = dds::Publisher<msg::MotionResult>::create(participant, result_qos);
+  if (!result_pub) {
+    return std::unexpected(result_pub.error());
+  }
+  self->result_pub_ = std::move(*result_pub);
 
   dds::SubscriberCallbacks<msg::SafetyState> on_safety;
   on_safety.on_sample = [self](const msg::SafetyState& s, const dds::SampleMeta&) {
@@ -187,6 +252,7 @@ void PlannerNode::act(const CycleInput& input) noexcept {
     if (!stopped_) {
       planner_.stop(measured_, seq);
       stopped_ = true;
+      abort_active(seq, Event::Cause::kStop, 0);
       report({Event::Kind::kStopping, seq, 0, 0, safety, {}, planner_.segment_duration_s(), 0.0});
     }
   } else if (stopped_ && planner_.sample(seq).mode != MotionMode::kControlledStop) {
@@ -213,6 +279,7 @@ void PlannerNode::act(const CycleInput& input) noexcept {
         planner_.hold_current(end);
       }
       end_seq_ = end;
+      abort_active(seq, Event::Cause::kRunEnded, 0);
       report({Event::Kind::kDurationEnded, end, 0, 0, safety, {}, config_.duration_s, 0.0});
     }
     const auto one_second = static_cast<std::uint64_t>(std::llround(1.0 / period_s_));
@@ -220,7 +287,31 @@ void PlannerNode::act(const CycleInput& input) noexcept {
       finished_.store(true, std::memory_order_release);
     }
   }
+  if (active_ && active_->end_seq && seq >= *active_->end_seq) {
+    Event done{Event::Kind::kDone, seq, active_->request_id, active_->kind, safety, {}, 0.0, 0.0};
+    report(done);
+    active_.reset();
+  }
   publish(seq);
+}
+
+void PlannerNode::abort_active(std::uint64_t seq, Event::Cause cause,
+                               std::uint64_t superseded_by) noexcept {
+  if (!active_) {
+    return;
+  }
+  Event aborted{Event::Kind::kAborted,
+                seq,
+                active_->request_id,
+                active_->kind,
+                safety_state_.load(std::memory_order_relaxed),
+                {},
+                0.0,
+                0.0};
+  aborted.cause = cause;
+  aborted.superseded_by = superseded_by;
+  report(aborted);
+  active_.reset();
 }
 
 void PlannerNode::start_trajectory(std::uint64_t seq) noexcept {
@@ -311,6 +402,12 @@ void PlannerNode::apply_requests(std::uint64_t seq, bool accepting) noexcept {
       rejected_requests_.fetch_add(1, std::memory_order_relaxed);
     } else {
       event.duration_s = planner_.segment_duration_s();
+      abort_active(seq, Event::Cause::kSuperseded, r.request_id());
+      ActiveRequest active{r.request_id(), r.kind(), std::nullopt};
+      if (std::isfinite(event.duration_s)) {
+        active.end_seq = seq + static_cast<std::uint64_t>(std::ceil(event.duration_s / period_s_));
+      }
+      active_ = active;
     }
     report(event);
   }
@@ -400,7 +497,88 @@ void PlannerNode::log(const Event& e) const {
       spdlog::info("seq {}: --duration {} s reached: holding the final setpoint, exiting in 1 s",
                    e.seq, e.duration_s);
       break;
+    case Event::Kind::kDone:
+      spdlog::info("MotionRequest {} ({}) done at seq {}", e.request_id,
+                   request_kind_name(e.request_kind), e.seq);
+      break;
+    case Event::Kind::kAborted:
+      spdlog::warn("MotionRequest {} ({}) aborted at seq {}: {}", e.request_id,
+                   request_kind_name(e.request_kind), e.seq, result_reason(e));
+      break;
   }
+}
+
+std::string PlannerNode::result_reason(const Event& e) const {
+  switch (e.kind) {
+    case Event::Kind::kAccepted:
+      return std::isfinite(e.duration_s) ? fmt::format("planned motion {:.3f} s", e.duration_s)
+                                         : std::string("runs until the next request");
+    case Event::Kind::kRejected:
+      return short_rejection(e.check);
+    case Event::Kind::kUnknownKind:
+      return fmt::format("unknown kind {} (0 hold, 1 sine, 2 point-to-point)", e.request_kind);
+    case Event::Kind::kNotRunning:
+      return fmt::format("the planner is not running (supervisor state {}; it needs RUNNING)",
+                         safety_state_name(e.safety_state));
+    case Event::Kind::kDone:
+      return "reached";
+    case Event::Kind::kAborted:
+      switch (e.cause) {
+        case Event::Cause::kStop:
+          return fmt::format("safety state {}: controlled stop", safety_state_name(e.safety_state));
+        case Event::Cause::kSuperseded:
+          return fmt::format("superseded by MotionRequest {}", e.superseded_by);
+        case Event::Cause::kRunEnded:
+          return "the run ended (--duration)";
+        case Event::Cause::kNone:
+          break;
+      }
+      return "aborted";
+    default:
+      return {};
+  }
+}
+
+bool PlannerNode::publish_result(const Event& e) {
+  using wire::MotionResultStatus;
+  MotionResultStatus status = MotionResultStatus::kAccepted;
+  switch (e.kind) {
+    case Event::Kind::kAccepted:
+      status = MotionResultStatus::kAccepted;
+      break;
+    case Event::Kind::kRejected:
+    case Event::Kind::kUnknownKind:
+    case Event::Kind::kNotRunning:
+      status = MotionResultStatus::kRejected;
+      break;
+    case Event::Kind::kDone:
+      status = MotionResultStatus::kDone;
+      break;
+    case Event::Kind::kAborted:
+      status = MotionResultStatus::kAborted;
+      break;
+    default:
+      return false;
+  }
+  msg::MotionResult result;
+  result.request_id(e.request_id);
+  result.stamp_ns(realtime_ns());
+  result.status(static_cast<std::uint8_t>(status));
+  result.request_kind(e.request_kind);
+  result.duration_s(e.kind == Event::Kind::kAccepted ? e.duration_s : 0.0);
+  result.reason(result_reason(e).substr(0, 95));
+  return result_pub_->write(result);
+}
+
+void PlannerNode::announce_end(const char* why) {
+  msg::MotionResult result;
+  result.request_id(0);
+  result.stamp_ns(realtime_ns());
+  result.status(static_cast<std::uint8_t>(wire::MotionResultStatus::kRunEnded));
+  result.reason(why);
+  result_pub_->write(result);
+  // The supervisor tells this end from a death by it: give it time to arrive.
+  result_pub_->wait_for_acknowledgments(std::chrono::milliseconds(500));
 }
 
 int PlannerNode::run() {
@@ -412,12 +590,15 @@ int PlannerNode::run() {
   while (!service::stop_requested() && !finished_.load(std::memory_order_acquire)) {
     while (events_.pop(event)) {
       log(event);
+      publish_result(event);
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   while (events_.pop(event)) {
     log(event);
+    publish_result(event);
   }
+  announce_end(finished_.load() ? "run finished (--duration)" : "stopped by signal");
   dds::PublisherStats setpoints;
   for (const auto& pub : setpoint_pubs_) {
     setpoints.written += pub->stats().written;

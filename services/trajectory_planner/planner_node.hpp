@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <string>
 
 #include "mrac/dds/publisher.hpp"
 #include "mrac/dds/subscriber.hpp"
@@ -64,7 +65,11 @@ class PlannerNode {
       kUnknownKind,
       kNotRunning,
       kDurationEnded,
+      kDone,     ///< the accepted request's motion ended where it was planned to
+      kAborted,  ///< a stop, a newer request or the end of the run cut it short
     };
+    /// kAborted: why.
+    enum class Cause : std::uint8_t { kNone, kStop, kSuperseded, kRunEnded };
     Kind kind = Kind::kStarted;
     std::uint64_t seq = 0;
     std::uint64_t request_id = 0;
@@ -73,6 +78,15 @@ class PlannerNode {
     planning::GoalCheck check;
     double duration_s = 0.0;       ///< accepted: planned motion time
     double start_error_rad = 0.0;  ///< started: largest |measured − q(0)|
+    Cause cause = Cause::kNone;
+    std::uint64_t superseded_by = 0;  ///< kAborted by kSuperseded: the newer request
+  };
+
+  /// The accepted request whose motion runs, until done or aborted.
+  struct ActiveRequest {
+    std::uint64_t request_id = 0;
+    std::uint8_t kind = 0;
+    std::optional<std::uint64_t> end_seq;  ///< none: runs until the next request
   };
 
   /// The samples of the cycle being collected.
@@ -96,7 +110,14 @@ class PlannerNode {
   void publish(std::uint64_t seq) noexcept;
   planning::JointArray measured_positions() const noexcept;
   void report(const Event& event) noexcept;
+  void abort_active(std::uint64_t seq, Event::Cause cause, std::uint64_t superseded_by) noexcept;
   void log(const Event& event) const;
+  /// The reason a MotionResult carries for `event`.
+  std::string result_reason(const Event& event) const;
+  /// The MotionResult of a request's event (logging thread); false for the other events.
+  bool publish_result(const Event& event);
+  /// MotionResult status 4 (request_id 0): the run ends, the planner exits.
+  void announce_end(const char* why);
 
   NodeConfig config_;
   double period_s_;
@@ -105,6 +126,7 @@ class PlannerNode {
   std::array<std::unique_ptr<dds::Publisher<msg::JointSetpoint>>, planning::kJointCount>
       setpoint_pubs_;
   msg::JointSetpoint setpoint_msg_;
+  std::unique_ptr<dds::Publisher<msg::MotionResult>> result_pub_;  ///< logging thread only
 
   // Cycle thread (the JointState listener) only.
   planning::MeasuredJoints measured_{};
@@ -115,6 +137,7 @@ class PlannerNode {
   std::optional<std::uint64_t> seq0_;
   std::optional<std::uint64_t> end_seq_;  ///< --duration: hold from here, exit 1 s later
   bool stopped_ = false;
+  std::optional<ActiveRequest> active_;
   std::array<std::uint64_t, planning::kJointCount> writer_seq_{};  ///< per joint's writer
 
   // Between threads.

@@ -33,6 +33,8 @@ const char* preset_name(QosPreset preset) {
       return "command";
     case QosPreset::kStatus:
       return "status";
+    case QosPreset::kResult:
+      return "result";
     case QosPreset::kRecord:
       return "record";
   }

@@ -22,4 +22,9 @@ if(TARGET mrac_service_dds)
       endif()
     endif()
   endforeach()
+  # mrac-move's MotionResult and the end of a normal run, against the whole system.
+  if(TARGET mrac_move AND TARGET mrac_launcher)
+    mrac_add_test(tools_move_result_test SOURCES move_result_test.cpp
+      DEPS mrac_system_test_support mrac_common LABELS integration system TIMEOUT 300 RUN_SERIAL)
+  endif()
 endif()

@@ -100,9 +100,9 @@ TEST(Move, GoalReachesThePlannerInRadians) {
   const unsigned domain = test_domain_id(33);
   Probe<msg::MotionRequest> planner(domain);
 
-  const auto result =
-      run({kMove, "--goal", "10,20,-30,45", "--speed", "0.5", "--domain", std::to_string(domain)},
-          30s, dir + "/move.log");
+  const auto result = run({kMove, "--goal", "10,20,-30,45", "--speed", "0.5", "--no-wait",
+                           "--domain", std::to_string(domain)},
+                          30s, dir + "/move.log");
 
   EXPECT_EQ(result.exit_code, 0) << result.output;
   ASSERT_TRUE(wait_until([&] { return planner.count() > 0; }, 2s));
@@ -119,7 +119,8 @@ TEST(Move, SineUsesThePaperAmplitudeByDefault) {
   Probe<msg::MotionRequest> planner(domain);
 
   const auto result =
-      run({kMove, "--sine", "T=10", "--domain", std::to_string(domain)}, 30s, dir + "/move.log");
+      run({kMove, "--sine", "T=10", "--no-wait", "--domain", std::to_string(domain)}, 30s,
+          dir + "/move.log");
 
   EXPECT_EQ(result.exit_code, 0) << result.output;
   ASSERT_TRUE(wait_until([&] { return planner.count() > 0; }, 2s));

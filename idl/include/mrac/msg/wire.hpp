@@ -53,4 +53,13 @@ enum class StopCategory : std::uint8_t { kCat0 = 0, kCat1 = 1, kCat2 = 2, kNone 
 inline constexpr std::uint8_t kCommandStop = 0;
 inline constexpr std::uint8_t kCommandReset = 1;
 
+/// MotionResult.status.
+enum class MotionResultStatus : std::uint8_t {
+  kAccepted = 0,
+  kRejected = 1,
+  kDone = 2,
+  kAborted = 3,
+  kRunEnded = 4,  ///< the planner ends its run and exits (request_id 0): not a death
+};
+
 }  // namespace mrac::wire

@@ -15,10 +15,13 @@ enum class QosPreset {
   kState,    ///< SafetyState: RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1, deadline
   kCommand,  ///< MotionRequest/SafetyCommand: RELIABLE, VOLATILE (no replay to late joiners)
   kStatus,   ///< ControllerStatus/GatewayStatus: BEST_EFFORT monitoring
+  kResult,   ///< MotionResult: RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 8 (late joiners get the
+             ///< latest results)
   kRecord,   ///< recorder readers of loop/status topics: BEST_EFFORT, KEEP_LAST 64, no deadline
 };
 
-/// The XML profile base name of a preset: "loop", "state", "command", "status".
+/// The XML profile base name of a preset: "loop", "state", "command", "status",
+/// "result", "record".
 const char* preset_name(QosPreset preset);
 
 struct TopicQos {

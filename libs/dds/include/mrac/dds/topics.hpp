@@ -6,6 +6,7 @@
 #include <mrac_msgs/JointSetpointPubSubTypes.h>
 #include <mrac_msgs/JointStatePubSubTypes.h>
 #include <mrac_msgs/MotionRequestPubSubTypes.h>
+#include <mrac_msgs/MotionResultPubSubTypes.h>
 #include <mrac_msgs/SafetyCommandPubSubTypes.h>
 #include <mrac_msgs/SafetyStatePubSubTypes.h>
 
@@ -27,6 +28,7 @@ MRAC_DDS_TOPIC(JointSetpoint);
 MRAC_DDS_TOPIC(ControllerStatus);
 MRAC_DDS_TOPIC(SafetyState);
 MRAC_DDS_TOPIC(MotionRequest);
+MRAC_DDS_TOPIC(MotionResult);
 MRAC_DDS_TOPIC(SafetyCommand);
 MRAC_DDS_TOPIC(GatewayStatus);
 
