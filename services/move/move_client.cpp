@@ -49,9 +49,9 @@ Result<void> publish(dds::Participant& participant, const T& sample, std::chrono
                 " ms; other readers matched: " + std::to_string((*writer)->matched()) + ")");
   }
   // The recorder must record every request: wait for its reader too when one runs (best
-  // effort), and for MotionRequest give its side of the match time as well. A writer-side
-  // match alone lost requests in the recorder (about 1 in 20 with 300 ms, none in 24 with 1 s;
-  // 2 of 6 in one run before any wait).
+  // effort), and for MotionRequest give its side of the match time as well. This helps but
+  // does not close the gap: a full run still loses some requests in the recorder
+  // (docs/operations.md, mrac-move).
   bool recorder_reading = false;
   if (participant.watch_name("mrac-record").alive() > 0) {
     recorder_reading = (*writer)->wait_for_reader_of("mrac-record", std::min(wait, kGatewayWait));
