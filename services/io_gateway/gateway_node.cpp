@@ -414,7 +414,10 @@ bool GatewayNode::cycle() {
   cycle_cpu_.add(cycle_cpu);
   window_cycle_cpu_max_ns_ = std::max(window_cycle_cpu_max_ns_, cycle_cpu);
   const std::int64_t now = monotonic_ns();
-  if (now >= next_status_ns_) {
+  // A new fault of the gateway's own goes out at once: the supervisor must name it before the
+  // stop it causes shows in JointState as a drive leaving Operation enabled.
+  const bool fault_changed = gate_.fault_reason() != logged_fault_;
+  if (now >= next_status_ns_ || fault_changed) {
     publish_status(seq);
     next_status_ns_ = now + kStatusPeriod_ns;
   }

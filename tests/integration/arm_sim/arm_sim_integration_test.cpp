@@ -14,10 +14,10 @@
 #include <thread>
 #include <vector>
 
+#include "capture.hpp"
 #include "mrac/can/bus_log.hpp"
 #include "mrac/config/arm_config.hpp"
 #include "mrac/sim/arm.hpp"
-#include "capture.hpp"
 #include "process.hpp"
 
 namespace mrac::test {
@@ -27,7 +27,8 @@ using namespace std::chrono_literals;
 
 const std::string kSim = std::string(MRAC_BIN_DIR) + "/mrac-arm-sim";
 const std::string kClient = std::string(MRAC_BIN_DIR) + "/arm_sim_client";
-const std::string kRobot = std::string(MRAC_SOURCE_DIR) + "/deploy/robots/arm4.yaml";
+// The ideal arm: these tests compute what the encoders must read (no noise, no backlash).
+const std::string kRobot = std::string(MRAC_SOURCE_DIR) + "/deploy/robots/arm4_ideal.yaml";
 
 /// Two UDP ports (simulator, client) of this test process, from its PID.
 struct Ports {
@@ -86,7 +87,8 @@ SimRun run_against_sim(const std::string& dir, const Ports& ports,
                        const std::vector<std::string>& sim_args,
                        const std::vector<std::string>& client_args) {
   std::vector<std::string> sim_argv = {
-      kSim, "--bus", ports.sim_bus(), "--timeout", "120", "--stats-interval-s", "1"};
+      kSim, "--robot", kRobot, "--bus", ports.sim_bus(), "--timeout", "120", "--stats-interval-s",
+      "1"};
   sim_argv.insert(sim_argv.end(), sim_args.begin(), sim_args.end());
   auto sim = ChildProcess::start(sim_argv, dir + "/sim.log");
   std::vector<std::string> client_argv = {kClient, "--bus", ports.client_bus()};

@@ -65,7 +65,8 @@ TEST_P(BadConfigTest, IsRefusedWithAMessageNamingFileKeyValueAndRange) {
   }
 }
 
-const std::string kRobot = "deploy/robots/arm4.yaml";
+// The ideal arm: the cases edit its text (the calibrated arm4.yaml has other values).
+const std::string kRobot = "deploy/robots/arm4_ideal.yaml";
 const std::string kControl = "deploy/control/paper.yaml";
 const std::string kLaunch = "deploy/launch/sim.yaml";
 
@@ -118,7 +119,7 @@ INSTANTIATE_TEST_SUITE_P(
                    "out of range [0.1, 1000]"}},
         BadConfig{"control_missing_key",
                   kControl,
-                  "  - nominal_gain_deg_s2_per_v: 6770.3\n    ",
+                  "  - nominal_gain_deg_s2_per_v: 2386.4\n    ",
                   "  - ",
                   {"mrac-joint", "--joint", "1", "--law", "pid", "--control", "{file}"},
                   1,
