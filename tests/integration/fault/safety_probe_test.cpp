@@ -37,6 +37,28 @@ double last_in(const std::vector<Row>& rows, const std::string& field, double fr
   return value;
 }
 
+// The launcher started `process` a second time within 20 s (it was given restart: on-failure).
+bool wait_for_restart(const FaultRun& run, const std::string& process) {
+  const auto since = std::chrono::steady_clock::now();
+  while (run.starts(process) < 2 && std::chrono::steady_clock::now() - since < 20s) {
+    std::this_thread::sleep_for(10ms);
+  }
+  return run.starts(process) == 2;
+}
+
+// mrac-move --reset succeeded and RUNNING followed within 20 s.
+testing::AssertionResult reset_and_wait_for_running(const FaultRun& run) {
+  const auto reset_ns = realtime_ns();
+  const auto reset = run.tool("mrac-move", {"--reset"}, 15s);
+  if (reset.exit_code != 0) {
+    return testing::AssertionFailure() << "mrac-move --reset failed: " << reset.output;
+  }
+  if (!run.wait_for_state(2, 20s, reset_ns)) {
+    return testing::AssertionFailure() << "no RUNNING after the reset";
+  }
+  return testing::AssertionSuccess();
+}
+
 std::optional<Row> first_fault(const std::vector<Row>& safety, double from_ns) {
   return first_after(
       safety, from_ns, [](const Row& r) { return r.at("state") == 5.0; }, "stamp_ns");
@@ -155,20 +177,13 @@ TEST(SafetyProbe, ARestartedSupervisorHoldsTheStopUntilAReset) {
   const pid_t victim = run.pid("supervisor");
   ASSERT_GT(victim, 0);
   ASSERT_EQ(::kill(victim, SIGKILL), 0);
-  const auto killed = std::chrono::steady_clock::now();
-  while (run.starts("supervisor") < 2 && std::chrono::steady_clock::now() - killed < 20s) {
-    std::this_thread::sleep_for(10ms);
-  }
-  ASSERT_EQ(run.starts("supervisor"), 2) << "the supervisor was not restarted";
+  ASSERT_TRUE(wait_for_restart(run, "supervisor")) << "the supervisor was not restarted";
   const auto restarted_ns = static_cast<double>(realtime_ns());
   ASSERT_TRUE(run.wait_for_state(4, 20s, static_cast<std::int64_t>(restarted_ns)))
       << "the restarted supervisor did not hold STOPPED";
   std::this_thread::sleep_for(3s);
   const auto reset_ns = static_cast<double>(realtime_ns());
-  const auto reset = run.tool("mrac-move", {"--reset"}, 15s);
-  ASSERT_EQ(reset.exit_code, 0) << reset.output;
-  ASSERT_TRUE(run.wait_for_state(2, 20s, static_cast<std::int64_t>(reset_ns)))
-      << "no RUNNING after the reset";
+  ASSERT_TRUE(reset_and_wait_for_running(run));
   std::this_thread::sleep_for(2s);
   ASSERT_TRUE(run.finish().has_value());
 
@@ -201,17 +216,10 @@ TEST(SafetyProbe, AfterAnArmSimulatorRestartAResetBringsTheDrivesBack) {
   const auto kill_ns = static_cast<double>(realtime_ns());
   ASSERT_EQ(::kill(victim, SIGKILL), 0);
   ASSERT_TRUE(run.wait_for_state(5, 10s, static_cast<std::int64_t>(kill_ns)));
-  const auto killed = std::chrono::steady_clock::now();
-  while (run.starts("arm_sim") < 2 && std::chrono::steady_clock::now() - killed < 20s) {
-    std::this_thread::sleep_for(10ms);
-  }
-  ASSERT_EQ(run.starts("arm_sim"), 2) << "the arm simulator was not restarted";
+  ASSERT_TRUE(wait_for_restart(run, "arm_sim")) << "the arm simulator was not restarted";
   std::this_thread::sleep_for(3s);  // the gateway configures the booted drives again
   const auto reset_ns = static_cast<double>(realtime_ns());
-  const auto reset = run.tool("mrac-move", {"--reset"}, 15s);
-  ASSERT_EQ(reset.exit_code, 0) << reset.output;
-  ASSERT_TRUE(run.wait_for_state(2, 20s, static_cast<std::int64_t>(reset_ns)))
-      << "no RUNNING after the reset";
+  ASSERT_TRUE(reset_and_wait_for_running(run));
   std::this_thread::sleep_for(3s);
   ASSERT_TRUE(run.finish().has_value());
   int enabled = 0;
