@@ -111,6 +111,28 @@ RunResult run_tool(const std::string& name, std::vector<std::string> args, unsig
   return run(argv, timeout, log_dir + "/" + name + ".log");
 }
 
+std::vector<std::string> launch_argv(const std::string& launch_file, unsigned domain,
+                                     const std::string& out, unsigned port,
+                                     const std::string& robot,
+                                     const std::vector<std::string>& extra) {
+  std::vector<std::string> argv = {bin_path("mrac-launch"),
+                                   launch_file,
+                                   "--domain",
+                                   std::to_string(domain),
+                                   "--out",
+                                   out,
+                                   "--set",
+                                   "can_port_sim=" + std::to_string(port),
+                                   "--set",
+                                   "can_port_gw=" + std::to_string(port + 1),
+                                   "--set",
+                                   "robot=" + robot,
+                                   "--root",
+                                   MRAC_SOURCE_DIR};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  return argv;
+}
+
 std::string scratch_dir(const std::string& test_name) {
   // Fresh for every run, so that logs of earlier runs never mix in.
   const auto dir = std::filesystem::path(MRAC_BIN_DIR).parent_path() / "test-out" / test_name;

@@ -49,6 +49,14 @@ std::string bin_path(const std::string& name);
 RunResult run_tool(const std::string& name, std::vector<std::string> args, unsigned domain,
                    const std::string& log_dir, std::chrono::milliseconds timeout);
 
+/// The mrac-launch command line of a whole-system test run: `launch_file` on `domain`, output
+/// in `out`, the CAN-ETH ports `port` (simulator) and `port + 1` (gateway), the robot YAML
+/// `robot` (relative to the source tree), then `extra`.
+std::vector<std::string> launch_argv(const std::string& launch_file, unsigned domain,
+                                     const std::string& out, unsigned port,
+                                     const std::string& robot,
+                                     const std::vector<std::string>& extra);
+
 /// Reads a whole file ("" if missing).
 std::string read_file(const std::string& path);
 

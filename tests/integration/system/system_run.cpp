@@ -16,20 +16,8 @@ SystemRun::SystemRun(const SystemOptions& options)
       launcher_([&] {
         const unsigned port =
             20000U + (static_cast<unsigned>(getpid()) * 31U + options.salt * 2U) % 20000U;
-        std::vector<std::string> argv = {bin_path("mrac-launch"),
-                                         std::string(MRAC_SOURCE_DIR) + "/deploy/launch/sim.yaml",
-                                         "--domain",
-                                         std::to_string(domain_),
-                                         "--out",
-                                         out_,
-                                         "--set",
-                                         "can_port_sim=" + std::to_string(port),
-                                         "--set",
-                                         "can_port_gw=" + std::to_string(port + 1),
-                                         "--root",
-                                         MRAC_SOURCE_DIR};
-        argv.insert(argv.end(), {"--set", "robot=" + options.robot});
-        argv.insert(argv.end(), options.launch_args.begin(), options.launch_args.end());
+        const auto argv = launch_argv(std::string(MRAC_SOURCE_DIR) + "/deploy/launch/sim.yaml",
+                                      domain_, out_, port, options.robot, options.launch_args);
         return ChildProcess::start(argv, out_ + "/launch_stdout.log");
       }()) {}
 
