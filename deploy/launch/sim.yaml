@@ -21,8 +21,8 @@ defaults:
 
 # Two cores: the bus side (arm simulator, gateway) on CPU 0 at SCHED_FIFO 60, the controllers on
 # CPU 1 at SCHED_FIFO 55, the planner and the supervisor unpinned at SCHED_FIFO 50, the recorder
-# unpinned at SCHED_FIFO 40 (the lowest: it must not lose samples, but yields to the loop). Measured (docs/performance.md): with two busy loops competing for both
-# cores, 28 late commands in 20 s at 100 Hz without FIFO, 0 with it. Where the OS refuses FIFO
+# unpinned at SCHED_FIFO 40 (the lowest: it must not lose samples, but yields to the loop).
+# Measured (docs/performance.md): with two busy loops competing for both cores, 28 late commands in 20 s at 100 Hz without FIFO, 0 with it. Where the OS refuses FIFO
 # the child warns and runs on. `--no-rt` ignores `cpu` and `priority`; `--lockstep` ignores
 # `priority` (a flat-out FIFO run would starve the recorder).
 processes:

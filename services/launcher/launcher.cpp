@@ -141,7 +141,11 @@ Result<std::unique_ptr<Launcher>> Launcher::configure(const LauncherOptions& opt
     self->timeout_ns_ = ns_from_s(*options.timeout_s);
   } else if (vars.contains("duration_s")) {
     const double duration_s = launch::parse_number(vars["duration_s"]).value_or(0.0);
-    self->timeout_ns_ = ns_from_s(kTimeoutPerTrajectorySecond * duration_s + kTimeoutMargin_s);
+    // duration 0: the planner runs until it is stopped, and so does the launch.
+    self->timeout_ns_ =
+        duration_s > 0.0
+            ? ns_from_s(kTimeoutPerTrajectorySecond * duration_s + kTimeoutMargin_s)
+            : 0;
   } else {
     self->timeout_ns_ = ns_from_s(kTimeoutWithoutDuration_s);
   }

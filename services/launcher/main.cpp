@@ -77,7 +77,7 @@ int run(int argc, char** argv) {
       ->required();
   app.add_option("--law", cli.law, "Control law: mrac, mrac_dr, pid, tde_ntsm");
   app.add_option("--trajectory", cli.trajectory, "hold | sine:T=<s>[,A=<deg>]");
-  app.add_option("--duration", cli.duration, "Trajectory seconds (variable duration_s)");
+  app.add_option("--duration", cli.duration, "Seconds of trajectory, then the planner holds 1 s and the run ends; 0: until stopped (variable duration_s)");
   app.add_flag("--lockstep", cli.lockstep, "Lock-step gateway (variable lockstep)");
   app.add_option("--rate", cli.rate, "Control rate in Hz; also the arm simulator's period");
   app.add_option("--domain", cli.domain, "DDS domain id [0, 232]");
@@ -86,7 +86,7 @@ int run(int argc, char** argv) {
   app.add_option("--set", cli.sets, "NAME=VALUE for any variable of the launch file's defaults")
       ->allow_extra_args(false);
   app.add_option("--timeout", cli.timeout,
-                 "Wall-clock bound in s (0: none; default 3 x duration_s + 120)");
+                 "Wall-clock bound in s (0: none; default 3 x duration_s + 120, none with --duration 0)");
   app.add_option("--stop-grace", cli.stop_grace, "Seconds between SIGTERM and SIGKILL (5)");
   app.add_flag("--no-rt", options.no_rt, "Ignore the CPU affinity and SCHED_FIFO priorities");
   app.add_option("--root", options.root, "Repository root (default: found from the executable)");

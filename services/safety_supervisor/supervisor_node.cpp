@@ -211,7 +211,9 @@ int SupervisorNode::run() {
                   planner_ended ? " after the planner announced the end of its run" : "");
       published_changes_ = supervisor_.changes();
     }
-    if (changed || now - last_publish >= publish_every_ns) {
+    // Half a period of slack: the clock wakes on a grid of `period_ns`, a wake a few µs early
+    // would otherwise skip a whole period (50 Hz became 33 Hz).
+    if (changed || now - last_publish + period_ns / 2 >= publish_every_ns) {
       publish(realtime_ns());
       last_publish = now;
     }
