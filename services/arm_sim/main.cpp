@@ -14,6 +14,7 @@
 #include "mrac/config/drive_config.hpp"
 #include "mrac/service/cli_checks.hpp"
 #include "mrac/service/guarded_main.hpp"
+#include "mrac/service/options.hpp"
 #include "mrac/service/paths.hpp"
 #include "mrac/service/rt_cli.hpp"
 #include "mrac/service/signals.hpp"
@@ -132,10 +133,8 @@ int run(int argc, char** argv) {
   service::add_rt_options(app, rt_options);
   add_fault_options(app, config.faults, tx, emcy_at_s, stop_after_s, tamper_at_s,
                     other_master_at_s);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
+  if (const int code = service::parse_cli(app, argc, argv); code >= 0) {
+    return code;
   }
   if (auto ok = setup_logging(kProcess, log_file, log_level); !ok) {
     std::fprintf(stderr, "%s: %s\n", kProcess, ok.error().message.c_str());

@@ -332,6 +332,8 @@ def number_in(low, high, whole=False):
 
 def main():
     p = argparse.ArgumentParser(prog="mrac-bench-loop", description=__doc__.split("\n\n")[0])
+    p.add_argument("--version", action="store_true",
+                   help="print the build's version (git describe) and exit (the wrapper answers it)")
     p.add_argument("--bin", required=True, help="folder of mrac-launch (set by the wrapper)")
     p.add_argument("--root", required=True, help="repository root (set by the wrapper)")
     p.add_argument("--rate", type=number_in(10, 2000, whole=True), help="one rate, Hz (default: 100, 500 and 1000)")

@@ -8,11 +8,19 @@
 #include <string>
 #include <vector>
 
+#include "mrac/common/version.hpp"
 #include "mrac/service/guarded_main.hpp"
 
 namespace {
 
 int run(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--version") == 0) {
+      std::printf("mrac-bench-loop %.*s\n", static_cast<int>(mrac::build_version().size()),
+                  mrac::build_version().data());
+      return 0;
+    }
+  }
   std::error_code error;
   const auto self = std::filesystem::read_symlink("/proc/self/exe", error);
   const std::string bin = error ? std::string(".") : self.parent_path().string();

@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "mrac/common/logging.hpp"
+#include "mrac/common/version.hpp"
 #include "mrac/service/paths.hpp"
 
 namespace mrac::service {
@@ -17,7 +18,25 @@ void add_common_options(CLI::App& app, CommonOptions& options) {
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
 }
 
+void prepare_cli(CLI::App& app, const std::string& program) {
+  app.set_version_flag("--version", program + " " + std::string(build_version()),
+                       "Print the build's version (git describe) and exit");
+  // A usage error names the program (mrac-move: --goal: ...), then exits 2.
+  app.failure_message([program](const CLI::App* failed, const CLI::Error& e) {
+    return program + ": " + CLI::FailureMessage::simple(failed, e);
+  });
+  // --help shows every option's default: the value bound before parsing.
+  for (CLI::Option* option : app.get_options()) {
+    if (option->get_type_size() != 0 && option->get_default_str().empty()) {
+      option->capture_default_str();
+    }
+  }
+}
+
 int parse_cli(CLI::App& app, int argc, char** argv) {
+  const std::string program =
+      argc > 0 && argv[0] != nullptr ? std::filesystem::path(argv[0]).filename().string() : "mrac";
+  prepare_cli(app, program);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -7,3 +7,8 @@ mrac_add_test(bad_config_test SOURCES bad_config_test.cpp
 # config files that are directories, FIFOs or hold complex or duplicate keys.
 mrac_add_test(bad_input_test SOURCES bad_input_test.cpp
   DEPS mrac_test_support LABELS integration fault TIMEOUT 600 RUN_SERIAL)
+
+# One CLI convention (issue 20 item 5): --version, --help, exit 2 for usage errors naming the
+# program, exit 1 for runtime failures; every executable.
+mrac_add_test(cli_convention_test SOURCES cli_convention_test.cpp
+  DEPS mrac_test_support LABELS integration TIMEOUT 300)

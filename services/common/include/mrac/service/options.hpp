@@ -23,9 +23,14 @@ struct CommonOptions {
 
 void add_common_options(CLI::App& app, CommonOptions& options);
 
-/// Parses argv; prints help or a clear error. Returns the exit code to use when main must
-/// return now (help: 0, bad arguments: 2), or -1 to go on.
+/// Parses argv; prints help, the version or a clear error. Returns the exit code to use when
+/// main must return now (--help, --version: 0; a usage error: 2, the message naming the
+/// program), or -1 to go on. Runtime failures after it are exit 1 (docs/operations.md).
 int parse_cli(CLI::App& app, int argc, char** argv);
+
+/// What parse_cli() adds before parsing, for a tool that parses by itself: `--version`
+/// (`program` and the git describe), usage errors prefixed with `program`, defaults in --help.
+void prepare_cli(CLI::App& app, const std::string& program);
 
 /// The root folder and the absolute DDS profile path.
 struct ResolvedPaths {

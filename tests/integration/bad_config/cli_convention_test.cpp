@@ -1,0 +1,84 @@
+// One CLI convention for every executable (docs/operations.md "Exit codes"): `--version`
+// prints the program and the build's git describe and exits 0; `--help` lists `--version`;
+// a usage error names the program and exits 2; a runtime failure exits 1.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "process.hpp"
+
+namespace mrac::test {
+namespace {
+
+using namespace std::chrono_literals;
+
+const std::vector<std::string> kPrograms = {
+    "mrac-arm-sim",   "mrac-bench-loop",  "mrac-calibrate",  "mrac-experiment", "mrac-gateway",
+    "mrac-ipc-baseline", "mrac-joint",    "mrac-launch",     "mrac-monitor",    "mrac-move",
+    "mrac-planner",   "mrac-record",      "mrac-report",     "mrac-supervisor", "mrac-zn-tune"};
+
+RunResult run_program(const std::string& program, const std::string& case_name,
+                      const std::vector<std::string>& args) {
+  std::vector<std::string> argv = {bin_path(program)};
+  argv.insert(argv.end(), args.begin(), args.end());
+  const std::string dir = scratch_dir("cli_" + case_name + "_" + program);
+  return run(argv, 20s, dir + "/output.log");
+}
+
+class CliConvention : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(CliConvention, VersionPrintsTheProgramAndTheGitDescribe) {
+  const auto r = run_program(GetParam(), "version", {"--version"});
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  const std::string prefix = GetParam() + " ";
+  ASSERT_EQ(r.output.rfind(prefix, 0), 0U) << r.output;
+  const std::string version = r.output.substr(prefix.size());
+  EXPECT_NE(version.find_first_not_of(" \n"), std::string::npos) << "empty version";
+  EXPECT_EQ(version.find("unknown"), std::string::npos) << r.output;
+}
+
+TEST_P(CliConvention, HelpListsVersionAndExitsZero) {
+  const auto r = run_program(GetParam(), "help", {"--help"});
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("--version"), std::string::npos) << r.output;
+}
+
+// What a program requires before it looks at the other options.
+std::vector<std::string> required_args(const std::string& program) {
+  if (program == "mrac-joint") return {"--joint", "1"};
+  if (program == "mrac-launch") return {std::string(MRAC_SOURCE_DIR) + "/deploy/launch/sim.yaml"};
+  if (program == "mrac-record") return {"--out", "/nonexistent-out"};
+  if (program == "mrac-report") return {"/nonexistent-run"};
+  return {};
+}
+
+TEST_P(CliConvention, AnUnknownOptionIsAUsageErrorNamingTheProgram) {
+  auto args = required_args(GetParam());
+  args.push_back("--no-such-option-x");
+  const auto r = run_program(GetParam(), "unknown", args);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(GetParam() + ": "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("no-such-option-x"), std::string::npos) << r.output;
+}
+
+std::string test_name(const ::testing::TestParamInfo<std::string>& info) {
+  std::string name = info.param;
+  for (char& c : name) {
+    c = c == '-' ? '_' : c;
+  }
+  return name;
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryExecutable, CliConvention, ::testing::ValuesIn(kPrograms),
+                         test_name);
+
+// A runtime failure (the arguments are fine, the work fails) is exit 1.
+TEST(CliConventionRuntime, AMissingRunFolderIsARuntimeFailure) {
+  const auto r = run_program("mrac-report", "runtime", {"/nonexistent-run-folder"});
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("/nonexistent-run-folder"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace mrac::test
