@@ -117,7 +117,7 @@ int run(int argc, char** argv) {
         return parsed ? std::string() : parsed.error().message;
       });
   app.add_option("--rate", rate_hz, "Control rate, Hz: the physics per SYNC is 1/rate")
-      ->check(service::finite_range(1.0, 10000.0));
+      ->check(service::control_rate());
   app.add_option("--max-cycles", config.max_cycles, "Stop after this many SYNC periods (0: never)");
   app.add_option("--timeout", config.timeout_s, "Stop after this many seconds (0: never)")
       ->check(service::finite_range(0.0, 1e7));

@@ -22,7 +22,7 @@ int run(int argc, char** argv) {
   double rate_hz = 100.0;
   app.add_option("--robot", robot, "Robot file (its arm: section)");
   app.add_option("--root", root, "Repository root (default: found from the executable)");
-  app.add_option("--rate", rate_hz, "Control rate, Hz")->check(service::finite_range(10.0, 5000.0));
+  app.add_option("--rate", rate_hz, "Control rate, Hz")->check(service::control_rate());
   app.add_option("--step-deg", test.step_deg, "Setpoint step, deg")
       ->check(service::finite_range(0.01, 30.0));
   if (const int code = service::parse_cli(app, argc, argv); code >= 0) {

@@ -69,7 +69,7 @@ int run(int argc, char** argv) {
   app.add_option("--bus", bus_uri,
                  "Bus URI, overrides bus.uri (caneth:<lport>@<host>:<port> | socketcan:<if>)");
   app.add_option("--rate", config.rate_hz, "Cycle rate, Hz")
-      ->check(service::finite_range(1.0, 5000.0));
+      ->check(service::control_rate());
   app.add_flag("--lockstep", config.lockstep,
                "Send the next SYNC as soon as every command arrived");
   app.add_option("--budget", config.budget_fraction, "Command budget, fraction of the period")

@@ -85,7 +85,7 @@ int run(int argc, char** argv) {
   app.add_option("--transport", transport, "uds, dds (loop QoS), dds-plain (no deadline) or all")
       ->check(CLI::IsMember({"uds", "dds", "dds-plain", "all"}));
   app.add_option("--rate", config.rate_hz, "Round trips per second")
-      ->check(service::finite_range(1.0, 5000.0));
+      ->check(service::control_rate());
   app.add_option("--count", config.count, "Timed round trips (after 200 warm-up ones)")
       ->check(CLI::Range(10, 10'000'000));
   app.add_option("--ping-cpu", config.ping_cpu, "Pin the ping process (-1: no)")

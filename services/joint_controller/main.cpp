@@ -29,7 +29,7 @@ int run(int argc, char** argv) {
   app.add_option("--law", law_name, "Control law")
       ->check(CLI::IsMember({"mrac", "mrac_dr", "pid", "tde_ntsm"}));
   app.add_option("--rate", config.rate_hz, "Control rate, Hz")
-      ->check(service::finite_range(1.0, 5000.0));
+      ->check(service::control_rate());
   app.add_option("--control", control_file, "Controller gains YAML");
   app.add_option("--robot", robot, "Robot YAML (joint limits for setpoint checks)");
   app.add_flag("--lockstep", config.lockstep, "Wait for the exact setpoint of every cycle");

@@ -40,7 +40,7 @@ int run(int argc, char** argv) {
   app.add_option("out", out_dir, "The run's output folder (holds recording/)")->required();
   app.add_option("--root", root, "Repository root (for tools/plot_runs.py)");
   app.add_option("--rate", rate_hz, "Control rate of the run, Hz")
-      ->check(service::finite_range(1.0, 5000.0));
+      ->check(service::control_rate());
   app.add_option("--duration", duration_s, "Trajectory seconds to evaluate")
       ->check(service::finite_range(0.1, 100000.0));
   app.add_option("--window-start-s", window_start_s, "RMS over t > this")

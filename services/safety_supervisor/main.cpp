@@ -31,7 +31,7 @@ int run(int argc, char** argv) {
   bool no_auto_run = false;
   app.add_option("--robot", robot, "Robot YAML (joint limits)");
   app.add_option("--rate", rate_hz, "Control rate of the system, Hz")
-      ->check(service::finite_range(10.0, 2000.0));
+      ->check(service::control_rate());
   app.add_option("--following-error-deg", following_error_deg, "Following error limit, deg")
       ->check(service::finite_range(0.01, 90.0));
   app.add_option("--silence-ms", silence_ms,

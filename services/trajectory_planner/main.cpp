@@ -121,8 +121,8 @@ int run(int argc, char** argv) {
   double duration_s = 0.0;
   LimitOptions limit_options;
   app.add_option("--robot", robot, "Robot YAML (joint position and velocity limits)");
-  app.add_option("--rate", rate_hz, "Gateway cycle rate, Hz (10-2000)")
-      ->check(service::finite_range(10.0, 2000.0));
+  app.add_option("--rate", rate_hz, "Gateway cycle rate, Hz")
+      ->check(service::control_rate());
   app.add_option("--trajectory", trajectory, "hold | sine:T=<s>[,A=<deg>] (from seq0)");
   app.add_option("--duration", duration_s,
                  "Trajectory seconds, then hold 1 s and exit 0 (0 = until SIGTERM)")

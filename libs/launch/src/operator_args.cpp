@@ -5,6 +5,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "mrac/common/rates.hpp"
+
 namespace mrac::launch {
 namespace {
 
@@ -26,7 +28,7 @@ struct NumberRule {
 
 constexpr NumberRule kNumberRules[] = {
     {"duration_s", 0.0, 86400.0, true, "s"},
-    {"rate_hz", 10.0, 2000.0, false, "Hz"},  // what the planner and supervisor take
+    {"rate_hz", kMinControlRate_hz, kMaxControlRate_hz, false, "Hz"},  // every tool's --rate
 };
 
 struct IntegerRule {

@@ -5,6 +5,8 @@
 #include <optional>
 #include <sstream>
 
+#include "mrac/common/rates.hpp"
+
 namespace mrac::service {
 namespace {
 
@@ -44,5 +46,7 @@ CLI::Validator finite() {
       [](std::string& text) { return check_number(text, std::nullopt, std::nullopt); }, "FINITE",
       "FINITE");
 }
+
+CLI::Validator control_rate() { return finite_range(kMinControlRate_hz, kMaxControlRate_hz); }
 
 }  // namespace mrac::service

@@ -73,6 +73,27 @@ std::string test_name(const ::testing::TestParamInfo<std::string>& info) {
 INSTANTIATE_TEST_SUITE_P(EveryExecutable, CliConvention, ::testing::ValuesIn(kPrograms),
                          test_name);
 
+// Every tool's --rate takes the same range (mrac/common/rates.hpp), named in the refusal.
+class SameRateRange : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SameRateRange, RefusesRatesOutsideTenToTwoThousandHz) {
+  for (const std::string rate : {"9", "2001"}) {
+    auto args = required_args(GetParam());
+    args.insert(args.end(), {"--rate", rate});
+    const auto r = run_program(GetParam(), "rate_" + rate, args);
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find("--rate"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("2000"), std::string::npos) << "the range is not named: " << r.output;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryRateOption, SameRateRange,
+                         ::testing::Values("mrac-arm-sim", "mrac-bench-loop", "mrac-gateway",
+                                           "mrac-ipc-baseline", "mrac-joint", "mrac-launch",
+                                           "mrac-planner", "mrac-report", "mrac-supervisor",
+                                           "mrac-zn-tune"),
+                         test_name);
+
 // A runtime failure (the arguments are fine, the work fails) is exit 1.
 TEST(CliConventionRuntime, AMissingRunFolderIsARuntimeFailure) {
   const auto r = run_program("mrac-report", "runtime", {"/nonexistent-run-folder"});

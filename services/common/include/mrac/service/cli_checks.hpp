@@ -15,4 +15,7 @@ CLI::Validator finite_range(double min, double max);
 /// Any finite number, for options without a natural bound.
 CLI::Validator finite();
 
+/// Every tool's `--rate`: [kMinControlRate_hz, kMaxControlRate_hz] (mrac/common/rates.hpp).
+CLI::Validator control_rate();
+
 }  // namespace mrac::service
