@@ -33,11 +33,11 @@ for spec in slow:20 fast:10; do
     run="$out/distributed/${law}_${speed}"
     rm -rf "$run"
     if "$bin/mrac-launch" "$root/deploy/launch/sim.yaml" --root "$root" --lockstep --law "$law" \
-         --trajectory "sine:T=$period" --duration 40 --domain "$domain" --out "$run" \
-         --set "can_port_sim=$port" --set "can_port_gw=$((port + 1))" --timeout 300 \
+         --trajectory "sine:T=$period" --duration-s 40 --domain "$domain" --out "$run" \
+         --set "can_port_sim=$port" --set "can_port_gw=$((port + 1))" --timeout-s 300 \
          > "$run.launch.log" 2>&1 &&
        "$bin/mrac-report" "$run" --law "$law" --speed "$speed" --period-s "$period" \
-         --duration 40 --json "$run/report.json"; then
+         --duration-s 40 --json "$run/report.json"; then
       reports+=("$run/report.json")
       cp "$run/run.csv" "$out/distributed/distributed_${law}_${speed}.csv"
       csvs+=("$out/distributed/distributed_${law}_${speed}.csv")
@@ -61,8 +61,8 @@ echo "== 3. 10 s of MRAC in real time at 100 Hz =="
 run="$out/realtime_mrac_100hz"
 rm -rf "$run"
 if "$bin/mrac-launch" "$root/deploy/launch/sim.yaml" --root "$root" --law mrac \
-     --trajectory sine:T=10 --duration 10 --rate 100 --domain "$domain" --out "$run" \
-     --set "can_port_sim=$port" --set "can_port_gw=$((port + 1))" --timeout 120 \
+     --trajectory sine:T=10 --duration-s 10 --rate 100 --domain "$domain" --out "$run" \
+     --set "can_port_sim=$port" --set "can_port_gw=$((port + 1))" --timeout-s 120 \
      > "$run.launch.log" 2>&1; then
   "$py" "$root/tools/rt_summary.py" "$run"
 else

@@ -1,7 +1,7 @@
 # The distributed simulation on one host: recorder, supervisor, arm simulator, gateway, four
 # joint controllers and the planner, each a direct child of mrac-launch.
 #   build/bin/mrac-launch deploy/launch/sim.yaml [--law pid] [--trajectory sine:T=10]
-#       [--duration 40] [--lockstep] [--rate 100] [--domain 0] [--out out/run]
+#       [--duration-s 40] [--lockstep] [--rate 100] [--domain 0] [--out out/run]
 # Schema and semantics: docs/operations.md. Relative paths in arguments (robot, control)
 # resolve against --root, which every service gets.
 defaults:
@@ -103,7 +103,7 @@ processes:
   - name: planner
     exec: mrac-planner
     args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
-           --trajectory, "${trajectory}", --duration, "${duration_s}", --rate, "${rate_hz}",
+           --trajectory, "${trajectory}", --duration-s, "${duration_s}", --rate, "${rate_hz}",
            --robot, "${robot}"]
     priority: 50
     ends_run: true

@@ -119,7 +119,7 @@ int run(int argc, char** argv) {
   app.add_option("--rate", rate_hz, "Control rate, Hz: the physics per SYNC is 1/rate")
       ->check(service::control_rate());
   app.add_option("--max-cycles", config.max_cycles, "Stop after this many SYNC periods (0: never)");
-  app.add_option("--timeout", config.timeout_s, "Stop after this many seconds (0: never)")
+  app.add_option("--timeout-s", config.timeout_s, "Stop after this many seconds (0: never)")
       ->check(service::finite_range(0.0, 1e7));
   app.add_option("--bus-log", config.bus_log, "Write every frame to this candump -L file");
   app.add_option("--stats-interval-s", config.stats_interval_s,
@@ -133,7 +133,8 @@ int run(int argc, char** argv) {
   service::add_rt_options(app, rt_options);
   add_fault_options(app, config.faults, tx, emcy_at_s, stop_after_s, tamper_at_s,
                     other_master_at_s);
-  if (const int code = service::parse_cli(app, argc, argv); code >= 0) {
+  if (const int code = service::parse_cli(app, argc, argv, {{"--timeout", "--timeout-s"}});
+      code >= 0) {
     return code;
   }
   if (auto ok = setup_logging(kProcess, log_file, log_level); !ok) {

@@ -3,7 +3,7 @@
 and 1000 Hz, measured from the samples, next to the raw IPC round trips of the same run
 (issue 7). Standard library only. Normally started through build/bin/mrac-bench-loop.
 
-usage: mrac-bench-loop [--rate HZ] [--duration S] [--json FILE] [--out DIR] [--domain N]
+usage: mrac-bench-loop [--rate HZ] [--duration-s S] [--json FILE] [--out DIR] [--domain N]
                        [--set NAME=VALUE]... [--no-rt] [--priority P] [--service-args ARGS]
                        [--dds-profile FILE] [--no-baseline] [--baseline-s S]
 """
@@ -118,7 +118,7 @@ def launch_variant(args, out):
 def run_system(args, rate, duration):
     out = os.path.join(args.out, f"rate{rate}")
     cmd = [os.path.join(args.bin, "mrac-launch"), launch_variant(args, out), "--root", args.root,
-           "--rate", str(rate), "--duration", str(duration), "--law", "mrac",
+           "--rate", str(rate), "--duration-s", str(duration), "--law", "mrac",
            "--trajectory", args.trajectory, "--domain", str(args.domain), "--out", out,
            "--log-level", "warn"]
     for s in args.set:
@@ -337,7 +337,8 @@ def main():
     p.add_argument("--bin", required=True, help="folder of mrac-launch (set by the wrapper)")
     p.add_argument("--root", required=True, help="repository root (set by the wrapper)")
     p.add_argument("--rate", type=number_in(10, 2000, whole=True), help="one rate, Hz (default: 100, 500 and 1000)")
-    p.add_argument("--duration", type=number_in(0.1, 86400.0), help="seconds per rate (default 60)")
+    p.add_argument("--duration-s", "--duration", dest="duration", type=number_in(0.1, 86400.0),
+                   help="seconds per rate (default 60; --duration is the old spelling)")
     p.add_argument("--json", help="write the results here")
     p.add_argument("--markdown", help="write the table of docs/performance.md here")
     p.add_argument("--out", default="out/bench", help="run folders (default out/bench)")

@@ -334,7 +334,8 @@ int run(int argc, char** argv) {
   app.add_option("--out", options.out_dir, "Folder for the CSV files and figures");
   app.add_option("--json", options.json_path,
                  "Write the RMS summary as JSON here (default: OUT/<scenario>_summary.json)");
-  app.add_option("--laws", options.laws, "Comma-separated laws (pid,pid_zn,tde_ntsm,mrac,mrac_dr)");
+  app.add_option("--laws", options.laws, "Comma-separated laws (pid,pid_zn,tde_ntsm,mrac,mrac_dr)")
+      ->type_name("LAW,...");
   app.add_option("--robot", options.robot, "Robot file (its arm: section)");
   app.add_option("--control", options.control, "Control-law parameters");
   app.add_option("--root", options.root, "Repository root (default: found from the executable)");

@@ -28,8 +28,7 @@ int run(int argc, char** argv) {
   app.add_option("--joint", config.joint_id, "Joint id, 1-4")->required()->check(CLI::Range(1, 4));
   app.add_option("--law", law_name, "Control law")
       ->check(CLI::IsMember({"mrac", "mrac_dr", "pid", "tde_ntsm"}));
-  app.add_option("--rate", config.rate_hz, "Control rate, Hz")
-      ->check(service::control_rate());
+  app.add_option("--rate", config.rate_hz, "Control rate, Hz")->check(service::control_rate());
   app.add_option("--control", control_file, "Controller gains YAML");
   app.add_option("--robot", robot, "Robot YAML (joint limits for setpoint checks)");
   app.add_flag("--lockstep", config.lockstep, "Wait for the exact setpoint of every cycle");
@@ -58,7 +57,8 @@ int run(int argc, char** argv) {
   config.max_position_rad = rad_from_deg(limits.max_position_deg);
   config.max_setpoint_velocity_rad_s = rad_from_deg(limits.velocity_limit_deg_s);
 
-  auto gains = config::load_control_config_file(service::resolve(paths->root, control_file).string());
+  auto gains =
+      config::load_control_config_file(service::resolve(paths->root, control_file).string());
   if (!gains) {
     spdlog::error("{}", gains.error().message);
     return 1;

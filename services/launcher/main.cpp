@@ -28,7 +28,7 @@ struct Cli {
 std::string collect(const CLI::App& app, const Cli& cli, LauncherOptions& options) {
   const std::pair<const char*, const std::string*> variables[] = {{"--law", &cli.law},
                                                                   {"--trajectory", &cli.trajectory},
-                                                                  {"--duration", &cli.duration},
+                                                                  {"--duration-s", &cli.duration},
                                                                   {"--rate", &cli.rate},
                                                                   {"--domain", &cli.domain},
                                                                   {"--out", &cli.out},
@@ -50,18 +50,18 @@ std::string collect(const CLI::App& app, const Cli& cli, LauncherOptions& option
     }
     options.overrides.push_back({"--set", set.substr(0, eq), set.substr(eq + 1)});
   }
-  if (app.count("--timeout") > 0) {
+  if (app.count("--timeout-s") > 0) {
     auto timeout = mrac::launch::parse_number(cli.timeout);
     if (!timeout || *timeout < 0.0 || *timeout > 86400.0) {
-      return "--timeout: " + (timeout ? cli.timeout + " is out of range [0, 86400] s (0: no bound)"
+      return "--timeout-s: " + (timeout ? cli.timeout + " is out of range [0, 86400] s (0: no bound)"
                                       : timeout.error().message);
     }
     options.timeout_s = *timeout;
   }
-  if (app.count("--stop-grace") > 0) {
+  if (app.count("--stop-grace-s") > 0) {
     auto grace = mrac::launch::parse_number(cli.stop_grace);
     if (!grace || *grace <= 0.0 || *grace > 60.0) {
-      return "--stop-grace: " +
+      return "--stop-grace-s: " +
              (grace ? cli.stop_grace + " is out of range (0, 60] s" : grace.error().message);
     }
     options.stop_grace_s = *grace;
@@ -75,19 +75,29 @@ int run(int argc, char** argv) {
   Cli cli;
   app.add_option("launch_file", options.launch_file, "Launch YAML, e.g. deploy/launch/sim.yaml")
       ->required();
-  app.add_option("--law", cli.law, "Control law: mrac, mrac_dr, pid, tde_ntsm");
-  app.add_option("--trajectory", cli.trajectory, "hold | sine:T=<s>[,A=<deg>]");
-  app.add_option("--duration", cli.duration, "Seconds of trajectory, then the planner holds 1 s and the run ends; 0: until stopped (variable duration_s)");
+  app.add_option("--law", cli.law, "Control law: mrac, mrac_dr, pid, tde_ntsm")
+      ->type_name("{mrac,mrac_dr,pid,tde_ntsm}");
+  app.add_option("--trajectory", cli.trajectory, "hold | sine:T=<s>[,A=<deg>]")
+      ->type_name("hold|sine:T=S[,A=DEG]");
+  app.add_option("--duration-s", cli.duration,
+                 "Seconds of trajectory, then the planner holds 1 s and the run ends; 0: until "
+                 "stopped (variable duration_s)")
+      ->type_name("FLOAT");
   app.add_flag("--lockstep", cli.lockstep, "Lock-step gateway (variable lockstep)");
-  app.add_option("--rate", cli.rate, "Control rate in Hz; also the arm simulator's period");
-  app.add_option("--domain", cli.domain, "DDS domain id [0, 232]");
+  app.add_option("--rate", cli.rate, "Control rate in Hz; also the arm simulator's period")
+      ->type_name("FLOAT");
+  app.add_option("--domain", cli.domain, "DDS domain id [0, 232]")->type_name("UINT");
   app.add_option("--out", cli.out, "Output folder (logs, recording, launch_summary.json)");
   app.add_option("--log-level", cli.log_level, "trace, debug, info, warn, error, off");
   app.add_option("--set", cli.sets, "NAME=VALUE for any variable of the launch file's defaults")
-      ->allow_extra_args(false);
-  app.add_option("--timeout", cli.timeout,
-                 "Wall-clock bound in s (0: none; default 3 x duration_s + 120, none with --duration 0)");
-  app.add_option("--stop-grace", cli.stop_grace, "Seconds between SIGTERM and SIGKILL (5)");
+      ->allow_extra_args(false)
+      ->type_name("NAME=VALUE");
+  app.add_option(
+         "--timeout-s", cli.timeout,
+         "Wall-clock bound in s (0: none; default 3 x duration_s + 120, none with --duration-s 0)")
+      ->type_name("FLOAT");
+  app.add_option("--stop-grace-s", cli.stop_grace, "Seconds between SIGTERM and SIGKILL (5)")
+      ->type_name("FLOAT");
   app.add_flag("--no-rt", options.no_rt, "Ignore the CPU affinity and SCHED_FIFO priorities");
   app.add_option("--root", options.root, "Repository root (default: found from the executable)");
   app.add_flag("--dry-run", cli.dry_run, "Print every process's command line and exit");
@@ -98,7 +108,11 @@ int run(int argc, char** argv) {
   app.footer(footer +
              "\nExit codes: 0 ok, 1 a process failed, 2 bad arguments or launch file, "
              "3 wall-clock bound reached.\n");
-  if (const int code = mrac::service::parse_cli(app, argc, argv); code >= 0) {
+  if (const int code = mrac::service::parse_cli(app, argc, argv,
+                                                {{"--duration", "--duration-s"},
+                                                 {"--timeout", "--timeout-s"},
+                                                 {"--stop-grace", "--stop-grace-s"}});
+      code >= 0) {
     return code;
   }
   if (const std::string error = collect(app, cli, options); !error.empty()) {

@@ -18,14 +18,16 @@ int run(int argc, char** argv) {
   mrac::service::add_common_options(app, common);
   mrac::monitor::MonitorOptions options;
   app.add_flag("--once", options.once, "Wait for discovery, print one snapshot and exit");
-  app.add_option("--discovery-timeout", options.discovery_timeout_s,
+  app.add_option("--discovery-timeout-s", options.discovery_timeout_s,
                  "--once: seconds to wait for every topic at most (5)")
       ->check(mrac::service::finite_range(0.1, 5.0));
   app.add_flag("--json", options.json,
                "One JSON object per snapshot, a line each (with --once: one line)");
   app.add_option("--refresh-hz", options.refresh_hz, "Live redraws per second (4)")
       ->check(mrac::service::finite_range(0.2, 30.0));
-  if (const int code = mrac::service::parse_cli(app, argc, argv); code >= 0) {
+  if (const int code = mrac::service::parse_cli(app, argc, argv,
+                                                {{"--discovery-timeout", "--discovery-timeout-s"}});
+      code >= 0) {
     return code;
   }
   if (const int code = mrac::service::init_logging("mrac-monitor", common); code >= 0) {

@@ -43,7 +43,7 @@ mrac::Result<mrac::move::Request> to_request(const CLI::App& app, const Cli& cli
   };
   for (const auto& problem : {only_with("--category", cli.stop, "--stop"),
                               only_with("--speed", app.count("--goal") > 0, "--goal"),
-                              only_with("--duration", app.count("--sine") > 0, "--sine")}) {
+                              only_with("--duration-s", app.count("--sine") > 0, "--sine")}) {
     if (!problem.empty()) {
       return fail(problem);
     }
@@ -94,13 +94,13 @@ mrac::Result<mrac::move::Request> to_request(const CLI::App& app, const Cli& cli
   sine.period_s = sine_args->period_s;
   sine.amplitude_rad =
       mrac::rad_from_deg(sine_args->amplitude_deg.value_or(launch::kPaperSineAmplitude_deg));
-  if (app.count("--duration") > 0) {
+  if (app.count("--duration-s") > 0) {
     auto duration = launch::parse_number(cli.duration);
     if (!duration) {
-      return mrac::prefix(duration.error(), "--duration");
+      return mrac::prefix(duration.error(), "--duration-s");
     }
     if (*duration < 0.0 || *duration > 86400.0) {
-      return fail("--duration: " + cli.duration +
+      return fail("--duration-s: " + cli.duration +
                   " is out of range [0, 86400] s (0: until the "
                   "next request)");
     }
@@ -116,20 +116,28 @@ int run(int argc, char** argv) {
   mrac::service::add_common_options(app, common);
   Cli cli;
   app.add_flag("--stop", cli.stop, "Stop (SafetyCommand to the supervisor)");
-  app.add_option("--category", cli.category, "Stop category 0, 1 or 2 (IEC 60204-1; default 1)");
+  app.add_option("--category", cli.category, "Stop category 0, 1 or 2 (IEC 60204-1; default 1)")
+      ->type_name("{0,1,2}");
   app.add_flag("--reset", cli.reset, "Reset a stop or a latched fault");
-  app.add_option("--goal", cli.goal, "Point-to-point goal d1,d2,d3,d4 in degrees");
-  app.add_option("--speed", cli.speed, "--goal: velocity scale (0, 1] of the limits (1)");
-  app.add_option("--sine", cli.sine, "The paper's sinusoid: T=<s>[,A=<deg>] (A default 30)");
-  app.add_option("--duration", cli.duration, "--sine: seconds to run (0: until the next request)");
+  app.add_option("--goal", cli.goal, "Point-to-point goal d1,d2,d3,d4 in degrees")
+      ->type_name("DEG,DEG,DEG,DEG");
+  app.add_option("--speed", cli.speed, "--goal: velocity scale (0, 1] of the limits (1)")
+      ->type_name("FLOAT");
+  app.add_option("--sine", cli.sine, "The paper's sinusoid: T=<s>[,A=<deg>] (A default 30)")
+      ->type_name("T=S[,A=DEG]");
+  app.add_option("--duration-s", cli.duration, "--sine: seconds to run (0: until the next request)")
+      ->type_name("FLOAT");
   app.add_flag("--hold", cli.hold, "Hold the current position");
-  app.add_option("--wait", cli.wait,
-                 "Seconds to wait for a subscriber and its ack, and for the planner's answer (5)");
+  app.add_option("--wait-s", cli.wait,
+                 "Seconds to wait for a subscriber and its ack, and for the planner's answer (5)")
+      ->type_name("FLOAT");
   bool no_wait = false;
   app.add_flag("--no-wait", no_wait,
                "Motion requests: exit once acknowledged, without waiting for the planner's "
                "MotionResult (accepted/rejected, then done/aborted)");
-  if (const int code = mrac::service::parse_cli(app, argc, argv); code >= 0) {
+  if (const int code = mrac::service::parse_cli(
+          app, argc, argv, {{"--duration", "--duration-s"}, {"--wait", "--wait-s"}});
+      code >= 0) {
     return code;
   }
   auto request = to_request(app, cli);
@@ -138,10 +146,10 @@ int run(int argc, char** argv) {
     return kExitBadArguments;
   }
   std::chrono::milliseconds wait(5000);
-  if (app.count("--wait") > 0) {
+  if (app.count("--wait-s") > 0) {
     auto wait_s = mrac::launch::parse_number(cli.wait);
     if (!wait_s || *wait_s < 0.1 || *wait_s > 60.0) {
-      std::fprintf(stderr, "mrac-move: --wait: %s\n",
+      std::fprintf(stderr, "mrac-move: --wait-s: %s\n",
                    wait_s ? (cli.wait + " is out of range [0.1, 60] s").c_str()
                           : wait_s.error().message.c_str());
       return kExitBadArguments;

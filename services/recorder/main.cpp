@@ -19,13 +19,15 @@ int run(int argc, char** argv) {
   mrac::recorder::RecorderOptions options;
   std::string out_dir;
   app.add_option("--out", out_dir, "Folder for <Topic>.csv (created)")->required();
-  app.add_option("--flush-interval", options.flush_interval_s,
+  app.add_option("--flush-interval-s", options.flush_interval_s,
                  "Seconds between flushes; a SIGKILL loses at most this much")
       ->check(mrac::service::finite_range(0.01, 1.0));
   app.add_option("--queue-limit", options.queue_limit,
                  "Samples per topic held between two flushes before any is dropped")
       ->check(CLI::Range(1000, 100000000));
-  if (const int code = mrac::service::parse_cli(app, argc, argv); code >= 0) {
+  if (const int code =
+          mrac::service::parse_cli(app, argc, argv, {{"--flush-interval", "--flush-interval-s"}});
+      code >= 0) {
     return code;
   }
   if (const int code = mrac::service::init_logging("mrac-record", common); code >= 0) {

@@ -39,20 +39,21 @@ int run(int argc, char** argv) {
   bool figures = false;
   app.add_option("out", out_dir, "The run's output folder (holds recording/)")->required();
   app.add_option("--root", root, "Repository root (for tools/plot_runs.py)");
-  app.add_option("--rate", rate_hz, "Control rate of the run, Hz")
-      ->check(service::control_rate());
-  app.add_option("--duration", duration_s, "Trajectory seconds to evaluate")
+  app.add_option("--rate", rate_hz, "Control rate of the run, Hz")->check(service::control_rate());
+  app.add_option("--duration-s", duration_s, "Trajectory seconds to evaluate")
       ->check(service::finite_range(0.1, 100000.0));
   app.add_option("--window-start-s", window_start_s, "RMS over t > this")
       ->check(service::finite_range(0.0, 100000.0));
   app.add_option("--period-s", trajectory_period_s, "The sinusoid's period T (label)")
       ->check(service::finite_range(0.01, 10000.0));
-  app.add_option("--law", law, "Law label")->check(CLI::IsMember({"pid", "tde_ntsm", "mrac", "mrac_dr"}));
+  app.add_option("--law", law, "Law label")
+      ->check(CLI::IsMember({"pid", "tde_ntsm", "mrac", "mrac_dr"}));
   app.add_option("--speed", speed, "Speed label")->check(CLI::IsMember({"slow", "fast"}));
-  app.add_option("--scenario", scenario, "Scenario label");
+  app.add_option("--scenario", scenario, "Scenario label")->type_name("SCENARIO");
   app.add_option("--json", json_path, "Write the experiment JSON schema here");
   app.add_flag("--figures", figures, "Write <out>/run.png with tools/plot_runs.py");
-  if (const int code = service::parse_cli(app, argc, argv); code >= 0) {
+  if (const int code = service::parse_cli(app, argc, argv, {{"--duration", "--duration-s"}});
+      code >= 0) {
     return code;
   }
   auto rows = report::load_run(out_dir + "/recording", 1.0 / rate_hz, duration_s);
@@ -83,7 +84,8 @@ int run(int argc, char** argv) {
   if (figures) {
     auto project = service::project_root(root);
     if (!project) {
-      std::fprintf(stderr, "mrac-report: warning: no figures: %s\n", project.error().message.c_str());
+      std::fprintf(stderr, "mrac-report: warning: no figures: %s\n",
+                   project.error().message.c_str());
       return 0;
     }
     const std::string command = "/usr/bin/python3 '" + (*project / "tools/plot_runs.py").string() +

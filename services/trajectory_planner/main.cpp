@@ -121,10 +121,10 @@ int run(int argc, char** argv) {
   double duration_s = 0.0;
   LimitOptions limit_options;
   app.add_option("--robot", robot, "Robot YAML (joint position and velocity limits)");
-  app.add_option("--rate", rate_hz, "Gateway cycle rate, Hz")
-      ->check(service::control_rate());
-  app.add_option("--trajectory", trajectory, "hold | sine:T=<s>[,A=<deg>] (from seq0)");
-  app.add_option("--duration", duration_s,
+  app.add_option("--rate", rate_hz, "Gateway cycle rate, Hz")->check(service::control_rate());
+  app.add_option("--trajectory", trajectory, "hold | sine:T=<s>[,A=<deg>] (from seq0)")
+      ->type_name("hold|sine:T=S[,A=DEG]");
+  app.add_option("--duration-s", duration_s,
                  "Trajectory seconds, then hold 1 s and exit 0 (0 = until SIGTERM)")
       ->check(service::finite_range(0.0, 1e6));
   app.add_option("--velocity-limit-deg-s", limit_options.velocity_deg_s,
@@ -136,7 +136,8 @@ int run(int argc, char** argv) {
   app.add_option("--jerk-limit-deg-s3", limit_options.jerk_deg_s3,
                  "Jerk limit of moves and stops, deg/s^3")
       ->check(service::finite_range(1.0, 1e7));
-  if (const int code = service::parse_cli(app, argc, argv); code >= 0) {
+  if (const int code = service::parse_cli(app, argc, argv, {{"--duration", "--duration-s"}});
+      code >= 0) {
     return code;
   }
   if (const int code = service::init_logging("mrac-planner", common); code >= 0) {

@@ -27,7 +27,7 @@ struct NumberRule {
 };
 
 constexpr NumberRule kNumberRules[] = {
-    {"duration_s", 0.0, 86400.0, true, "s"},
+    {"duration_s", 0.0, 86400.0, false, "s"},  // 0: the planner runs until stopped
     {"rate_hz", kMinControlRate_hz, kMaxControlRate_hz, false, "Hz"},  // every tool's --rate
 };
 

@@ -1,6 +1,9 @@
 #include "mrac/service/options.hpp"
 
 #include <cstdio>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "mrac/common/logging.hpp"
 #include "mrac/common/version.hpp"
@@ -25,10 +28,26 @@ void prepare_cli(CLI::App& app, const std::string& program) {
   app.failure_message([program](const CLI::App* failed, const CLI::Error& e) {
     return program + ": " + CLI::FailureMessage::simple(failed, e);
   });
+  // --help names what a text option holds, for the options every tool shares.
+  static constexpr std::pair<const char*, const char*> kKinds[] = {
+      {"--root", "DIR"},      {"--out", "DIR"},         {"--dds-profile", "FILE"},
+      {"--log-file", "FILE"}, {"--robot", "FILE"},      {"--control", "FILE"},
+      {"--json", "FILE"},     {"--stats-json", "FILE"}, {"--bus-log", "FILE"},
+      {"--bus", "URI"},       {"--log-level", "LEVEL"}};
+  for (CLI::Option* option : app.get_options()) {
+    for (const auto& [name, kind] : kKinds) {
+      if (option->get_name() == name && option->get_type_name().starts_with("TEXT")) {
+        option->type_name(kind);
+      }
+    }
+  }
   // --help shows every option's default: the value bound before parsing.
   for (CLI::Option* option : app.get_options()) {
     if (option->get_type_size() != 0 && option->get_default_str().empty()) {
       option->capture_default_str();
+      if (option->get_default_str() == "[]") {
+        option->default_str("");  // an empty list has no default worth showing
+      }
     }
   }
 }
@@ -44,6 +63,26 @@ int parse_cli(CLI::App& app, int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   return -1;
+}
+
+int parse_cli(CLI::App& app, int argc, char** argv, std::initializer_list<OptionAlias> aliases) {
+  std::vector<std::string> words(argv, argv + argc);
+  for (auto& word : words) {
+    for (const auto& alias : aliases) {
+      const std::string old_name = alias.old_name;
+      if (word == old_name) {
+        word = alias.new_name;
+      } else if (word.starts_with(old_name + "=")) {
+        word = alias.new_name + word.substr(old_name.size());
+      }
+    }
+  }
+  std::vector<char*> rewritten;
+  for (auto& word : words) {
+    rewritten.push_back(word.data());
+  }
+  rewritten.push_back(nullptr);
+  return parse_cli(app, argc, rewritten.data());
 }
 
 Result<ResolvedPaths> resolve_paths(const CommonOptions& options) {

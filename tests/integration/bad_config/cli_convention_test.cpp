@@ -94,6 +94,24 @@ INSTANTIATE_TEST_SUITE_P(EveryRateOption, SameRateRange,
                                            "mrac-zn-tune"),
                          test_name);
 
+// Durations carry their unit (--wait-s, --duration-s, ...); the old spellings still work for
+// one release, hidden from --help.
+TEST(CliConventionAliases, OldDurationSpellingsAreReadAsTheNewOnes) {
+  const auto launch = run_program(
+      "mrac-launch", "alias",
+      {std::string(MRAC_SOURCE_DIR) + "/deploy/launch/sim.yaml", "--dry-run", "--duration", "7",
+       "--timeout", "9", "--stop-grace", "2"});
+  EXPECT_EQ(launch.exit_code, 0) << launch.output;
+  EXPECT_NE(launch.output.find("--duration-s 7"), std::string::npos) << launch.output;
+  const auto move = run_program("mrac-move", "alias", {"--hold", "--wait", "nan"});
+  EXPECT_EQ(move.exit_code, 2) << move.output;
+  EXPECT_NE(move.output.find("--wait-s: 'nan' is not a finite number"), std::string::npos)
+      << move.output;
+  const auto help = run_program("mrac-move", "alias_help", {"--help"});
+  EXPECT_NE(help.output.find("--wait-s"), std::string::npos) << help.output;
+  EXPECT_EQ(help.output.find("--wait "), std::string::npos) << "the old spelling is listed";
+}
+
 // A runtime failure (the arguments are fine, the work fails) is exit 1.
 TEST(CliConventionRuntime, AMissingRunFolderIsARuntimeFailure) {
   const auto r = run_program("mrac-report", "runtime", {"/nonexistent-run-folder"});

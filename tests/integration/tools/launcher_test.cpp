@@ -283,11 +283,12 @@ TEST(Launcher, BadOverridesExit2NamingTheOptionValueAndRange) {
       {{"--trajectory", "square"}, "--trajectory: 'square' is not 'hold' or"},
       {{"--law", "lqr"}, "--law: 'lqr' is not one of: mrac, mrac_dr, pid, tde_ntsm"},
       {{"--rate", "0"}, "--rate: 0 is out of range [10, 2000] Hz"},
-      {{"--duration", "abc"}, "--duration: 'abc' is not a number"},
+      {{"--duration-s", "abc"}, "--duration-s: 'abc' is not a number"},
+      {{"--duration", "abc"}, "--duration-s: 'abc' is not a number"},  // the old spelling
       {{"--domain", "999"}, "--domain: 999 is out of range [0, 232]"},
       {{"--set", "nope=1"}, "--set: 'nope' is not a variable of"},
       {{"--set", "law"}, "--set: 'law' is not NAME=VALUE"},
-      {{"--timeout", "-1"}, "--timeout: -1 is out of range [0, 86400] s"},
+      {{"--timeout-s", "-1"}, "--timeout-s: -1 is out of range [0, 86400] s"},
   };
   for (const auto& [args, message] : cases) {
     std::vector<std::string> argv{kLaunch, run.yaml, "--out", run.out};

@@ -166,7 +166,7 @@ TEST(SimLaunchFile, ListsTheSystemWithTheAgreedArguments) {
     }
     if (p.name == "planner") {
       EXPECT_EQ(after("--trajectory"), "sine:T=20");
-      EXPECT_EQ(after("--duration"), "40");
+      EXPECT_EQ(after("--duration-s"), "40");
     }
     if (p.name == "recorder") {
       EXPECT_EQ(after("--out"), "out/run/recording");

@@ -70,7 +70,8 @@ TEST(CheckVariable, KnownVariablesAreRangeChecked) {
   EXPECT_EQ(check_variable("law", "lqr").error().message,
             "'lqr' is not one of: mrac, mrac_dr, pid, tde_ntsm");
   EXPECT_EQ(check_variable("rate_hz", "0").error().message, "0 is out of range [10, 2000] Hz");
-  EXPECT_EQ(check_variable("duration_s", "0").error().message, "0 is out of range (0, 86400] s");
+  EXPECT_TRUE(check_variable("duration_s", "0").has_value());  // 0: until stopped
+  EXPECT_EQ(check_variable("duration_s", "-1").error().message, "-1 is out of range [0, 86400] s");
   EXPECT_EQ(check_variable("domain", "233").error().message, "233 is out of range [0, 232]");
   EXPECT_FALSE(check_variable("lockstep", "yes").has_value());
   EXPECT_FALSE(check_variable("can_port_sim", "80").has_value());

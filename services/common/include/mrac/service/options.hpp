@@ -3,6 +3,7 @@
 /// --log-level.
 #include <cstdint>
 #include <filesystem>
+#include <initializer_list>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -27,6 +28,16 @@ void add_common_options(CLI::App& app, CommonOptions& options);
 /// main must return now (--help, --version: 0; a usage error: 2, the message naming the
 /// program), or -1 to go on. Runtime failures after it are exit 1 (docs/operations.md).
 int parse_cli(CLI::App& app, int argc, char** argv);
+
+/// An option's old spelling, kept for one release and hidden from --help: `--wait 5` and
+/// `--wait=5` are read as `--wait-s`.
+struct OptionAlias {
+  const char* old_name;
+  const char* new_name;
+};
+
+/// parse_cli() that first rewrites each alias in argv to its new name.
+int parse_cli(CLI::App& app, int argc, char** argv, std::initializer_list<OptionAlias> aliases);
 
 /// What parse_cli() adds before parsing, for a tool that parses by itself: `--version`
 /// (`program` and the git describe), usage errors prefixed with `program`, defaults in --help.
