@@ -4,6 +4,7 @@
 #include "bus_master.hpp"
 #include "gateway_node.hpp"
 #include "mrac/can/bus_log.hpp"
+#include "mrac/can/bus_uri.hpp"
 #include "mrac/can/can_bus.hpp"
 #include "mrac/config/drive_config.hpp"
 #include "mrac/drive/bus_load.hpp"
@@ -67,7 +68,11 @@ int run(int argc, char** argv) {
   double bring_up_timeout_s = 10.0;
   app.add_option("--robot", robot, "Robot YAML (drives: and bus: sections)");
   app.add_option("--bus", bus_uri,
-                 "Bus URI, overrides bus.uri (caneth:<lport>@<host>:<port> | socketcan:<if>)");
+                 "Bus URI, overrides bus.uri (caneth:<lport>@<host>:<port> | socketcan:<if>)")
+      ->check([](const std::string& uri) {  // a bad --bus is a usage error (exit 2)
+        auto parsed = can::parse_bus_uri(uri);
+        return parsed ? std::string() : parsed.error().message;
+      });
   app.add_option("--rate", config.rate_hz, "Cycle rate, Hz")
       ->check(service::control_rate());
   app.add_flag("--lockstep", config.lockstep,

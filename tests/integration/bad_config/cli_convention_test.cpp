@@ -112,6 +112,16 @@ TEST(CliConventionAliases, OldDurationSpellingsAreReadAsTheNewOnes) {
   EXPECT_EQ(help.output.find("--wait "), std::string::npos) << "the old spelling is listed";
 }
 
+// A bad --bus is a usage error in both programs that take one.
+TEST(CliConventionBus, ABadBusUriIsAUsageErrorNamingTheUri) {
+  for (const std::string program : {"mrac-gateway", "mrac-arm-sim"}) {
+    const auto r = run_program(program, "bus", {"--bus", "caneth:nonsense"});
+    EXPECT_EQ(r.exit_code, 2) << program << ": " << r.output;
+    EXPECT_NE(r.output.find("--bus"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("caneth:nonsense"), std::string::npos) << r.output;
+  }
+}
+
 // A runtime failure (the arguments are fine, the work fails) is exit 1.
 TEST(CliConventionRuntime, AMissingRunFolderIsARuntimeFailure) {
   const auto r = run_program("mrac-report", "runtime", {"/nonexistent-run-folder"});
