@@ -422,6 +422,11 @@ bool GatewayNode::cycle() {
     next_status_ns_ = now + kStatusPeriod_ns;
   }
   log_fault_once();
+  std::array<std::uint16_t, kDriveCount> emcy_codes{};
+  for (int i = 0; i < kDriveCount; ++i) {
+    emcy_codes[static_cast<std::size_t>(i)] = bus_.proxy(i).last_emcy_code();
+  }
+  drive_log_.update(cycle_in_, cycle_out_, policy_, gate_, emcy_codes);
   if (gate_.latched() && any_drive_rebooted() && now >= next_rebring_up_ns_) {
     bring_up_rebooted_drives(now);
   }

@@ -13,6 +13,7 @@
 
 #include "bus_master.hpp"
 #include "command_inbox.hpp"
+#include "drive_change_log.hpp"
 #include "mrac/dds/publisher.hpp"
 #include "mrac/dds/subscriber.hpp"
 #include "mrac/gateway/safety_gate.hpp"
@@ -111,6 +112,7 @@ class GatewayNode {
   StopPolicy policy_;
   CycleInput cycle_in_;
   CycleOutput cycle_out_;
+  DriveChangeLog drive_log_;
   std::uint64_t cycles_ = 0, missed_cycles_ = 0, late_commands_ = 0, status_seq_ = 0;
   std::int64_t next_status_ns_ = 0;
   std::int64_t window_cycle_cpu_max_ns_ = 0, window_jitter_max_ns_ = 0;

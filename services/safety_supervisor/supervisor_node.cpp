@@ -205,9 +205,11 @@ int SupervisorNode::run() {
       const auto log_level = v.state == SafetyStateId::kFault && !planner_ended
                                  ? spdlog::level::err
                                  : spdlog::level::info;
-      spdlog::log(log_level, "safety state {} (category {}, reason {}, joint {}): {}{}",
-                  safety::to_string(v.state), static_cast<int>(v.category),
-                  safety::to_string(v.reason), v.offending_joint, v.text,
+      spdlog::log(log_level, "safety state {} (stop {}, reason {}{}): {}{}",
+                  safety::to_string(v.state), safety::to_string(v.category),
+                  safety::to_string(v.reason),
+                  v.offending_joint > 0 ? ", joint " + std::to_string(v.offending_joint) : "",
+                  v.text,
                   planner_ended ? " after the planner announced the end of its run" : "");
       published_changes_ = supervisor_.changes();
     }

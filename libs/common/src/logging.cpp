@@ -4,6 +4,8 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <memory>
 #include <vector>
@@ -32,8 +34,11 @@ Result<void> setup_logging(const std::string& process_name, const std::string& l
   auto logger = std::make_shared<spdlog::logger>(process_name, sinks.begin(), sinks.end());
   logger->set_level(parsed);
   logger->flush_on(spdlog::level::info);
-  logger->set_pattern("%Y-%m-%dT%H:%M:%S.%e [%n] %^%l%$ %v");
+  // Local time with its UTC offset, so that logs of several hosts line up.
+  logger->set_pattern("%Y-%m-%dT%H:%M:%S.%e%z [%n] %^%l%$ %v");
   spdlog::set_default_logger(logger);
+  spdlog::info("pid {}{}", static_cast<long>(::getpid()),
+               log_file.empty() ? std::string() : ", logging to " + log_file);
   return {};
 }
 

@@ -27,6 +27,7 @@ void StopPolicy::enter(Mode mode, std::int64_t now_ns) noexcept {
     for (auto& j : joints_) {
       j.controller_lost = false;
       j.late_in_row = 0;
+      j.enabled_in_run = false;
     }
   }
   mode_ = mode;
@@ -74,7 +75,12 @@ void StopPolicy::step(const CycleInput& in, CycleOutput& out) noexcept {
       o.request = DriveRequest::kQuickStop;
       mv = 0;
     } else if (follow) {
-      o.request = faulted ? DriveRequest::kFaultReset : DriveRequest::kEnableOperation;
+      // A fault is reset only as a RUNNING begins (after the operator's reset). A drive that
+      // faults once it ran, or during a stop, stays in Fault: never re-energised unasked.
+      const bool may_reset = mode == Mode::kRun && !memory.enabled_in_run;
+      o.request = !faulted  ? DriveRequest::kEnableOperation
+                  : may_reset ? DriveRequest::kFaultReset
+                              : DriveRequest::kDisableVoltage;
     } else if (mode == Mode::kStopCat1 && stop_done_) {
       o.request = DriveRequest::kShutdown;  // brake engages
       mv = 0;
@@ -86,6 +92,7 @@ void StopPolicy::step(const CycleInput& in, CycleOutput& out) noexcept {
     if (!enabled) {
       mv = 0;
     }
+    memory.enabled_in_run |= enabled && mode == Mode::kRun;
     memory.last_mv = mv;
     o.voltage_mv = mv;
   }

@@ -4,6 +4,8 @@
 #include <sys/mman.h>
 
 #include <cerrno>
+#include <cstdlib>
+#include <fstream>
 #include <cstring>
 
 namespace mrac::rt {
@@ -64,6 +66,37 @@ std::string describe(const RtOptions& options) {
   return "cpus=" + (cpus.empty() ? std::string("any") : cpus) +
          " fifo=" + std::to_string(options.fifo_priority) +
          " mlock=" + (options.lock_memory ? "on" : "off");
+}
+
+std::string describe_effective() {
+  const int policy = sched_getscheduler(0);
+  sched_param param{};
+  sched_getparam(0, &param);
+  std::string text = policy == SCHED_FIFO ? "SCHED_FIFO " + std::to_string(param.sched_priority)
+                     : policy == SCHED_RR ? "SCHED_RR " + std::to_string(param.sched_priority)
+                                          : std::string("SCHED_OTHER");
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  std::string cpus;
+  if (sched_getaffinity(0, sizeof(set), &set) == 0) {
+    const int online = CPU_COUNT(&set);
+    for (int cpu = 0; cpu < CPU_SETSIZE && online > 0; ++cpu) {
+      if (CPU_ISSET(static_cast<std::size_t>(cpu), &set)) {
+        cpus += (cpus.empty() ? "" : ",") + std::to_string(cpu);
+      }
+    }
+  }
+  text += ", cpus " + (cpus.empty() ? std::string("?") : cpus);
+  // VmLck in /proc/self/status: non-zero once mlockall is in effect.
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  bool locked = false;
+  while (std::getline(status, line)) {
+    if (line.starts_with("VmLck:")) {
+      locked = std::strtol(line.c_str() + 6, nullptr, 10) > 0;
+    }
+  }
+  return text + (locked ? ", memory locked" : ", memory not locked");
 }
 
 }  // namespace mrac::rt

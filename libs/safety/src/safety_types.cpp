@@ -2,6 +2,20 @@
 
 namespace mrac::safety {
 
+const char* to_string(StopCategory category) noexcept {
+  switch (category) {
+    case StopCategory::kCat0:
+      return "cat 0";
+    case StopCategory::kCat1:
+      return "cat 1";
+    case StopCategory::kCat2:
+      return "cat 2";
+    case StopCategory::kNone:
+      return "none";
+  }
+  return "unknown";
+}
+
 const char* to_string(SafetyStateId state) noexcept {
   switch (state) {
     case SafetyStateId::kInit:

@@ -17,7 +17,8 @@ void apply_and_log_rt_options(const rt::RtOptions& options) {
   for (const auto& warning : rt::apply_rt_options(options)) {
     spdlog::warn("real-time option: {}", warning);
   }
-  spdlog::info("real-time options: {}", rt::describe(options));
+  spdlog::info("real-time options asked: {}; in effect: {}", rt::describe(options),
+               rt::describe_effective());
 }
 
 }  // namespace mrac::service

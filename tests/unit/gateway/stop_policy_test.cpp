@@ -44,11 +44,41 @@ TEST(StopPolicy, ADriveNotYetEnabledGetsNoVoltage) {
   EXPECT_FALSE(out.joints[0].late) << "late only counts for an enabled drive";
 }
 
-TEST(StopPolicy, AFaultedDriveIsFaultResetWhileFollowing) {
+TEST(StopPolicy, AFaultedDriveIsFaultResetAsRunningBegins) {
   StopPolicy policy({});
   CycleOutput out;
   policy.step(cycle(Mode::kRun, 0, true, 0, DriveState::kFault), out);
   EXPECT_EQ(out.joints[2].request, DriveRequest::kFaultReset);
+}
+
+// A drive that faults after it ran (an overcurrent mid-motion) is never reset and re-enabled
+// by the gateway on its own: not while RUNNING, not during the stop that follows. Only a new
+// RUNNING (after the operator's reset) resets it.
+TEST(StopPolicy, ADriveThatFaultsAfterItRanStaysInFaultUntilTheNextRunning) {
+  StopPolicy policy({});
+  CycleOutput out;
+  policy.step(cycle(Mode::kRun, 0), out);
+  auto in = cycle(Mode::kRun, 10 * kMs);
+  in.joints[2].drive_state = DriveState::kFault;
+  policy.step(in, out);
+  EXPECT_EQ(out.joints[2].request, DriveRequest::kDisableVoltage);
+  EXPECT_EQ(out.joints[2].voltage_mv, 0);
+  EXPECT_EQ(out.joints[1].request, DriveRequest::kEnableOperation) << "the others run on";
+  for (const Mode stop : {Mode::kStopCat1, Mode::kStopCat2}) {
+    in.mode = stop;
+    in.now_ns += 10 * kMs;
+    policy.step(in, out);
+    EXPECT_NE(out.joints[2].request, DriveRequest::kFaultReset) << static_cast<int>(stop);
+    EXPECT_NE(out.joints[2].request, DriveRequest::kEnableOperation) << static_cast<int>(stop);
+  }
+  in.mode = Mode::kHold;
+  in.now_ns += 10 * kMs;
+  policy.step(in, out);
+  EXPECT_EQ(out.joints[2].request, DriveRequest::kFaultReset) << "held: reset, no enable";
+  in.mode = Mode::kRun;
+  in.now_ns += 10 * kMs;
+  policy.step(in, out);
+  EXPECT_EQ(out.joints[2].request, DriveRequest::kFaultReset) << "a new RUNNING resets it";
 }
 
 TEST(StopPolicy, LateCommandsAreSubstitutedThenTheControllerIsLost) {

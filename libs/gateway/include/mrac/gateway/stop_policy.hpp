@@ -76,6 +76,7 @@ class StopPolicy {
     std::int16_t last_mv = 0;
     int late_in_row = 0;
     bool controller_lost = false;
+    bool enabled_in_run = false;  ///< Operation enabled since this RUNNING began
   };
   void enter(Mode mode, std::int64_t now_ns) noexcept;
   static bool all_still(const CycleInput& in, double still_rad_s) noexcept;

@@ -18,7 +18,11 @@ struct RtOptions {
 /// the OS refused (empty when everything applied).
 std::vector<std::string> apply_rt_options(const RtOptions& options);
 
-/// "cpus=0,1 fifo=80 mlock=on" for logs.
+/// "cpus=0,1 fifo=80 mlock=on" for logs: what was asked.
 std::string describe(const RtOptions& options);
+
+/// What is in effect for the calling thread, whoever set it (the launcher sets a child's
+/// priority and affinity itself): "SCHED_FIFO 55, cpus 1, memory locked".
+std::string describe_effective();
 
 }  // namespace mrac::rt

@@ -35,6 +35,8 @@ enum class Reason : std::uint32_t {
 
 const char* to_string(SafetyStateId state) noexcept;
 const char* to_string(Reason reason) noexcept;
+/// "cat 0", "cat 1", "cat 2" or "none" (IEC 60204-1 stop categories).
+const char* to_string(StopCategory category) noexcept;
 
 /// True in states where motion must not continue (a stop is being executed or done).
 constexpr bool is_stop_state(SafetyStateId s) noexcept {
