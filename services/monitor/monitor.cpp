@@ -21,7 +21,9 @@ Result<std::unique_ptr<dds::Subscriber<T>>> make_reader(dds::Participant& partic
   dds::TopicQos qos;
   qos.preset = preset;
   dds::SubscriberCallbacks<T> callbacks;
-  callbacks.on_sample = [handler](const T& sample, const dds::SampleMeta&) { handler(sample); };
+  callbacks.on_sample = [handler](const T& sample, const dds::SampleMeta& meta) {
+    handler(sample, meta);
+  };
   return dds::Subscriber<T>::create(participant, qos, std::move(callbacks));
 }
 
@@ -47,38 +49,44 @@ Result<std::unique_ptr<Monitor>> Monitor::create(dds::Participant& participant,
   Monitor* m = self.get();
   // Status preset: best effort, no deadline, so it matches the loop and status writers.
   using dds::QosPreset;
-  auto state = make_reader<msg::JointState>(participant, QosPreset::kStatus,
-                                            [m](const auto& s) { m->on_state(s); });
+  auto state =
+      make_reader<msg::JointState>(participant, QosPreset::kStatus,
+                                   [m](const auto& s, const auto& meta) { m->on_state(s, meta); });
   if (!state) {
     return std::unexpected(state.error());
   }
   self->state_reader_ = std::move(*state);
-  auto setpoint = make_reader<msg::JointSetpoint>(participant, QosPreset::kStatus,
-                                                  [m](const auto& s) { m->on_setpoint(s); });
+  auto setpoint = make_reader<msg::JointSetpoint>(
+      participant, QosPreset::kStatus,
+      [m](const auto& s, const auto& meta) { m->on_setpoint(s, meta); });
   if (!setpoint) {
     return std::unexpected(setpoint.error());
   }
   self->setpoint_reader_ = std::move(*setpoint);
-  auto command = make_reader<msg::JointCommand>(participant, QosPreset::kStatus,
-                                                [m](const auto& s) { m->on_command(s); });
+  auto command = make_reader<msg::JointCommand>(
+      participant, QosPreset::kStatus,
+      [m](const auto& s, const auto& meta) { m->on_command(s, meta); });
   if (!command) {
     return std::unexpected(command.error());
   }
   self->command_reader_ = std::move(*command);
-  auto status = make_reader<msg::ControllerStatus>(participant, QosPreset::kStatus,
-                                                   [m](const auto& s) { m->on_status(s); });
+  auto status = make_reader<msg::ControllerStatus>(
+      participant, QosPreset::kStatus,
+      [m](const auto& s, const auto& meta) { m->on_status(s, meta); });
   if (!status) {
     return std::unexpected(status.error());
   }
   self->status_reader_ = std::move(*status);
-  auto safety = make_reader<msg::SafetyState>(participant, QosPreset::kState,
-                                              [m](const auto& s) { m->on_safety(s); });
+  auto safety = make_reader<msg::SafetyState>(
+      participant, QosPreset::kState,
+      [m](const auto& s, const auto& meta) { m->on_safety(s, meta); });
   if (!safety) {
     return std::unexpected(safety.error());
   }
   self->safety_reader_ = std::move(*safety);
-  auto gateway = make_reader<msg::GatewayStatus>(participant, QosPreset::kStatus,
-                                                 [m](const auto& s) { m->on_gateway(s); });
+  auto gateway = make_reader<msg::GatewayStatus>(
+      participant, QosPreset::kStatus,
+      [m](const auto& s, const auto& meta) { m->on_gateway(s, meta); });
   if (!gateway) {
     return std::unexpected(gateway.error());
   }
@@ -90,7 +98,7 @@ JointView* Monitor::joint(std::uint32_t joint_id) {
   return joint_id >= 1 && joint_id <= kJoints ? &view_.joints[joint_id - 1] : nullptr;
 }
 
-void Monitor::on_state(const msg::JointState& s) {
+void Monitor::on_state(const msg::JointState& s, const dds::SampleMeta& /*meta*/) {
   std::lock_guard lock(mutex_);
   if (auto* j = joint(s.joint_id())) {
     j->state = s;
@@ -100,15 +108,16 @@ void Monitor::on_state(const msg::JointState& s) {
   }
 }
 
-void Monitor::on_setpoint(const msg::JointSetpoint& s) {
+void Monitor::on_setpoint(const msg::JointSetpoint& s, const dds::SampleMeta& meta) {
   std::lock_guard lock(mutex_);
   if (auto* j = joint(s.joint_id())) {
     j->setpoint = s;
     j->has_setpoint = true;
+    view_.planner.saw(meta.writer_participant, monotonic_ns());
   }
 }
 
-void Monitor::on_command(const msg::JointCommand& s) {
+void Monitor::on_command(const msg::JointCommand& s, const dds::SampleMeta& /*meta*/) {
   std::lock_guard lock(mutex_);
   auto* j = joint(s.joint_id());
   if (j == nullptr) {
@@ -128,26 +137,29 @@ void Monitor::on_command(const msg::JointCommand& s) {
   ++latency.count;
 }
 
-void Monitor::on_status(const msg::ControllerStatus& s) {
+void Monitor::on_status(const msg::ControllerStatus& s, const dds::SampleMeta& meta) {
   std::lock_guard lock(mutex_);
   if (auto* j = joint(s.joint_id())) {
     j->status = s;
     j->has_status = true;
+    j->controller.saw(meta.writer_participant, monotonic_ns());
   }
 }
 
-void Monitor::on_safety(const msg::SafetyState& s) {
+void Monitor::on_safety(const msg::SafetyState& s, const dds::SampleMeta& meta) {
   std::lock_guard lock(mutex_);
   view_.safety = s;
   view_.has_safety = true;
   view_.safety_received_ns = monotonic_ns();
+  view_.supervisor.saw(meta.writer_participant, view_.safety_received_ns);
 }
 
-void Monitor::on_gateway(const msg::GatewayStatus& s) {
+void Monitor::on_gateway(const msg::GatewayStatus& s, const dds::SampleMeta& meta) {
   std::lock_guard lock(mutex_);
   view_.gateway = s;
   view_.has_gateway = true;
   view_.gateway_received_ns = monotonic_ns();
+  view_.gateway_process.saw(meta.writer_participant, view_.gateway_received_ns);
 }
 
 View Monitor::snapshot() const {

@@ -54,12 +54,12 @@ class Monitor {
   Monitor(MonitorOptions options, std::uint32_t domain_id);
   JointView* joint(std::uint32_t joint_id);
 
-  void on_state(const msg::JointState& s);
-  void on_setpoint(const msg::JointSetpoint& s);
-  void on_command(const msg::JointCommand& s);
-  void on_status(const msg::ControllerStatus& s);
-  void on_safety(const msg::SafetyState& s);
-  void on_gateway(const msg::GatewayStatus& s);
+  void on_state(const msg::JointState& s, const dds::SampleMeta& meta);
+  void on_setpoint(const msg::JointSetpoint& s, const dds::SampleMeta& meta);
+  void on_command(const msg::JointCommand& s, const dds::SampleMeta& meta);
+  void on_status(const msg::ControllerStatus& s, const dds::SampleMeta& meta);
+  void on_safety(const msg::SafetyState& s, const dds::SampleMeta& meta);
+  void on_gateway(const msg::GatewayStatus& s, const dds::SampleMeta& meta);
 
   // JointState sync stamps by seq, to pair each command with its cycle.
   static constexpr std::size_t kSyncRing = 256;

@@ -91,6 +91,15 @@ class Line {
   std::vector<Column> columns_text_;
 };
 
+// "  restarted 2x, 14 s ago" once a new writer was seen; "" before.
+std::string restarts(const char* who, const Restarts& r, std::int64_t now_ns) {
+  if (r.count == 0) {
+    return {};
+  }
+  return format("  %s%srestarted %ux, %.0f s ago", who, who[0] != '\0' ? " " : "", r.count,
+                static_cast<double>(now_ns - r.last_ns) / 1e9);
+}
+
 std::string age(std::int64_t received_ns, std::int64_t now_ns) {
   if (now_ns - received_ns > kStaleAfter_ns) {
     return format("  (stale %.1f s)", static_cast<double>(now_ns - received_ns) / 1e9);
@@ -138,6 +147,7 @@ void render_joint(std::string& out, std::size_t columns, std::size_t index, cons
       line.column("  drive " + drive_state_name(j.state.drive_state()), 2);
       line.column(age(j.state_received_ns, now_ns), 0);
     }
+    line.column(restarts("controller", j.controller, now_ns), 0);
   }
   if (j.has_status) {
     const auto& s = j.status;
@@ -178,6 +188,7 @@ void render_gateway(std::string& out, std::size_t columns, const View& view, std
     line.column(format("  unknown %llu", ull(g.unknown_frames())), 5);
     line.column(g.stopping() != 0 ? "  STOPPING" : "", 0);
     line.column(age(view.gateway_received_ns, now_ns), 0);
+    line.column(restarts("", view.gateway_process, now_ns), 0);
   }
   for (const auto& d : g.drives()) {
     Line line(out, columns);
@@ -207,6 +218,8 @@ void render_safety(std::string& out, std::size_t columns, const View& view, std:
     line.head("safety: " + safety_state_name(s.state()));
     line.column(safety_remedy(s), 0);
     line.column(age(view.safety_received_ns, now_ns), 0);
+    line.column(restarts("supervisor", view.supervisor, now_ns), 0);
+    line.column(restarts("planner", view.planner, now_ns), 1);
   }
   Line line(out, columns);
   line.head(format("  stop category %s",
@@ -324,14 +337,16 @@ std::string json_age(std::int64_t received_ns, std::int64_t now_ns) {
 }  // namespace
 
 std::string render_json(const View& view, std::int64_t now_ns) {
-  std::string out = format("{\"domain\":%u,\"safety\":", view.domain_id);
+  std::string out = format("{\"domain\":%u,\"planner_restarts\":%u,\"safety\":", view.domain_id,
+                           view.planner.count);
   if (view.has_safety) {
     const auto& s = view.safety;
     out += format("{\"state\":%u,\"name\":", s.state()) + json_string(safety_state_name(s.state()));
     out += format(",\"stop_category\":%u,\"offending_joint\":%u,\"reason_code\":%u,\"reason\":",
                   s.stop_category(), s.offending_joint(), s.reason_code());
     out += json_string(s.reason_text().c_str()) + ",\"remedy\":" + json_string(safety_remedy(s));
-    out += format(",\"counter\":%llu,\"age_s\":", ull(s.counter())) +
+    out += format(",\"counter\":%llu,\"supervisor_restarts\":%u,\"age_s\":", ull(s.counter()),
+                  view.supervisor.count) +
            json_age(view.safety_received_ns, now_ns) + "}";
   } else {
     out += "null";
@@ -377,15 +392,18 @@ std::string render_json(const View& view, std::int64_t now_ns) {
         j.latency.count > 0
             ? ",\"latency_ms\":{\"last\":" + json_number(ms(j.latency.last_ns)) + ",\"mean\":" +
                   json_number(ms(j.latency.sum_ns / static_cast<std::int64_t>(j.latency.count))) +
-                  ",\"max\":" + json_number(ms(j.latency.max_ns)) + "}}"
-            : std::string(",\"latency_ms\":null}");
+                  ",\"max\":" + json_number(ms(j.latency.max_ns)) + "}"
+            : std::string(",\"latency_ms\":null");
+    out += format(",\"controller_restarts\":%u}", j.controller.count);
   }
   out += "],\"gateway\":";
   if (view.has_gateway) {
     const auto& g = view.gateway;
-    out += format("{\"seq\":%llu,\"cycles\":%llu,\"missed\":%llu,\"stopping\":%s,\"drives\":[",
-                  ull(g.seq()), ull(g.cycles()), ull(g.missed_cycles()),
-                  g.stopping() != 0 ? "true" : "false");
+    out += format(
+        "{\"seq\":%llu,\"cycles\":%llu,\"missed\":%llu,\"stopping\":%s,\"restarts\":%u,"
+        "\"drives\":[",
+        ull(g.seq()), ull(g.cycles()), ull(g.missed_cycles()), g.stopping() != 0 ? "true" : "false",
+        view.gateway_process.count);
     bool first = true;
     for (const auto& d : g.drives()) {
       out += format("%s{\"joint\":%u,\"state\":", first ? "" : ",", d.joint_id()) +

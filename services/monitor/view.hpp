@@ -21,6 +21,22 @@ struct LatencyStats {
   std::int64_t sum_ns = 0;
 };
 
+/// Restarts of a process, seen as a new DDS participant writing its topic (a restarted
+/// process is a new participant).
+struct Restarts {
+  std::uint64_t participant = 0;  ///< the latest writer's participant; 0 = none seen
+  std::uint32_t count = 0;
+  std::int64_t last_ns = 0;  ///< monotonic, when the latest new writer was seen
+
+  void saw(std::uint64_t writer_participant, std::int64_t now_ns) {
+    if (participant != 0 && writer_participant != participant) {
+      ++count;
+      last_ns = now_ns;
+    }
+    participant = writer_participant;
+  }
+};
+
 struct JointView {
   bool has_state = false;
   bool has_setpoint = false;
@@ -33,6 +49,7 @@ struct JointView {
   std::int64_t state_received_ns = 0;  ///< monotonic
   LatencyStats latency;
   std::uint64_t unmatched_commands = 0;  ///< commands whose JointState seq was not seen
+  Restarts controller;                   ///< of ControllerStatus's writer
 };
 
 struct View {
@@ -44,6 +61,9 @@ struct View {
   msg::GatewayStatus gateway;
   std::int64_t gateway_received_ns = 0;  ///< monotonic
   std::uint32_t domain_id = 0;
+  Restarts supervisor;       ///< of SafetyState's writer
+  Restarts gateway_process;  ///< of GatewayStatus's writer
+  Restarts planner;          ///< of JointSetpoint's writer
 
   /// True when every topic of every joint, the safety state and the gateway were seen.
   bool complete() const;

@@ -5,6 +5,7 @@
 
 #include <cstdlib>
 #include <sstream>
+#include <regex>
 #include <string>
 #include <vector>
 
@@ -165,9 +166,13 @@ TEST_P(MonitorTerminal, AStateChangeToAShorterTextLeavesNothingBehindAndNoLineWr
   EXPECT_FALSE(any_line_contains(screen, "braking")) << joined(screen);
   EXPECT_FALSE(any_line_contains(screen, "long reason")) << joined(screen);
   EXPECT_FALSE(any_line_contains(screen, "123.456")) << joined(screen);
+  // The publisher that changed the state is a new writer: the monitor shows it as a restart.
+  const std::regex safety_line(
+      "safety: RUNNING(  supervisor restarted [0-9]+x, [0-9]+ s ago)?"
+      "(  planner restarted [0-9]+x, [0-9]+ s ago)?");
   bool safety_line_exact = false;
   for (const auto& line : screen) {
-    safety_line_exact = safety_line_exact || line == "safety: RUNNING";
+    safety_line_exact = safety_line_exact || std::regex_match(line, safety_line);
   }
   EXPECT_TRUE(safety_line_exact) << joined(screen);
   EXPECT_TRUE(any_line_contains(screen, "reason 0: ok")) << joined(screen);

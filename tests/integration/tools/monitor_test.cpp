@@ -131,5 +131,32 @@ TEST(Monitor, LiveModeRedrawsUntilSigint) {
   EXPECT_EQ(monitor.wait_for(10s).value_or(-1), 0);
 }
 
+// A restarted process is a new DDS participant writing its topic: the monitor counts it on
+// the line it affects (here the supervisor, on the safety line, and in --json).
+TEST(Monitor, ARestartedWriterIsShownAsARestart) {
+  const std::string dir = fresh_dir("tools_monitor_restart");
+  const std::string domain = std::to_string(test_domain_id(28));
+  const std::vector<std::string> pub = {kTopicPub, "--topics", "SafetyState", "--count", "0",
+                                        "--rate-hz", "20", "--state", "2", "--domain", domain};
+  auto live = ChildProcess::start({kMonitor, "--json", "--refresh-hz", "10", "--domain", domain},
+                                  dir + "/live.log");
+  auto first = ChildProcess::start(pub, dir + "/pub1.log");
+  const auto seen = [&](const std::string& text) {
+    return wait_until([&] { return contains(read_file(dir + "/live.log"), text); }, 10s);
+  };
+  EXPECT_TRUE(seen("\"supervisor_restarts\":0")) << read_file(dir + "/live.log");
+  EXPECT_EQ(first.stop(), 0);
+  auto second = ChildProcess::start(pub, dir + "/pub2.log");
+  EXPECT_TRUE(seen("\"supervisor_restarts\":1")) << read_file(dir + "/live.log");
+  live.signal(SIGINT);
+  EXPECT_EQ(live.wait_for(10s).value_or(-1), 0);
+
+  const auto once = run({kMonitor, "--once", "--discovery-timeout", "2", "--domain", domain}, 20s,
+                        dir + "/once.log");
+  EXPECT_EQ(second.stop(), 0);
+  EXPECT_EQ(once.exit_code, 0) << once.output;
+  EXPECT_FALSE(contains(once.output, "restarted")) << "a new monitor saw one writer only";
+}
+
 }  // namespace
 }  // namespace mrac::test
