@@ -157,8 +157,7 @@ int ArmSimNode::run() {
   flush(false);
   spdlog::info("stopping ({}) after {:.3f} s", reason,
                static_cast<double>(monotonic_ns() - start_ns_) / 1e9);
-  spdlog::info("summary: {}", summary());
-  std::printf("mrac-arm-sim summary: %s\n", summary().c_str());
+  std::printf("mrac-arm-sim summary: %s\n", summary().c_str());  // once, for scripts
   std::fflush(stdout);
   return 0;
 }
