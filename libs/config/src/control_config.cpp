@@ -184,11 +184,26 @@ Result<control::MracDrParams> read_mrac_dr(const ConfigNode& node,
                                  "reference_hold", "sigma_leakage", "freeze_on_saturation",
                                  "projection", "disturbance_bandwidth_rad_s", "disturbance_limit_v",
                                  "adaptation_filter_time_constant_s", "nominal_gain_deg_s2_per_v",
-                                 "nominal_damping_per_s", "nominal_gravity_stiffness_per_s2"});
+                                 "nominal_damping_per_s", "nominal_gravity_stiffness_per_s2",
+                                 "nominal_gain_stderr_deg_s2_per_v",
+                                 "nominal_damping_stderr_per_s"});
       !ok) {
     return std::unexpected(ok.error());
   }
   control::MracDrParams params;
+  // Commissioning's standard errors of K0 and a0; absent = unknown.
+  for (const auto& [key, target, max] :
+       {std::tuple{"nominal_gain_stderr_deg_s2_per_v",
+                   &params.confidence.gain_stderr_deg_s2_per_v, 1e7},
+        {"nominal_damping_stderr_per_s", &params.confidence.damping_stderr_per_s, 1e4}}) {
+    if (node.has(key)) {
+      auto value = node.number(key, 0.0, max);
+      if (!value) {
+        return std::unexpected(value.error());
+      }
+      *target = *value;
+    }
+  }
   // mrac_dr's own nominal model (a datasheet-level estimate); the joint's when absent.
   control::MracParams own_defaults = defaults;
   control::NominalJointModel& nominal = own_defaults.nominal;

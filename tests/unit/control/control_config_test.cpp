@@ -82,6 +82,33 @@ TEST(ControlConfig, GravityStiffnessIsReadAndMracDrHasItsOwnNominalModel) {
   EXPECT_DOUBLE_EQ(own->joints[0].mrac.nominal.gain_deg_s2_per_v, 2386.4);
 }
 
+// Commissioning writes the standard errors of K0 and a0; absent means unknown.
+TEST(ControlConfig, MracDrNominalStandardErrorsAreOptional) {
+  auto absent = load_control_config_file(kPaperYaml);
+  auto given = load_edited("      nominal_damping_per_s: 84.31\n",
+                           "      nominal_damping_per_s: 84.31\n"
+                           "      nominal_gain_stderr_deg_s2_per_v: 120.5\n"
+                           "      nominal_damping_stderr_per_s: 4.25\n");
+  auto negative = load_edited("      nominal_damping_per_s: 84.31\n",
+                              "      nominal_damping_per_s: 84.31\n"
+                              "      nominal_gain_stderr_deg_s2_per_v: -1\n");
+
+  ASSERT_TRUE(absent.has_value()) << absent.error().message;
+  EXPECT_FALSE(absent->joints[0].mrac_dr.confidence.gain_stderr_deg_s2_per_v.has_value());
+  EXPECT_FALSE(absent->joints[0].mrac_dr.confidence.damping_stderr_per_s.has_value());
+  ASSERT_TRUE(given.has_value()) << given.error().message;
+  const control::NominalModelConfidence& confidence = given->joints[0].mrac_dr.confidence;
+  ASSERT_TRUE(confidence.gain_stderr_deg_s2_per_v.has_value());
+  EXPECT_DOUBLE_EQ(*confidence.gain_stderr_deg_s2_per_v, 120.5);
+  ASSERT_TRUE(confidence.damping_stderr_per_s.has_value());
+  EXPECT_DOUBLE_EQ(*confidence.damping_stderr_per_s, 4.25);
+  EXPECT_FALSE(given->joints[1].mrac_dr.confidence.gain_stderr_deg_s2_per_v.has_value());
+  ASSERT_FALSE(negative.has_value());
+  EXPECT_NE(negative.error().message.find("joints[0].mrac_dr.nominal_gain_stderr_deg_s2_per_v"),
+            std::string::npos)
+      << negative.error().message;
+}
+
 TEST(ControlConfig, EveryLawOfEveryJointCreatesAtBothRates) {
   auto config = load_control_config_file(kPaperYaml);
   ASSERT_TRUE(config.has_value()) << config.error().message;

@@ -2,6 +2,8 @@
 /// MRAC with disturbance rejection (law `mrac_dr`), the paper's "future work": the MRAC of
 /// eqs. (9) and (12) on a joint that a disturbance observer makes look like its nominal model.
 /// The design and its measurements are in docs/mrac_dr.md.
+#include <optional>
+
 #include "mrac/common/error.hpp"
 #include "mrac/control/disturbance_observer.hpp"
 #include "mrac/control/mrac.hpp"
@@ -9,9 +11,17 @@
 
 namespace mrac::control {
 
+/// The standard errors of the nominal model's K and a, as commissioning reports them;
+/// nullopt = unknown (the configured projection box is used).
+struct NominalModelConfidence {
+  std::optional<double> gain_stderr_deg_s2_per_v;
+  std::optional<double> damping_stderr_per_s;
+};
+
 struct MracDrParams {
   /// The MRAC part; `mrac.nominal` is also the disturbance observer's model.
   MracParams mrac;
+  NominalModelConfidence confidence;
   double disturbance_bandwidth_rad_s = 0.0;  ///< ωf of the observer's low-pass filter
   double disturbance_limit_v = 0.0;          ///< clamp on the compensation [V]; 0 = observer off
   /// Time constant of the low-pass on the velocity signals that drive the adaptation.
