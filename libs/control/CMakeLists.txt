@@ -7,6 +7,8 @@ mrac_add_library(control
     src/adaptive_gains.cpp
     src/mrac.cpp
     src/disturbance_observer.cpp
+    src/noise_dead_zone.cpp
+    src/confidence_bounds.cpp
     src/mrac_dr.cpp
     src/pid.cpp
     src/tde_ntsm.cpp

@@ -131,7 +131,10 @@ Result<control::MracParams> read_mrac_common(const ConfigNode& node,
                                     {"gamma2", &adaptation.gamma2, 0.0, 1000.0},
                                     {"p12", &adaptation.p12, 0.0, 1000.0},
                                     {"p22", &adaptation.p22, 0.0, 1000.0},
-                                    {"sigma_leakage", &adaptation.sigma_leakage, 0.0, 1e6, 0.0}});
+                                    {"sigma_leakage", &adaptation.sigma_leakage, 0.0, 1e6, 0.0},
+                                    {"e_modification", &adaptation.e_modification, 0.0, 1e6, 0.0},
+                                    {"gradient_normalisation", &adaptation.gradient_normalisation,
+                                     0.0, 1e6, 0.0}});
       !ok) {
     return std::unexpected(ok.error());
   }
@@ -171,7 +174,8 @@ Result<control::MracParams> read_mrac_common(const ConfigNode& node,
 Result<control::MracParams> read_mrac(const ConfigNode& node, const control::MracParams& defaults) {
   if (auto ok =
           node.allow_only({"gamma1", "gamma2", "p12", "p22", "initial_gains", "reference_hold",
-                           "sigma_leakage", "freeze_on_saturation", "projection"});
+                           "sigma_leakage", "e_modification", "gradient_normalisation",
+                           "freeze_on_saturation", "projection"});
       !ok) {
     return std::unexpected(ok.error());
   }
@@ -181,8 +185,11 @@ Result<control::MracParams> read_mrac(const ConfigNode& node, const control::Mra
 Result<control::MracDrParams> read_mrac_dr(const ConfigNode& node,
                                            const control::MracParams& defaults) {
   if (auto ok = node.allow_only({"gamma1", "gamma2", "p12", "p22", "initial_gains",
-                                 "reference_hold", "sigma_leakage", "freeze_on_saturation",
-                                 "projection", "disturbance_bandwidth_rad_s", "disturbance_limit_v",
+                                 "reference_hold", "sigma_leakage", "e_modification",
+                                 "gradient_normalisation", "dead_zone_sigmas",
+                                 "projection_confidence_sigmas", "projection_min_relative_width",
+                                 "freeze_on_saturation", "projection",
+                                 "disturbance_bandwidth_rad_s", "disturbance_limit_v",
                                  "adaptation_filter_time_constant_s", "nominal_gain_deg_s2_per_v",
                                  "nominal_damping_per_s", "nominal_gravity_stiffness_per_s2",
                                  "nominal_gain_stderr_deg_s2_per_v",
@@ -226,7 +233,11 @@ Result<control::MracDrParams> read_mrac_dr(const ConfigNode& node,
           node, {{"disturbance_bandwidth_rad_s", &params.disturbance_bandwidth_rad_s, 0.1, 1e4},
                  {"disturbance_limit_v", &params.disturbance_limit_v, 0.0, 10.0},
                  {"adaptation_filter_time_constant_s", &params.adaptation_filter_time_constant_s,
-                  0.0, 1.0, 0.0}});
+                  0.0, 1.0, 0.0},
+                 {"dead_zone_sigmas", &params.dead_zone_sigmas, 0.0, 100.0, 0.0},
+                 {"projection_confidence_sigmas", &params.confidence_box.sigmas, 0.0, 100.0, 0.0},
+                 {"projection_min_relative_width", &params.confidence_box.min_relative_width, 0.0,
+                  10.0, 0.25}});
       !ok) {
     return std::unexpected(ok.error());
   }

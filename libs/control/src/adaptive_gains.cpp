@@ -39,7 +39,10 @@ Result<void> validate(const AdaptationParams& params) {
                                     {"gamma2", params.gamma2},
                                     {"p12", params.p12},
                                     {"p22", params.p22},
-                                    {"sigma_leakage", params.sigma_leakage}}) {
+                                    {"sigma_leakage", params.sigma_leakage},
+                                    {"e_modification", params.e_modification},
+                                    {"gradient_normalisation", params.gradient_normalisation},
+                                    {"initial_gain_scale", params.initial_gain_scale}}) {
     if (auto ok = detail::check_non_negative(name, value); !ok) {
       return ok;
     }
@@ -66,6 +69,12 @@ Result<void> validate(const AdaptationParams& params) {
 
 Result<GainAdaptation> GainAdaptation::create(const AdaptationParams& params,
                                               const AdaptiveGains& initial) {
+  return create(params, initial, initial);
+}
+
+Result<GainAdaptation> GainAdaptation::create(const AdaptationParams& params,
+                                              const AdaptiveGains& initial,
+                                              const AdaptiveGains& prior) {
   if (auto ok = validate(params); !ok) {
     return std::unexpected(ok.error());
   }
@@ -73,8 +82,9 @@ Result<GainAdaptation> GainAdaptation::create(const AdaptationParams& params,
   adaptation.params_ = params;
   adaptation.rates_ = {params.gamma1, params.gamma1, params.gamma2};
   adaptation.initial_ = as_vector(initial);
-  if (!adaptation.initial_.allFinite()) {
-    return fail("initial gains must be finite");
+  adaptation.prior_ = as_vector(prior);
+  if (!adaptation.initial_.allFinite() || !adaptation.prior_.allFinite()) {
+    return fail("initial and prior gains must be finite");
   }
   if (params.projection) {
     adaptation.lower_ = as_vector(params.projection->min);
@@ -95,9 +105,12 @@ void GainAdaptation::adapt(double sliding_error, const Eigen::Vector3d& regresso
   if (saturated && params_.freeze_on_saturation) {
     return;
   }
-  // eq. (12), forward Euler, plus σ-modification towards the initial gains.
-  gains_ -= dt_s * rates_.cwiseProduct(sliding_error * regressor +
-                                       params_.sigma_leakage * (gains_ - initial_));
+  // eq. (12), forward Euler, normalised, plus σ- and e-modification towards the prior.
+  const double normaliser = 1.0 + params_.gradient_normalisation * regressor.squaredNorm();
+  const double leakage =
+      params_.sigma_leakage + params_.e_modification * std::abs(sliding_error);
+  gains_ -= dt_s * rates_.cwiseProduct(sliding_error / normaliser * regressor +
+                                       leakage * (gains_ - prior_));
   if (params_.projection) {
     gains_ = gains_.cwiseMax(lower_).cwiseMin(upper_);
   }

@@ -39,8 +39,13 @@ AdaptiveGains initial_gains(const MracParams& params) noexcept {
   if (params.adaptation.initial_gains == InitialGains::kZero) {
     return {};
   }
-  return ideal_gains(params.nominal, params.reference_model.natural_frequency_rad_s,
-                     params.reference_model.damping_ratio);
+  const AdaptiveGains nominal = ideal_gains(
+      params.nominal, params.reference_model.natural_frequency_rad_s,
+      params.reference_model.damping_ratio);
+  const double scale = params.adaptation.initial_gain_scale;
+  return {.k1_v_per_deg = scale * nominal.k1_v_per_deg,
+          .k2_v_s_per_deg = scale * nominal.k2_v_s_per_deg,
+          .phi_v_per_deg = scale * nominal.phi_v_per_deg};
 }
 
 Result<Mrac> Mrac::create(const MracParams& params, double period_s) {

@@ -13,10 +13,20 @@ DisturbanceObserverParams observer_params(const MracDrParams& params) {
   return {.nominal = params.mrac.nominal, .bandwidth_rad_s = params.disturbance_bandwidth_rad_s};
 }
 
+bool confidence_projection_on(const MracDrParams& params) noexcept {
+  return params.confidence_box.sigmas > 0.0 && params.confidence.gain_stderr_deg_s2_per_v &&
+         params.confidence.damping_stderr_per_s;
+}
+
 }  // namespace
 
 Result<void> validate(const MracDrParams& params) {
-  if (auto ok = validate(params.mrac); !ok) {
+  // A confidence box replaces the configured one, and the start is moved into it.
+  MracParams mrac = params.mrac;
+  if (confidence_projection_on(params)) {
+    mrac.adaptation.projection = std::nullopt;
+  }
+  if (auto ok = validate(mrac); !ok) {
     return ok;
   }
   if (auto ok = validate(observer_params(params)); !ok) {
@@ -24,12 +34,25 @@ Result<void> validate(const MracDrParams& params) {
   }
   for (const auto& [name, value] :
        {std::pair{"disturbance_limit_v", params.disturbance_limit_v},
-        {"adaptation_filter_time_constant_s", params.adaptation_filter_time_constant_s}}) {
+        {"adaptation_filter_time_constant_s", params.adaptation_filter_time_constant_s},
+        {"dead_zone_sigmas", params.dead_zone_sigmas},
+        {"projection_confidence_sigmas", params.confidence_box.sigmas},
+        {"projection_min_relative_width", params.confidence_box.min_relative_width}}) {
     if (auto ok = detail::check_non_negative(name, value); !ok) {
       return ok;
     }
   }
   return {};
+}
+
+std::optional<GainBounds> effective_projection(const MracDrParams& params) noexcept {
+  const NominalModelConfidence& confidence = params.confidence;
+  if (confidence_projection_on(params)) {
+    return confidence_bounds(params.mrac.nominal, *confidence.gain_stderr_deg_s2_per_v,
+                             *confidence.damping_stderr_per_s, params.mrac.reference_model,
+                             params.confidence_box);
+  }
+  return params.mrac.adaptation.projection;
 }
 
 Result<MracDr> MracDr::create(const MracDrParams& params, double period_s) {
@@ -40,7 +63,20 @@ Result<MracDr> MracDr::create(const MracDrParams& params, double period_s) {
   if (!reference) {
     return std::unexpected(reference.error());
   }
-  auto adaptation = GainAdaptation::create(params.mrac.adaptation, initial_gains(params.mrac));
+  AdaptationParams adaptation_params = params.mrac.adaptation;
+  adaptation_params.projection = effective_projection(params);
+  AdaptiveGains start = initial_gains(params.mrac);
+  if (const auto& box = adaptation_params.projection) {
+    start.k1_v_per_deg = std::clamp(start.k1_v_per_deg, box->min.k1_v_per_deg, box->max.k1_v_per_deg);
+    start.k2_v_s_per_deg =
+        std::clamp(start.k2_v_s_per_deg, box->min.k2_v_s_per_deg, box->max.k2_v_s_per_deg);
+    start.phi_v_per_deg = std::clamp(start.phi_v_per_deg, box->min.phi_v_per_deg, box->max.phi_v_per_deg);
+  }
+  // The leakage pulls towards the nominal model's gains, not towards a poor start.
+  const AdaptiveGains prior =
+      ideal_gains(params.mrac.nominal, params.mrac.reference_model.natural_frequency_rad_s,
+                  params.mrac.reference_model.damping_ratio);
+  auto adaptation = GainAdaptation::create(adaptation_params, start, prior);
   if (!adaptation) {
     return std::unexpected(adaptation.error());
   }
@@ -50,7 +86,15 @@ Result<MracDr> MracDr::create(const MracDrParams& params, double period_s) {
   }
   const double tau_s = params.adaptation_filter_time_constant_s;
   const double smoothing = tau_s > 0.0 ? 1.0 - std::exp(-period_s / tau_s) : 1.0;
-  return MracDr(params, *reference, *adaptation, *observer, smoothing);
+  auto dead_zone = NoiseDeadZone::create({.width_sigmas = params.dead_zone_sigmas,
+                                          .p12 = params.mrac.adaptation.p12,
+                                          .p22 = params.mrac.adaptation.p22,
+                                          .velocity_filter_smoothing = smoothing},
+                                         period_s);
+  if (!dead_zone) {
+    return std::unexpected(dead_zone.error());
+  }
+  return MracDr(params, *reference, *adaptation, *observer, *dead_zone, smoothing);
 }
 
 LawOutput MracDr::step(const JointMeasurement& measurement, const JointSetpoint& setpoint,
@@ -80,10 +124,13 @@ LawOutput MracDr::step(const JointMeasurement& measurement, const JointSetpoint&
                                          params_.mrac.voltage_limit_v);  // eq. (9) + rejection
   observer_.record_command(output.voltage_v);
 
-  const double sliding_error =
-      adaptation_.sliding_error(Eigen::Vector2d{error(0), filtered_velocity_error_deg_s_});
-  adaptation_.adapt(sliding_error, Eigen::Vector3d{x(0), filtered_velocity_deg_s_, r}, dt_s,
-                    output.saturated);  // eq. (12) on filtered velocities
+  dead_zone_.observe(measurement.position_deg);
+  const double sliding_error = dead_zone_.apply(
+      adaptation_.sliding_error(Eigen::Vector2d{error(0), filtered_velocity_error_deg_s_}));
+  if (params_.dead_zone_sigmas <= 0.0 || sliding_error != 0.0) {
+    adaptation_.adapt(sliding_error, Eigen::Vector3d{x(0), filtered_velocity_deg_s_, r}, dt_s,
+                      output.saturated);  // eq. (12) on filtered velocities
+  }
 
   const AdaptiveGains gains = adaptation_.gains();
   diagnostics_ = {.k1 = gains.k1_v_per_deg,
@@ -99,6 +146,7 @@ LawOutput MracDr::step(const JointMeasurement& measurement, const JointSetpoint&
 void MracDr::reset() noexcept {
   adaptation_.reset();
   observer_.reset();
+  dead_zone_.reset();
   started_ = false;
   diagnostics_ = {};
 }

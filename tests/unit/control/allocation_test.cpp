@@ -87,9 +87,22 @@ TEST(AllocationCounter, SeesNewAndMalloc) {
             1);
 }
 
+// mrac_dr with every robust modification on (issue 13).
+LawParams robust_params() {
+  LawParams p = testing::joint2_params();
+  p.mrac_dr.mrac.adaptation.e_modification = 0.5;
+  p.mrac_dr.mrac.adaptation.gradient_normalisation = 1e-3;
+  p.mrac_dr.dead_zone_sigmas = 3.0;
+  p.mrac_dr.confidence = {.gain_stderr_deg_s2_per_v = 200.0, .damping_stderr_per_s = 2.0};
+  p.mrac_dr.confidence_box.sigmas = 4.0;
+  return p;
+}
+
 TEST(Allocation, StepResetAndDiagnosticsAllocateNothing) {
-  for (LawId id : testing::kAllLaws) {
-    auto law = JointLaw::create(id, testing::joint2_params(), 0.01);
+  for (int variant = 0; variant < 5; ++variant) {
+    const LawId id = variant < 4 ? testing::kAllLaws[variant] : LawId::kMracDr;
+    auto law =
+        JointLaw::create(id, variant < 4 ? testing::joint2_params() : robust_params(), 0.01);
     ASSERT_TRUE(law.has_value()) << law.error().message;
     testing::LtiPlant plant(5015.0, 30.6, 0.01, 0.0035);
     const testing::SineSum trajectory{{{30.0, 0.1}}};
@@ -110,7 +123,7 @@ TEST(Allocation, StepResetAndDiagnosticsAllocateNothing) {
       static_cast<void>(law->diagnostics());
     });
 
-    EXPECT_EQ(allocations, 0) << law_name(id);
+    EXPECT_EQ(allocations, 0) << law_name(id) << (variant == 4 ? " (robust)" : "");
   }
 }
 

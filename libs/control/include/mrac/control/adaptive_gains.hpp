@@ -50,9 +50,19 @@ struct AdaptationParams {
   double p12 = 0.0;
   double p22 = 0.0;
   InitialGains initial_gains = InitialGains::kNominal;
-  /// σ-modification: adds −γ·σ·(ĝ − ĝ0) to eq. (12), pulling the gains back to their initial
-  /// values ĝ0. Bounds the gains under a persistent disturbance. 0 = off.
+  /// σ-modification: adds −γ·σ·(ĝ − ĝ0) to eq. (12), pulling the gains back to the prior ĝ0
+  /// (the initial gains unless the law names another). Bounds the gains under a persistent
+  /// disturbance. 0 = off.
   double sigma_leakage = 0.0;
+  /// e-modification (Narendra and Annaswamy): adds −γ·ν·|s|·(ĝ − ĝ0), a leakage that vanishes
+  /// with the error, so it does not bias converged gains as σ does. ν [1/deg]; 0 = off.
+  double e_modification = 0.0;
+  /// Normalised gradient: the s·w term of eq. (12) is divided by m² = 1 + κ·|w|², so the step
+  /// does not grow with the regressor's size (fast motion, noise). κ [1/deg²]; 0 = off.
+  double gradient_normalisation = 0.0;
+  /// The initial gains are this × the ones `initial_gains` names: a poor start, for tests and
+  /// experiments. The prior ĝ0 of the leakage is not scaled.
+  double initial_gain_scale = 1.0;
   /// Parameter projection onto a box; nullopt = off.
   std::optional<GainBounds> projection;
   /// No adaptation while the command saturates (the error is then not the gains' fault).
@@ -67,6 +77,9 @@ class GainAdaptation {
   /// `initial` must lie within the projection box when projection is on.
   static Result<GainAdaptation> create(const AdaptationParams& params,
                                        const AdaptiveGains& initial);
+  /// The same with the leakage pulling towards `prior` instead of the initial gains.
+  static Result<GainAdaptation> create(const AdaptationParams& params,
+                                       const AdaptiveGains& initial, const AdaptiveGains& prior);
 
   /// ĝ·w [V]. Real-time: no allocation, locks or I/O.
   double command_v(const Eigen::Vector3d& regressor) const noexcept {
@@ -76,7 +89,8 @@ class GainAdaptation {
   double sliding_error(const Eigen::Vector2d& error) const noexcept {
     return params_.p12 * error(0) + params_.p22 * error(1);
   }
-  /// ĝ += −Γ·(s·w + σ·(ĝ − ĝ0))·dt_s, then projection; skipped while `saturated` if frozen.
+  /// ĝ += −Γ·(s·w/m² + (σ + ν·|s|)·(ĝ − ĝ0))·dt_s, then projection; skipped while
+  /// `saturated` if frozen.
   /// Real-time: no allocation, locks or I/O.
   void adapt(double sliding_error, const Eigen::Vector3d& regressor, double dt_s,
              bool saturated) noexcept;
@@ -92,6 +106,7 @@ class GainAdaptation {
   AdaptationParams params_{};
   Eigen::Vector3d rates_ = Eigen::Vector3d::Zero();  // diag(Γ) = [γ1 γ1 γ2]
   Eigen::Vector3d initial_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d prior_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d gains_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d lower_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d upper_ = Eigen::Vector3d::Zero();

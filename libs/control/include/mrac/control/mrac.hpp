@@ -16,7 +16,8 @@ struct MracParams {
 
 Result<void> validate(const MracParams& params);
 
-/// ideal_gains() of the nominal model, or zero, as `params.adaptation.initial_gains` says.
+/// ideal_gains() of the nominal model × `initial_gain_scale`, or zero, as
+/// `params.adaptation.initial_gains` says.
 AdaptiveGains initial_gains(const MracParams& params) noexcept;
 
 /// u = k̂·x + φ̂·r with x = [θ, θ̇] and r from the inverse reference model; the gains adapt with

@@ -5,8 +5,10 @@
 #include <optional>
 
 #include "mrac/common/error.hpp"
+#include "mrac/control/confidence_bounds.hpp"
 #include "mrac/control/disturbance_observer.hpp"
 #include "mrac/control/mrac.hpp"
+#include "mrac/control/noise_dead_zone.hpp"
 #include "mrac/control/types.hpp"
 
 namespace mrac::control {
@@ -26,14 +28,28 @@ struct MracDrParams {
   double disturbance_limit_v = 0.0;          ///< clamp on the compensation [V]; 0 = observer off
   /// Time constant of the low-pass on the velocity signals that drive the adaptation.
   double adaptation_filter_time_constant_s = 0.0;
+  /// Dead zone on s of this many standard deviations of the s that the measured position
+  /// noise alone gives (NoiseDeadZone); 0 = off.
+  double dead_zone_sigmas = 0.0;
+  /// Projection onto the box of ideal gains that `confidence` leaves plausible
+  /// (confidence_bounds()), in place of `mrac.adaptation.projection`, when both standard errors
+  /// are known; `confidence_box.sigmas` = 0 = off.
+  ConfidenceBoxParams confidence_box{.sigmas = 0.0, .min_relative_width = 0.25};
 };
+
+/// The projection box mrac_dr uses: from the confidence when it is on and known, else the
+/// configured one (nullopt = no projection).
+std::optional<GainBounds> effective_projection(const MracDrParams& params) noexcept;
 
 Result<void> validate(const MracDrParams& params);
 
 /// u = k̂·x + φ̂·r − d̂/K0, with d̂ from DisturbanceObserver. The gains adapt by eq. (12), but
 /// the velocity error e2 and the velocity in the regressor are low-pass filtered first: the
 /// Δcounts/period velocity's quantisation noise, present in both s and w, would otherwise bias
-/// k̂2 (E[s·θ̇] contains p22·σv²).
+/// k̂2 (E[s·θ̇] contains p22·σv²). Optional robust modifications (docs/mrac_dr.md): σ- and
+/// e-modification towards the nominal model's gains, a normalised gradient, a dead zone from
+/// the measured noise, projection from the model's confidence. Initial gains outside a
+/// confidence box start on its boundary.
 class MracDr {
  public:
   static Result<MracDr> create(const MracDrParams& params, double period_s);
@@ -51,17 +67,19 @@ class MracDr {
  private:
   MracDr(const MracDrParams& params, const ReferenceModel& reference,
          const GainAdaptation& adaptation, const DisturbanceObserver& observer,
-         double filter_smoothing)
+         const NoiseDeadZone& dead_zone, double filter_smoothing)
       : params_(params),
         reference_(reference),
         adaptation_(adaptation),
         observer_(observer),
+        dead_zone_(dead_zone),
         filter_smoothing_(filter_smoothing) {}
 
   MracDrParams params_;
   ReferenceModel reference_;
   GainAdaptation adaptation_;
   DisturbanceObserver observer_;
+  NoiseDeadZone dead_zone_;
   double filter_smoothing_;  // 1 − exp(−T/τ), 1 when unfiltered
   double filtered_velocity_deg_s_ = 0.0;
   double filtered_velocity_error_deg_s_ = 0.0;
