@@ -20,9 +20,17 @@ bool confidence_projection_on(const MracDrParams& params) noexcept {
 
 }  // namespace
 
+MracParams adapted_model(const MracDrParams& params) noexcept {
+  MracParams mrac = params.mrac;
+  if (params.disturbance_limit_v > 0.0) {
+    mrac.nominal.gravity_stiffness_per_s2 = 0.0;
+  }
+  return mrac;
+}
+
 Result<void> validate(const MracDrParams& params) {
   // A confidence box replaces the configured one, and the start is moved into it.
-  MracParams mrac = params.mrac;
+  MracParams mrac = adapted_model(params);
   if (confidence_projection_on(params)) {
     mrac.adaptation.projection = std::nullopt;
   }
@@ -48,7 +56,7 @@ Result<void> validate(const MracDrParams& params) {
 std::optional<GainBounds> effective_projection(const MracDrParams& params) noexcept {
   const NominalModelConfidence& confidence = params.confidence;
   if (confidence_projection_on(params)) {
-    return confidence_bounds(params.mrac.nominal, *confidence.gain_stderr_deg_s2_per_v,
+    return confidence_bounds(adapted_model(params).nominal, *confidence.gain_stderr_deg_s2_per_v,
                              *confidence.damping_stderr_per_s, params.mrac.reference_model,
                              params.confidence_box);
   }
@@ -65,7 +73,8 @@ Result<MracDr> MracDr::create(const MracDrParams& params, double period_s) {
   }
   AdaptationParams adaptation_params = params.mrac.adaptation;
   adaptation_params.projection = effective_projection(params);
-  AdaptiveGains start = initial_gains(params.mrac);
+  const MracParams model = adapted_model(params);
+  AdaptiveGains start = initial_gains(model);
   if (const auto& box = adaptation_params.projection) {
     start.k1_v_per_deg = std::clamp(start.k1_v_per_deg, box->min.k1_v_per_deg, box->max.k1_v_per_deg);
     start.k2_v_s_per_deg =
@@ -74,8 +83,8 @@ Result<MracDr> MracDr::create(const MracDrParams& params, double period_s) {
   }
   // The leakage pulls towards the nominal model's gains, not towards a poor start.
   const AdaptiveGains prior =
-      ideal_gains(params.mrac.nominal, params.mrac.reference_model.natural_frequency_rad_s,
-                  params.mrac.reference_model.damping_ratio);
+      ideal_gains(model.nominal, model.reference_model.natural_frequency_rad_s,
+                  model.reference_model.damping_ratio);
   auto adaptation = GainAdaptation::create(adaptation_params, start, prior);
   if (!adaptation) {
     return std::unexpected(adaptation.error());

@@ -37,6 +37,13 @@ struct MracDrParams {
   ConfidenceBoxParams confidence_box{.sigmas = 0.0, .min_relative_width = 0.25};
 };
 
+/// The model whose ideal gains mrac_dr starts from (×initial_gain_scale) and leaks towards:
+/// `mrac` itself, but without the gravity stiffness g_s while the observer is on, because the
+/// observer's d̂ already holds gravity (d = θ̈ + a0·θ̇ − K0·u), so within its bandwidth the
+/// joint looks like θ̈ = −a0·θ̇ + K0·u. Counting g_s twice left a steady amplitude error of
+/// g_s/(ωn² + g_s) (9% on joint 2) that the slow adaptation had to remove.
+MracParams adapted_model(const MracDrParams& params) noexcept;
+
 /// The projection box mrac_dr uses: from the confidence when it is on and known, else the
 /// configured one (nullopt = no projection).
 std::optional<GainBounds> effective_projection(const MracDrParams& params) noexcept;
