@@ -26,7 +26,7 @@ endif()
 # Folders follow the data flow (see docs/architecture.md); each one is one idea.
 set(MRAC_SUBDIRS
   idl
-  libs/common libs/control libs/sim libs/can libs/drive libs/config libs/experiment libs/rt libs/dds
+  libs/common libs/control libs/sim libs/ident libs/can libs/drive libs/config libs/experiment libs/rt libs/dds
   libs/planning libs/safety libs/gateway libs/launch
   services
   tests

@@ -1,6 +1,8 @@
 # One simulated run of the paper's experiment (issue 3): a control law on the simulated arm,
-# quantised exactly as the distributed system's wire. Pure: no files, no clocks, no logging.
+# quantised exactly as the distributed system's wire; and the in-process commissioning of the
+# simulated arm (issue 13). Pure: no files, no clocks, no logging.
 # The target is mrac_experiment_core because mrac_experiment is the executable.
 mrac_add_library(experiment_core
   SOURCES src/run_loop.cpp src/run_summary.cpp src/run_format.cpp src/zn_tuning.cpp
-  DEPS mrac_control mrac_sim)
+          src/commissioning.cpp
+  DEPS mrac_control mrac_sim mrac_ident)

@@ -1,0 +1,59 @@
+#pragma once
+/// Commissioning of the simulated arm in one process (issue 13, docs/commissioning.md): each
+/// joint is excited within its bounds by ident::JointCommissioner (the same code that
+/// mrac-commission runs live over DDS) on a sim::Arm sampled and quantised like the wire
+/// (whole encoder counts, whole-millivolt commands), and its model is fitted.
+///
+/// How to call it (e.g. once per random arm of a Monte-Carlo):
+///   sim::ArmModel arm = ...;                      // config::load_arm_model_file() or random
+///   experiment::CommissioningSpec spec;           // defaults: ±2 V, ±10°, 60°/s, 20 s, seed 1
+///   spec.seed = plant_seed;                       // the excitation's random sequence
+///   Result<experiment::ArmModels> models = experiment::commission_in_process(arm, spec);
+///   if (!models) { /* models.error().message says which joint and why */ }
+///   JointLawParams laws = experiment::with_commissioned_nominal(base_laws, *models);
+///   // (*models)[j].model.gain_deg_s2_per_v.value / .standard_error, damping_per_s, ...
+/// The arm's own sensor-noise seed is arm.seed. Pure: no files, clocks or logging; a 4-joint
+/// run of 20 s simulated takes well under a second.
+#include <array>
+#include <cstdint>
+
+#include "mrac/common/error.hpp"
+#include "mrac/experiment/run_loop.hpp"
+#include "mrac/ident/joint_commissioner.hpp"
+#include "mrac/sim/arm_model.hpp"
+
+namespace mrac::experiment {
+
+struct CommissioningSpec {
+  ident::ExcitationBounds bounds;  ///< the same for every joint
+  double control_period_s = 0.01;
+  double excitation_s = 20.0;  ///< per joint
+  /// true: one joint at a time, the others held at their start pose; false: all at once
+  /// (each with its own random sequence).
+  bool sequential = true;
+  double settle_s = 0.5;  ///< hold before the first and after the last excitation
+  std::uint64_t seed = 1;
+  /// The estimator's settings; its period_s is set to control_period_s.
+  ident::EstimatorParams estimator;
+};
+
+using ArmModels = std::array<ident::JointModel, kJointCount>;
+
+/// The per-joint parameters commission_in_process() gives each JointCommissioner (joint_index
+/// 0-3), shared with the live mrac-commission so that both excite alike.
+ident::JointCommissioningParams joint_commissioning_params(const CommissioningSpec& spec,
+                                                           int joint_index);
+
+/// The whole run's length [s]: settle, the excitation(s), settle.
+double commissioning_duration_s(const CommissioningSpec& spec) noexcept;
+
+/// Commissions every joint of a fresh arm built from `arm` (at rest at its initial pose, brakes
+/// released). Errors: an invalid spec, a bound that would be crossed (the arm is then left at
+/// 0 V; the message names the joint, the bound and the time), or a fit that failed.
+Result<ArmModels> commission_in_process(const sim::ArmModel& arm, const CommissioningSpec& spec);
+
+/// `laws` with each joint's nominal model (the paper's MRAC initial gains and mrac_dr's
+/// nominal model) replaced by the commissioned K, a and g_s.
+JointLawParams with_commissioned_nominal(JointLawParams laws, const ArmModels& models);
+
+}  // namespace mrac::experiment

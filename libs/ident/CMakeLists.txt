@@ -1,0 +1,6 @@
+# Joint identification for commissioning (issue 13): the bounded excitation generator and the
+# least-squares estimator of each joint's model. Pure: Eigen and mrac_common only, no I/O, no
+# clock (time comes in as an argument), no allocation in the per-cycle calls.
+mrac_add_library(ident
+  SOURCES src/excitation.cpp src/joint_estimator.cpp src/joint_commissioner.cpp
+  DEPS mrac_common Eigen3::Eigen)

@@ -1,0 +1,55 @@
+#pragma once
+/// One joint's commissioning: the bounded excitation and the record of what it did, then the
+/// model fitted to that record. The same class runs in process (libs/experiment
+/// commission_in_process()) and live over DDS (services/commission): the caller calls step()
+/// once per control cycle with the cycle's time and measured position, applies the returned
+/// command, and stops with 0 V on an abort status.
+#include <cstddef>
+#include <vector>
+
+#include "mrac/common/error.hpp"
+#include "mrac/ident/excitation.hpp"
+#include "mrac/ident/joint_estimator.hpp"
+
+namespace mrac::ident {
+
+struct JointCommissioningParams {
+  ExcitationParams excitation;
+  EstimatorParams estimator;  ///< its period_s is the control period of step()
+};
+
+/// The identified model of one joint and how it was excited.
+struct JointModel {
+  int joint_id = 0;  ///< 1-4
+  JointModelEstimate model;
+  ExcitationSummary excitation;
+  ExcitationParams excitation_params;
+};
+
+class JointCommissioner {
+ public:
+  /// Validates `params` and allocates the record (the excitation's duration at the period).
+  static Result<JointCommissioner> create(int joint_id, const JointCommissioningParams& params);
+
+  /// One control cycle: the command to apply [V] (whole millivolts, within the budget) and the
+  /// status; while exciting, the position and command are recorded.
+  /// Real-time: no allocation, locks or I/O.
+  ExcitationOutput step(double time_s, double position_deg) noexcept;
+  /// True once the excitation window is over.
+  bool finished(double time_s) const noexcept { return generator_.finished(time_s); }
+  /// Fits the model to the record (set-up code: allocates). Errors name the joint.
+  Result<JointModel> estimate() const;
+  int joint_id() const noexcept { return joint_id_; }
+  std::size_t recorded() const noexcept { return position_deg_.size(); }
+
+ private:
+  JointCommissioner(int joint_id, const JointCommissioningParams& params);
+
+  int joint_id_;
+  JointCommissioningParams params_;
+  ExcitationGenerator generator_;
+  std::vector<double> position_deg_;
+  std::vector<double> voltage_v_;
+};
+
+}  // namespace mrac::ident

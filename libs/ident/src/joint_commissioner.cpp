@@ -1,0 +1,50 @@
+#include "mrac/ident/joint_commissioner.hpp"
+
+#include <cmath>
+#include <string>
+
+namespace mrac::ident {
+
+Result<JointCommissioner> JointCommissioner::create(int joint_id,
+                                                    const JointCommissioningParams& params) {
+  const std::string joint = "joint " + std::to_string(joint_id);
+  if (auto ok = validate(params.excitation); !ok) {
+    return prefix(ok.error(), joint + ": excitation");
+  }
+  if (auto ok = validate(params.estimator); !ok) {
+    return prefix(ok.error(), joint + ": estimator");
+  }
+  return JointCommissioner(joint_id, params);
+}
+
+JointCommissioner::JointCommissioner(int joint_id, const JointCommissioningParams& params)
+    : joint_id_(joint_id), params_(params), generator_(params.excitation) {
+  const auto capacity = static_cast<std::size_t>(
+      std::ceil(params.excitation.duration_s / params.estimator.period_s)) + 2;
+  position_deg_.reserve(capacity);
+  voltage_v_.reserve(capacity);
+}
+
+ExcitationOutput JointCommissioner::step(double time_s, double position_deg) noexcept {
+  ExcitationOutput out = generator_.step(time_s, position_deg);
+  out.voltage_v = std::round(out.voltage_v * 1000.0) / 1000.0;  // the wire's resolution
+  if (out.status == ExcitationStatus::kExciting &&
+      position_deg_.size() < position_deg_.capacity()) {
+    position_deg_.push_back(position_deg);  // within the reserved capacity: no allocation
+    voltage_v_.push_back(out.voltage_v);
+  }
+  return out;
+}
+
+Result<JointModel> JointCommissioner::estimate() const {
+  auto model = estimate_joint_model(position_deg_, voltage_v_, params_.estimator);
+  if (!model) {
+    return prefix(model.error(), "joint " + std::to_string(joint_id_));
+  }
+  return JointModel{.joint_id = joint_id_,
+                    .model = *model,
+                    .excitation = generator_.summary(),
+                    .excitation_params = params_.excitation};
+}
+
+}  // namespace mrac::ident
