@@ -6,6 +6,7 @@
 //                   [--robot deploy/robots/arm4.yaml] [--control deploy/control/paper.yaml]
 //                   [--root R] [--no-figures]
 #include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -22,6 +23,8 @@
 #include "mrac/service/guarded_main.hpp"
 #include "mrac/service/options.hpp"
 #include "mrac/service/paths.hpp"
+#include "adaptation_scenarios.hpp"
+#include "montecarlo.hpp"
 #include "mrac/sim/nominal_joint_model.hpp"
 #include "rms_table.hpp"
 #include "scenario.hpp"
@@ -41,6 +44,9 @@ struct Options {
   std::string control = "deploy/control/paper.yaml";
   std::string root;
   bool no_figures = false;
+  int plants = 50;          // montecarlo
+  std::uint64_t seed = 1;   // montecarlo
+  unsigned threads = 0;     // adaptation scenarios and montecarlo; 0 = every core
 };
 
 constexpr const char* kPidZn = "pid_zn";
@@ -127,26 +133,22 @@ Result<JointLawParams> zn_laws(const sim::ArmModel& arm, JointLawParams laws,
   test.control_period_s = scenario.control_period_s;
   std::printf("pid_zn: Ziegler-Nichols ultimate-gain experiment on this plant at %g Hz\n",
               1.0 / scenario.control_period_s);
+  auto tuning = zn_tuned_laws(arm, laws, test);
+  if (!tuning) {
+    return std::unexpected(tuning.error());
+  }
   std::printf("  joint  Ku [V/deg]  Tu [s]   Kp [V/deg]  Ki [V/(deg s)]  Kd [V s/deg]\n");
-  for (int j = 0; j < kJointCount; ++j) {
-    const auto i = static_cast<std::size_t>(j);
-    const UltimateGain ult = find_ultimate_gain(arm, j, test);
-    if (!ult.found) {
-      return fail("pid_zn: joint " + std::to_string(j + 1) +
-                  ": no sustained oscillation found in the gain range");
-    }
-    const control::PidGains gains = control::ziegler_nichols(ult.ku_v_per_deg, ult.tu_s);
-    context.zn_ku_v_per_deg[i] = ult.ku_v_per_deg;
-    context.zn_tu_s[i] = ult.tu_s;
-    laws[i].pid.gains = gains;
-    laws[i].pid.derivative_filter_time_constant_s =
-        std::max(ult.tu_s / 8.0 / 10.0, scenario.control_period_s);
-    std::printf("  %5d  %10.4f  %6.3f   %10.4f  %14.4f  %12.5f\n", j + 1, ult.ku_v_per_deg,
-                ult.tu_s, gains.kp_v_per_deg, gains.ki_v_per_deg_s, gains.kd_v_s_per_deg);
+  for (std::size_t i = 0; i < kJointCount; ++i) {
+    const control::PidGains& gains = tuning->laws[i].pid.gains;
+    context.zn_ku_v_per_deg[i] = tuning->ku_v_per_deg[i];
+    context.zn_tu_s[i] = tuning->tu_s[i];
+    std::printf("  %5zu  %10.4f  %6.3f   %10.4f  %14.4f  %12.5f\n", i + 1,
+                tuning->ku_v_per_deg[i], tuning->tu_s[i], gains.kp_v_per_deg,
+                gains.ki_v_per_deg_s, gains.kd_v_s_per_deg);
   }
   context.has_zn = true;
   std::printf("\n");
-  return laws;
+  return tuning->laws;
 }
 
 /// mrac_dr's nominal model (the control YAML's datasheet estimate) against the plant's own
@@ -201,7 +203,52 @@ void plot(const fs::path& root, const fs::path& out_dir, const Scenario& scenari
   }
 }
 
+/// The issue 13 scenarios (adapt_*, montecarlo), which have their own runs and output.
+int run_issue13_scenario(const Options& options) {
+  auto root = service::project_root(options.root);
+  if (!root) {
+    std::fprintf(stderr, "mrac-experiment: %s\n", root.error().message.c_str());
+    return 2;
+  }
+  auto arm = config::load_arm_model_file(service::resolve(*root, options.robot).string());
+  auto laws = load_laws(service::resolve(*root, options.control));
+  if (!arm || !laws) {
+    std::fprintf(stderr, "mrac-experiment: %s\n",
+                 (!arm ? arm.error() : laws.error()).message.c_str());
+    return 1;
+  }
+  std::error_code ec;
+  fs::create_directories(options.out_dir, ec);
+  if (ec) {
+    std::fprintf(stderr, "mrac-experiment: cannot create %s: %s\n", options.out_dir.c_str(),
+                 ec.message().c_str());
+    return 1;
+  }
+  if (options.scenario == "montecarlo") {
+    return run_montecarlo({.arm = *arm,
+                           .laws = *laws,
+                           .plants = options.plants,
+                           .seed = options.seed,
+                           .out_dir = options.out_dir,
+                           .root = *root,
+                           .json_path = options.json_path,
+                           .figures = !options.no_figures,
+                           .threads = options.threads});
+  }
+  print_nominal_errors(*arm, *laws);
+  return run_adaptation_scenario(options.scenario, {.arm = *arm,
+                                                    .laws = *laws,
+                                                    .out_dir = options.out_dir,
+                                                    .root = *root,
+                                                    .json_path = options.json_path,
+                                                    .figures = !options.no_figures,
+                                                    .threads = options.threads});
+}
+
 int run_experiment(const Options& options) {
+  if (is_adaptation_scenario(options.scenario) || options.scenario == "montecarlo") {
+    return run_issue13_scenario(options);
+  }
   const auto scenario = find_scenario(options.scenario);
   if (!scenario) {
     std::fprintf(stderr, "mrac-experiment: unknown scenario '%s' (paper, payload, rate1k)\n",
@@ -329,8 +376,16 @@ int run_experiment(const Options& options) {
 int run(int argc, char** argv) {
   CLI::App app{"mrac-experiment: every control law on the simulated arm, beside the paper"};
   Options options;
-  app.add_option("--scenario", options.scenario, "paper, payload (+0.5 kg at 20 s) or rate1k")
-      ->check(CLI::IsMember({"paper", "payload", "rate1k"}));
+  app.add_option("--scenario", options.scenario,
+                 "paper, payload (+0.5 kg at 20 s), rate1k, adapt_start, adapt_noise, "
+                 "adapt_payload or montecarlo")
+      ->check(CLI::IsMember(
+          {"paper", "payload", "rate1k", "adapt_start", "adapt_noise", "adapt_payload", "montecarlo"}));
+  app.add_option("--plants", options.plants, "montecarlo: number of random arms")
+      ->check(CLI::Range(1, 100000));
+  app.add_option("--seed", options.seed, "montecarlo: seed of the random arms");
+  app.add_option("--threads", options.threads,
+                 "adapt_* and montecarlo: worker threads (0 = every core)");
   app.add_option("--out", options.out_dir, "Folder for the CSV files and figures");
   app.add_option("--json", options.json_path,
                  "Write the RMS summary as JSON here (default: OUT/<scenario>_summary.json)");

@@ -1,6 +1,8 @@
 #include "mrac/experiment/zn_tuning.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "mrac/experiment/run_loop.hpp"
@@ -116,6 +118,26 @@ UltimateGain find_ultimate_gain(const sim::ArmModel& model, int joint_index,
   out.tu_s = m.period_s;
   out.amplitude_deg = m.amplitude_deg;
   return out;
+}
+
+Result<ZnTuning> zn_tuned_laws(const sim::ArmModel& model, JointLawParams laws,
+                               const OscillationTest& test) {
+  ZnTuning tuning;
+  for (int j = 0; j < kJointCount; ++j) {
+    const auto i = static_cast<std::size_t>(j);
+    const UltimateGain ult = find_ultimate_gain(model, j, test);
+    if (!ult.found) {
+      return fail("pid_zn: joint " + std::to_string(j + 1) +
+                  ": no sustained oscillation found in the gain range");
+    }
+    tuning.ku_v_per_deg[i] = ult.ku_v_per_deg;
+    tuning.tu_s[i] = ult.tu_s;
+    laws[i].pid.gains = control::ziegler_nichols(ult.ku_v_per_deg, ult.tu_s);
+    laws[i].pid.derivative_filter_time_constant_s =
+        std::max(ult.tu_s / 8.0 / 10.0, test.control_period_s);
+  }
+  tuning.laws = laws;
+  return tuning;
 }
 
 }  // namespace mrac::experiment

@@ -1,0 +1,31 @@
+#pragma once
+// mrac-experiment --scenario montecarlo --plants N --seed S (issue 13, items 3 and 4): random
+// arms around the calibrated arm; on each, at both speeds, mrac_dr from the arm's commissioned
+// model, pid_zn tuned on that arm, tde_ntsm and mrac with Table 1's gains. Prints the per
+// law/speed/joint median, p90 and max RMS and the diverged count, checks the targets, writes
+// the JSON and a box plot.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+#include "mrac/experiment/run_loop.hpp"
+#include "mrac/sim/arm_model.hpp"
+
+namespace mrac::experiment {
+
+struct MonteCarloInput {
+  sim::ArmModel arm;    ///< the calibrated arm the plants are drawn around
+  JointLawParams laws;  ///< the control YAML's
+  int plants = 50;
+  std::uint64_t seed = 1;
+  std::filesystem::path out_dir;
+  std::filesystem::path root;  ///< for tools/plot_montecarlo.py
+  std::string json_path;       ///< "" = OUT/montecarlo_summary.json
+  bool figures = true;
+  unsigned threads = 0;        ///< 0 = every core
+};
+
+/// Returns the process exit code (0 also when a target is missed: that is a result).
+int run_montecarlo(const MonteCarloInput& input);
+
+}  // namespace mrac::experiment
