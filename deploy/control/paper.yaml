@@ -66,6 +66,15 @@ joints:
       disturbance_bandwidth_rad_s: 100.0
       disturbance_limit_v: 3.0
       adaptation_filter_time_constant_s: 0.02
+      # Robust adaptation (issue 13, docs/mrac_dr.md), 0 = off; measured on and off in
+      # docs/experiment.md (mrac-experiment --scenario adapt_start|adapt_noise|adapt_payload).
+      e_modification: 0.0             # nu [1/deg]: leakage nu*|s| towards the nominal gains
+      gradient_normalisation: 0.0     # kappa [1/deg^2]: eq. (12) divided by 1 + kappa*|w|^2
+      dead_zone_sigmas: 0.0           # dead zone on s, in sigmas of the measured noise's s
+      # Projection from the commissioned model's standard errors (nominal_gain_stderr_deg_s2_per_v
+      # and nominal_damping_stderr_per_s, written by mrac-commission) instead of the box above;
+      # without them the box above is used.
+      projection_confidence_sigmas: 4.0
 
   # ---------------------------------------------------------------- joint 2 (pitch, RE 35)
   - nominal_gain_deg_s2_per_v: 7791.6
@@ -111,6 +120,10 @@ joints:
       disturbance_bandwidth_rad_s: 150.0
       disturbance_limit_v: 3.0
       adaptation_filter_time_constant_s: 0.02
+      e_modification: 0.0
+      gradient_normalisation: 0.0
+      dead_zone_sigmas: 0.0
+      projection_confidence_sigmas: 4.0
 
   # ---------------------------------------------------------------- joint 3 (pitch, RE 30)
   - nominal_gain_deg_s2_per_v: 13694.0
@@ -156,6 +169,10 @@ joints:
       disturbance_bandwidth_rad_s: 150.0
       disturbance_limit_v: 3.0
       adaptation_filter_time_constant_s: 0.02
+      e_modification: 0.0
+      gradient_normalisation: 0.0
+      dead_zone_sigmas: 0.0
+      projection_confidence_sigmas: 4.0
 
   # ---------------------------------------------------------------- joint 4 (pitch, RE 25)
   - nominal_gain_deg_s2_per_v: 31875.4
@@ -201,3 +218,7 @@ joints:
       disturbance_bandwidth_rad_s: 150.0
       disturbance_limit_v: 3.0
       adaptation_filter_time_constant_s: 0.02
+      e_modification: 0.0
+      gradient_normalisation: 0.0
+      dead_zone_sigmas: 0.0
+      projection_confidence_sigmas: 4.0

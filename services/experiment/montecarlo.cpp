@@ -16,6 +16,7 @@
 #include "mrac/control/mrac_dr.hpp"
 #include "mrac/experiment/commissioning.hpp"
 #include "mrac/experiment/zn_tuning.hpp"
+#include "mrac/sim/arm_dynamics.hpp"
 #include "mrac/sim/nominal_joint_model.hpp"
 #include "parallel.hpp"
 #include "random_arm.hpp"
@@ -59,6 +60,11 @@ struct PlantResult {
   std::string commissioning_error;
   JointValues gain{}, gain_stderr{}, damping{}, damping_stderr{}, gravity{};
   JointValues true_gain{}, true_damping{};
+  /// Per joint: the largest gravity torque along the trajectory (payload step included) over
+  /// the motor's largest torque (current limit, or stall at full voltage); > 1: no law can hold
+  /// the arm there.
+  JointValues gravity_load{};
+  bool feasible = true;
   bool zn_ok = false;
   std::string zn_error;
   JointValues zn_ku{}, zn_tu{};
@@ -124,6 +130,27 @@ LawRun run_law(const sim::ArmModel& arm, const JointLawParams& laws, control::La
   return out;
 }
 
+// The trajectory moves every joint in phase, q = x·[30°, 30°, 30°, 30°] with x in [−1, 1].
+JointValues gravity_load(const sim::ArmModel& arm, double payload_kg) {
+  const sim::ArmDynamics dynamics(arm, payload_kg);
+  JointValues worst{};
+  for (int k = -20; k <= 20; ++k) {
+    const sim::JointVector q =
+        sim::JointVector::Constant(k / 20.0 * 30.0 * std::numbers::pi / 180.0);
+    const sim::JointVector g = dynamics.gravity_torque(q);
+    for (std::size_t j = 0; j < kJointCount; ++j) {
+      worst[j] = std::max(worst[j], std::abs(g(static_cast<int>(j))));
+    }
+  }
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    const sim::JointParameters& joint = arm.joints[j];
+    const double current_a = std::min(
+        joint.current_limit_a, arm.driver_gain_v_per_v * arm.command_limit_v / joint.resistance_ohm);
+    worst[j] /= current_a * joint.torque_constant_nm_per_a * joint.gear_ratio * arm.gear_efficiency;
+  }
+  return worst;
+}
+
 PlantResult run_plant(const MonteCarloInput& input, int index) {
   PlantResult plant;
   plant.index = index;
@@ -132,6 +159,11 @@ PlantResult run_plant(const MonteCarloInput& input, int index) {
   sim::JointVector q0;
   for (std::size_t j = 0; j < kJointCount; ++j) {
     q0(static_cast<int>(j)) = arm.joints[j].initial_position_deg * std::numbers::pi / 180.0;
+  }
+  plant.gravity_load =
+      gravity_load(arm, arm.payload_kg + (plant.draw.payload_step ? 0.5 : 0.0));
+  for (double load : plant.gravity_load) {
+    plant.feasible = plant.feasible && load <= 1.0;
   }
   for (std::size_t j = 0; j < kJointCount; ++j) {  // reported only; no law reads it
     const sim::NominalJointModel truth = sim::nominal_joint_model(arm, static_cast<int>(j), q0);
@@ -182,13 +214,14 @@ struct Stats {
   int runs = 0;
 };
 
-Stats stats(const std::vector<PlantResult>& plants, std::size_t law, std::size_t speed) {
+Stats stats(const std::vector<PlantResult>& plants, std::size_t law, std::size_t speed,
+            bool feasible_only = false) {
   Stats out;
   for (std::size_t j = 0; j < kJointCount; ++j) {
     std::vector<double> rms;
     for (const PlantResult& p : plants) {
       const LawRun& r = p.runs[law][speed];
-      if (r.ran) {
+      if (r.ran && (p.feasible || !feasible_only)) {
         // A diverged run's RMS may be huge or NaN; it enters as +inf so it sorts last.
         rms.push_back(std::isfinite(r.rms_deg[j]) ? r.rms_deg[j] : INFINITY);
       }
@@ -199,8 +232,9 @@ Stats stats(const std::vector<PlantResult>& plants, std::size_t law, std::size_t
   }
   for (const PlantResult& p : plants) {
     const LawRun& r = p.runs[law][speed];
-    out.runs += r.ran ? 1 : 0;
-    out.diverged += r.ran && r.diverged ? 1 : 0;
+    const bool counted = r.ran && (p.feasible || !feasible_only);
+    out.runs += counted ? 1 : 0;
+    out.diverged += counted && r.diverged ? 1 : 0;
   }
   return out;
 }
@@ -229,6 +263,8 @@ std::string plant_json(const PlantResult& p) {
   }
   json += ", \"true_linearised\": {\"gain_deg_s2_per_v\": " + json_values(p.true_gain) +
           ", \"damping_per_s\": " + json_values(p.true_damping) + "}";
+  json += ", \"gravity_load\": " + json_values(p.gravity_load) + ", \"feasible\": " +
+          (p.feasible ? "true" : "false");
   json += ", \"zn\": {\"ku_v_per_deg\": " + json_values(p.zn_ku) + ", \"tu_s\": " +
           json_values(p.zn_tu) + ", \"error\": " + text_of(p.zn_error) + "}, \"runs\": {";
   for (std::size_t l = 0; l < kLawCount; ++l) {
@@ -257,7 +293,8 @@ std::size_t law_index(const char* name) {
 
 /// The arms that break target 1 on one joint and speed: mrac_dr's RMS above the better of
 /// pid_zn and tde_ntsm, worst ratio first, with what was drawn for that joint.
-void print_breakers(const std::vector<PlantResult>& plants, std::size_t speed, std::size_t j) {
+void print_breakers(const std::vector<PlantResult>& plants, std::size_t speed, std::size_t j,
+                    bool feasible_only) {
   struct Breaker {
     double ratio;
     const PlantResult* plant;
@@ -268,6 +305,9 @@ void print_breakers(const std::vector<PlantResult>& plants, std::size_t speed, s
   const std::size_t tde = law_index("tde_ntsm");
   for (const PlantResult& p : plants) {
     const LawRun& r = p.runs[dr][speed];
+    if (feasible_only && !p.feasible) {
+      continue;
+    }
     double best = INFINITY;
     for (std::size_t other : {zn, tde}) {
       if (p.runs[other][speed].ran) {
@@ -284,15 +324,89 @@ void print_breakers(const std::vector<PlantResult>& plants, std::size_t speed, s
               breakers.size());
   for (std::size_t k = 0; k < std::min<std::size_t>(breakers.size(), 4); ++k) {
     const PlantResult& p = *breakers[k].plant;
-    const double k_error =
-        p.commissioned ? 100.0 * (p.gain[j] / p.true_gain[j] - 1.0) : std::nan("");
+    std::array<char, 64> k_error{};
+    if (p.commissioned) {
+      std::snprintf(k_error.data(), k_error.size(), "commissioned K %+.0f%% of the true K",
+                    100.0 * (p.gain[j] / p.true_gain[j] - 1.0));
+    } else {
+      std::snprintf(k_error.data(), k_error.size(), "not commissioned (datasheet model)");
+    }
     std::printf(
         "        arm %3d: x%.1f; K x%.2f, mass x%.2f, inertia x%.2f, friction x%.2f, dead time "
-        "x%.2f, noise %.3f deg, payload %.2f kg%s; commissioned K %+.0f%% of the true K\n",
+        "x%.2f, noise %.3f deg, payload %.2f kg%s; gravity load %.2f; %s\n",
         p.index, breakers[k].ratio, p.draw.motor_gain_scale[j], p.draw.link_mass_scale[j],
         p.draw.link_inertia_scale[j], p.draw.friction_scale[j], p.draw.dead_time_scale[j],
-        p.draw.noise_deg[j], p.draw.payload_kg, p.draw.payload_step ? " + step" : "", k_error);
+        p.draw.noise_deg[j], p.draw.payload_kg, p.draw.payload_step ? " + step" : "",
+        p.gravity_load[j], k_error.data());
   }
+}
+
+/// The statistics table and item 4's targets over every arm, or only over the arms that can
+/// hold their own gravity (`feasible_only`), with the arms that break each missed target.
+void print_report(const std::vector<PlantResult>& plants, bool feasible_only) {
+  std::array<std::array<Stats, kSpeedCount>, kLawCount> table{};
+  for (std::size_t l = 0; l < kLawCount; ++l) {
+    for (std::size_t s = 0; s < kSpeedCount; ++s) {
+      table[l][s] = stats(plants, l, s, feasible_only);
+    }
+  }
+  std::printf("\nRMS tracking error [deg] over t > 2 s      joint 1  joint 2  joint 3  joint 4\n");
+  for (std::size_t s = 0; s < kSpeedCount; ++s) {
+    std::printf("%s (T = %.0f s)\n", kSpeeds[s].name, kSpeeds[s].trajectory_period_s);
+    for (std::size_t l = 0; l < kLawCount; ++l) {
+      const Stats& st = table[l][s];
+      for (const auto& [label, values] : {std::pair{"median", &st.median},
+                                          std::pair{"p90", &st.p90}, std::pair{"max", &st.max}}) {
+        std::printf("  %-9s %-7s", label == std::string("median") ? kLaws[l].name : "", label);
+        std::printf("                    ");
+        for (double v : *values) {
+          std::printf(" %8.4f", v);
+        }
+        std::printf("\n");
+      }
+      std::printf("  %-9s diverged %d of %d runs\n", "", st.diverged, st.runs);
+    }
+  }
+
+  // Item 4's targets.
+  const std::size_t dr = law_index("mrac_dr");
+  const std::size_t zn = law_index("pid_zn");
+  const std::size_t tde = law_index("tde_ntsm");
+  std::printf("\nTargets (issue 13, item 4)%s:\n", feasible_only ? ", feasible arms" : "");
+  int dr_diverged = 0;
+  for (std::size_t s = 0; s < kSpeedCount; ++s) {
+    dr_diverged += table[dr][s].diverged;
+    for (std::size_t j = 0; j < kJointCount; ++j) {
+      const double bound = std::min(table[zn][s].p90[j], table[tde][s].p90[j]);
+      const bool met = table[dr][s].p90[j] <= bound;
+      std::printf("  p90 %s joint %zu: mrac_dr %.4f <= min(pid_zn %.4f, tde_ntsm %.4f): %s\n",
+                  kSpeeds[s].name, j + 1, table[dr][s].p90[j], table[zn][s].p90[j],
+                  table[tde][s].p90[j], met ? "met" : "MISSED");
+      if (!met) {
+        print_breakers(plants, s, j, feasible_only);
+      }
+    }
+  }
+  std::printf("  diverged mrac_dr runs: %d (target 0): %s\n", dr_diverged,
+              dr_diverged == 0 ? "met" : "MISSED");
+  for (const PlantResult& p : plants) {
+    for (std::size_t s = 0; s < kSpeedCount; ++s) {
+      const LawRun& r = p.runs[dr][s];
+      if (r.ran && r.diverged && (p.feasible || !feasible_only)) {
+        std::printf("      arm %d %s: max |e| %s\n", p.index, kSpeeds[s].name,
+                    json_values(r.max_abs_error_deg).c_str());
+      }
+    }
+  }
+  for (std::size_t s = 0; s < kSpeedCount; ++s) {
+    for (std::size_t j = 0; j < kJointCount; ++j) {
+      const bool met = table[dr][s].median[j] <= 0.5 * table[zn][s].median[j];
+      std::printf("  median %s joint %zu: mrac_dr %.4f <= half of pid_zn %.4f: %s\n",
+                  kSpeeds[s].name, j + 1, table[dr][s].median[j], table[zn][s].median[j],
+                  met ? "met" : "MISSED");
+    }
+  }
+
 }
 
 }  // namespace
@@ -338,68 +452,44 @@ int run_montecarlo(const MonteCarloInput& input) {
   }
   summary += "}";
 
-  std::printf("\nRMS tracking error [deg] over t > 2 s      joint 1  joint 2  joint 3  joint 4\n");
-  for (std::size_t s = 0; s < kSpeedCount; ++s) {
-    std::printf("%s (T = %.0f s)\n", kSpeeds[s].name, kSpeeds[s].trajectory_period_s);
-    for (std::size_t l = 0; l < kLawCount; ++l) {
-      const Stats& st = table[l][s];
-      for (const auto& [label, values] : {std::pair{"median", &st.median},
-                                          std::pair{"p90", &st.p90}, std::pair{"max", &st.max}}) {
-        std::printf("  %-9s %-7s", label == std::string("median") ? kLaws[l].name : "", label);
-        std::printf("                    ");
-        for (double v : *values) {
-          std::printf(" %8.4f", v);
-        }
-        std::printf("\n");
-      }
-      std::printf("  %-9s diverged %d of %d runs\n", "", st.diverged, st.runs);
-    }
-  }
-
-  // Item 4's targets.
-  const std::size_t dr = law_index("mrac_dr");
-  const std::size_t zn = law_index("pid_zn");
-  const std::size_t tde = law_index("tde_ntsm");
-  std::printf("\nTargets (issue 13, item 4):\n");
-  int dr_diverged = 0;
-  for (std::size_t s = 0; s < kSpeedCount; ++s) {
-    dr_diverged += table[dr][s].diverged;
-    for (std::size_t j = 0; j < kJointCount; ++j) {
-      const double bound = std::min(table[zn][s].p90[j], table[tde][s].p90[j]);
-      const bool met = table[dr][s].p90[j] <= bound;
-      std::printf("  p90 %s joint %zu: mrac_dr %.4f <= min(pid_zn %.4f, tde_ntsm %.4f): %s\n",
-                  kSpeeds[s].name, j + 1, table[dr][s].p90[j], table[zn][s].p90[j],
-                  table[tde][s].p90[j], met ? "met" : "MISSED");
-      if (!met) {
-        print_breakers(plants, s, j);
-      }
-    }
-  }
-  std::printf("  diverged mrac_dr runs: %d (target 0): %s\n", dr_diverged,
-              dr_diverged == 0 ? "met" : "MISSED");
+  print_report(plants, false);
+  int feasible = 0;
   for (const PlantResult& p : plants) {
+    feasible += p.feasible ? 1 : 0;
+  }
+  std::printf(
+      "\n%d of %d arms can hold their own gravity along the trajectory (gravity torque <= the "
+      "motor's largest torque on every joint); the same over those arms only:\n",
+      feasible, input.plants);
+  for (const PlantResult& p : plants) {
+    if (!p.feasible) {
+      std::printf("  arm %d cannot: gravity load / motor torque %s\n", p.index,
+                  json_values(p.gravity_load).c_str());
+    }
+  }
+  print_report(plants, true);
+  std::string summary_feasible = "{";
+  for (std::size_t l = 0; l < kLawCount; ++l) {
+    summary_feasible += std::string(l > 0 ? ", " : "") + "\"" + kLaws[l].name + "\": {";
     for (std::size_t s = 0; s < kSpeedCount; ++s) {
-      const LawRun& r = p.runs[dr][s];
-      if (r.ran && r.diverged) {
-        std::printf("      arm %d %s: max |e| %s\n", p.index, kSpeeds[s].name,
-                    json_values(r.max_abs_error_deg).c_str());
-      }
+      const Stats st = stats(plants, l, s, true);
+      summary_feasible += std::string(s > 0 ? ", " : "") + "\"" + kSpeeds[s].name +
+                          "\": {\"median_deg\": " + json_values(st.median) + ", \"p90_deg\": " +
+                          json_values(st.p90) + ", \"max_deg\": " + json_values(st.max) +
+                          ", \"diverged\": " + std::to_string(st.diverged) + ", \"runs\": " +
+                          std::to_string(st.runs) + "}";
     }
+    summary_feasible += "}";
   }
-  for (std::size_t s = 0; s < kSpeedCount; ++s) {
-    for (std::size_t j = 0; j < kJointCount; ++j) {
-      const bool met = table[dr][s].median[j] <= 0.5 * table[zn][s].median[j];
-      std::printf("  median %s joint %zu: mrac_dr %.4f <= half of pid_zn %.4f: %s\n",
-                  kSpeeds[s].name, j + 1, table[dr][s].median[j], table[zn][s].median[j],
-                  met ? "met" : "MISSED");
-    }
-  }
+  summary_feasible += "}";
 
   std::string json = "{\"scenario\": \"montecarlo\", \"plants\": " + std::to_string(input.plants) +
                      ", \"seed\": " + std::to_string(input.seed) + ", \"summary\": " + summary +
                      ", \"mrac_dr_variant\": \"" + variant_name(kMracDrVariant) +
                      "\", \"commissioned_plants\": " + std::to_string(commissioned) +
-                     ", \"wall_time_s\": " + std::to_string(elapsed_s) + ", \"plants_detail\": [";
+                     ", \"wall_time_s\": " + std::to_string(elapsed_s) +
+                     ", \"feasible_plants\": " + std::to_string(feasible) +
+                     ", \"summary_feasible\": " + summary_feasible + ", \"plants_detail\": [";
   for (std::size_t i = 0; i < plants.size(); ++i) {
     json += (i > 0 ? ", " : "") + plant_json(plants[i]);
   }
