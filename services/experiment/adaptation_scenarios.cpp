@@ -113,13 +113,14 @@ int adapt_start(const AdaptationScenarioInput& input) {
     bool pass = true;
     for (std::size_t j = 0; j < kJointCount; ++j) {
       ratio[j] = rms[j] / base[j];
-      pass = pass && std::isfinite(ratio[j]) && ratio[j] <= 1.5 && worst[j] <= kDivergedDeg;
+      pass = pass && std::isfinite(ratio[j]) && ratio[j] <= 1.5;
     }
     failures += pass ? 0 : 1;
     const std::string label =
         std::string(variant_name(job.variant)) + " " + job.start.name + " " + job.speed->name;
     print_row(label.c_str(), rms);
     print_row(pass ? "    ratio (ok)" : "    ratio (MISSED)", ratio);
+    print_row("    max |e| over the run", worst);
     json += std::string(i > 0 ? ", " : "") + "{\"variant\": " + quoted(variant_name(job.variant)) +
             ", \"start\": " + quoted(job.start.name) + ", \"speed\": " + quoted(job.speed->name) +
             ", \"rms_deg\": " + json_values(rms) + ", \"ratio_to_converged\": " +

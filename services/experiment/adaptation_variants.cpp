@@ -43,7 +43,7 @@ JointLawParams with_variant(JointLawParams laws, AdaptationVariant variant) {
     if (variant == AdaptationVariant::kEModification || robust) {
       a.e_modification = 100.0 / a.p12;
     }
-    if (variant == AdaptationVariant::kDeadZone || robust) {
+    if (variant == AdaptationVariant::kDeadZone) {
       p.dead_zone_sigmas = 3.0;
     }
     if (variant == AdaptationVariant::kNormalised || robust) {
