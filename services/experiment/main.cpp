@@ -203,8 +203,14 @@ void plot(const fs::path& root, const fs::path& out_dir, const Scenario& scenari
   }
 }
 
-/// The issue 13 scenarios (adapt_*, montecarlo), which have their own runs and output.
-int run_issue13_scenario(const Options& options) {
+/// What every scenario reads: the repository root, the arm and the laws; the output folder is
+/// created. On failure an exit code (2: no root, 1: bad file or folder) and the message printed.
+struct Inputs {
+  fs::path root;
+  sim::ArmModel arm;
+  JointLawParams laws;
+};
+std::optional<int> load_inputs(const Options& options, Inputs& inputs) {
   auto root = service::project_root(options.root);
   if (!root) {
     std::fprintf(stderr, "mrac-experiment: %s\n", root.error().message.c_str());
@@ -224,22 +230,32 @@ int run_issue13_scenario(const Options& options) {
                  ec.message().c_str());
     return 1;
   }
+  inputs = {*root, *arm, *laws};
+  return std::nullopt;
+}
+
+/// The issue 13 scenarios (adapt_*, montecarlo), which have their own runs and output.
+int run_issue13_scenario(const Options& options) {
+  Inputs in;
+  if (const auto code = load_inputs(options, in)) {
+    return *code;
+  }
   if (options.scenario == "montecarlo") {
-    return run_montecarlo({.arm = *arm,
-                           .laws = *laws,
+    return run_montecarlo({.arm = in.arm,
+                           .laws = in.laws,
                            .plants = options.plants,
                            .seed = options.seed,
                            .out_dir = options.out_dir,
-                           .root = *root,
+                           .root = in.root,
                            .json_path = options.json_path,
                            .figures = !options.no_figures,
                            .threads = options.threads});
   }
-  print_nominal_errors(*arm, *laws);
-  return run_adaptation_scenario(options.scenario, {.arm = *arm,
-                                                    .laws = *laws,
+  print_nominal_errors(in.arm, in.laws);
+  return run_adaptation_scenario(options.scenario, {.arm = in.arm,
+                                                    .laws = in.laws,
                                                     .out_dir = options.out_dir,
-                                                    .root = *root,
+                                                    .root = in.root,
                                                     .json_path = options.json_path,
                                                     .figures = !options.no_figures,
                                                     .threads = options.threads});
@@ -256,27 +272,18 @@ int run_experiment(const Options& options) {
     return 2;
   }
   auto law_ids = parse_laws(options.laws);
-  auto root = service::project_root(options.root);
-  if (!law_ids || !root) {
-    std::fprintf(stderr, "mrac-experiment: %s\n",
-                 (!law_ids ? law_ids.error() : root.error()).message.c_str());
+  if (!law_ids) {
+    std::fprintf(stderr, "mrac-experiment: %s\n", law_ids.error().message.c_str());
     return 2;
   }
-  auto arm = config::load_arm_model_file(service::resolve(*root, options.robot).string());
-  auto laws = load_laws(service::resolve(*root, options.control));
-  if (!arm || !laws) {
-    std::fprintf(stderr, "mrac-experiment: %s\n",
-                 (!arm ? arm.error() : laws.error()).message.c_str());
-    return 1;
+  Inputs in;
+  if (const auto code = load_inputs(options, in)) {
+    return *code;
   }
   const fs::path out_dir(options.out_dir);
-  std::error_code ec;
-  fs::create_directories(out_dir, ec);
-  if (ec) {
-    std::fprintf(stderr, "mrac-experiment: cannot create %s: %s\n", out_dir.string().c_str(),
-                 ec.message().c_str());
-    return 1;
-  }
+  const fs::path* root = &in.root;
+  const sim::ArmModel* arm = &in.arm;
+  const JointLawParams* laws = &in.laws;
 
   ExperimentContext context;
   context.robot = options.robot;

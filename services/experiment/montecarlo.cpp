@@ -239,6 +239,23 @@ Stats stats(const std::vector<PlantResult>& plants, std::size_t law, std::size_t
   return out;
 }
 
+/// {law: {speed: {"median_deg", "p90_deg", "max_deg", "diverged", "runs"}}} (issue 13).
+std::string summary_json(const std::vector<PlantResult>& plants, bool feasible_only) {
+  std::string json = "{";
+  for (std::size_t l = 0; l < kLawCount; ++l) {
+    json += std::string(l > 0 ? ", " : "") + "\"" + kLaws[l].name + "\": {";
+    for (std::size_t s = 0; s < kSpeedCount; ++s) {
+      const Stats st = stats(plants, l, s, feasible_only);
+      json += std::string(s > 0 ? ", " : "") + "\"" + kSpeeds[s].name + "\": {\"median_deg\": " +
+              json_values(st.median) + ", \"p90_deg\": " + json_values(st.p90) +
+              ", \"max_deg\": " + json_values(st.max) + ", \"diverged\": " +
+              std::to_string(st.diverged) + ", \"runs\": " + std::to_string(st.runs) + "}";
+    }
+    json += "}";
+  }
+  return json + "}";
+}
+
 std::string text_of(const std::string& s) {
   std::string out = "\"";
   for (char c : s) {
@@ -435,23 +452,7 @@ int run_montecarlo(const MonteCarloInput& input) {
       std::printf("  arm %d: commissioning failed: %s\n", p.index, p.commissioning_error.c_str());
     }
   }
-  std::array<std::array<Stats, kSpeedCount>, kLawCount> table{};
-  std::string summary = "{";
-  for (std::size_t l = 0; l < kLawCount; ++l) {
-    summary += std::string(l > 0 ? ", " : "") + "\"" + kLaws[l].name + "\": {";
-    for (std::size_t s = 0; s < kSpeedCount; ++s) {
-      table[l][s] = stats(plants, l, s);
-      const Stats& st = table[l][s];
-      summary += std::string(s > 0 ? ", " : "") + "\"" + kSpeeds[s].name +
-                 "\": {\"median_deg\": " + json_values(st.median) + ", \"p90_deg\": " +
-                 json_values(st.p90) + ", \"max_deg\": " + json_values(st.max) +
-                 ", \"diverged\": " + std::to_string(st.diverged) + ", \"runs\": " +
-                 std::to_string(st.runs) + "}";
-    }
-    summary += "}";
-  }
-  summary += "}";
-
+  const std::string summary = summary_json(plants, false);
   print_report(plants, false);
   int feasible = 0;
   for (const PlantResult& p : plants) {
@@ -468,20 +469,7 @@ int run_montecarlo(const MonteCarloInput& input) {
     }
   }
   print_report(plants, true);
-  std::string summary_feasible = "{";
-  for (std::size_t l = 0; l < kLawCount; ++l) {
-    summary_feasible += std::string(l > 0 ? ", " : "") + "\"" + kLaws[l].name + "\": {";
-    for (std::size_t s = 0; s < kSpeedCount; ++s) {
-      const Stats st = stats(plants, l, s, true);
-      summary_feasible += std::string(s > 0 ? ", " : "") + "\"" + kSpeeds[s].name +
-                          "\": {\"median_deg\": " + json_values(st.median) + ", \"p90_deg\": " +
-                          json_values(st.p90) + ", \"max_deg\": " + json_values(st.max) +
-                          ", \"diverged\": " + std::to_string(st.diverged) + ", \"runs\": " +
-                          std::to_string(st.runs) + "}";
-    }
-    summary_feasible += "}";
-  }
-  summary_feasible += "}";
+  const std::string summary_feasible = summary_json(plants, true);
 
   std::string json = "{\"scenario\": \"montecarlo\", \"plants\": " + std::to_string(input.plants) +
                      ", \"seed\": " + std::to_string(input.seed) + ", \"summary\": " + summary +
