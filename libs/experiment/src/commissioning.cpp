@@ -1,5 +1,6 @@
 #include "mrac/experiment/commissioning.hpp"
 
+#include <array>
 #include <cmath>
 #include <optional>
 #include <string>
@@ -52,16 +53,27 @@ Result<ArmModels> commission_in_process(const sim::ArmModel& arm_model,
   const double period_s = spec.control_period_s;
   const auto last_cycle =
       static_cast<std::int64_t>(std::llround(commissioning_duration_s(spec) / period_s));
+  std::array<double, kJointCount> position_deg{};
+  std::array<double, kJointCount - 1> others_deg{};
   for (std::int64_t n = 0; n <= last_cycle; ++n) {
     const double t_s = static_cast<double>(n) * period_s;
     for (int j = 0; j < kJointCount; ++j) {
       const auto i = static_cast<std::size_t>(j);
-      const double position_deg =
+      position_deg[i] =
           static_cast<double>(arm.encoder_counts(j)) * arm_model.joints[i].encoder_resolution_deg;
-      const ident::ExcitationOutput out = joints[i].step(t_s, position_deg);
+    }
+    for (int j = 0; j < kJointCount; ++j) {
+      const auto i = static_cast<std::size_t>(j);
+      std::size_t k = 0;
+      for (std::size_t other = 0; other < position_deg.size(); ++other) {
+        if (other != i) {
+          others_deg[k++] = position_deg[other];
+        }
+      }
+      const ident::ExcitationOutput out = joints[i].step(t_s, position_deg[i], others_deg);
       if (ident::is_abort(out.status)) {
-        for (int k = 0; k < kJointCount; ++k) {
-          arm.set_command_v(k, 0.0);
+        for (int stopped = 0; stopped < kJointCount; ++stopped) {
+          arm.set_command_v(stopped, 0.0);
         }
         return fail("joint " + std::to_string(j + 1) + ": aborted at t = " + std::to_string(t_s) +
                     " s: " + ident::to_string(out.status));

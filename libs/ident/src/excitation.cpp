@@ -45,10 +45,10 @@ Result<void> validate(const ExcitationParams& p) {
   if (!(std::isfinite(p.centering_gain_v_per_deg) && p.centering_gain_v_per_deg >= 0.0)) {
     return bad("centering_gain_v_per_deg", p.centering_gain_v_per_deg, "finite and >= 0");
   }
-  if (!fraction(p.centering_fraction) || !fraction(p.initial_amplitude_fraction) ||
+  if (!fraction(p.centering_fraction) || !fraction(p.hold_fraction) || !fraction(p.initial_amplitude_fraction) ||
       !fraction(p.grow_below) || !fraction(p.shrink_above) || p.grow_below >= p.shrink_above) {
     return fail(
-        "centering_fraction, initial_amplitude_fraction, grow_below, shrink_above: each must be "
+        "centering_fraction, hold_fraction, initial_amplitude_fraction, grow_below, shrink_above: each must be "
         "in (0, 1), grow_below < shrink_above");
   }
   if (!positive(p.segment_s)) {
@@ -83,6 +83,8 @@ ExcitationGenerator::ExcitationGenerator(const ExcitationParams& params) noexcep
                                     ? params.centering_gain_v_per_deg
                                     : params.centering_fraction * params.bounds.voltage_limit_v /
                                           params.bounds.position_window_deg),
+      hold_gain_v_per_deg_(params.hold_fraction * params.bounds.voltage_limit_v /
+                           params.bounds.position_window_deg),
       amplitude_v_(params.initial_amplitude_fraction * params.bounds.voltage_limit_v),
       rng_(params.seed) {}
 
@@ -140,8 +142,9 @@ ExcitationOutput ExcitationGenerator::step(double time_s, double position_deg) n
     return {0.0, ExcitationStatus::kWindowWouldBeCrossed};
   }
 
-  const double feedback_v = -centering_gain_v_per_deg_ * excursion_deg;
   const bool exciting = time_s >= params_.start_s && !finished(time_s);
+  const double feedback_v =
+      -(exciting ? centering_gain_v_per_deg_ : hold_gain_v_per_deg_) * excursion_deg;
   double excitation_v = 0.0;
   if (exciting) {
     if (time_s >= segment_end_s_) {

@@ -1,5 +1,6 @@
 #include "mrac/ident/joint_commissioner.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -23,21 +24,39 @@ JointCommissioner::JointCommissioner(int joint_id, const JointCommissioningParam
       std::ceil(params.excitation.duration_s / params.estimator.period_s)) + 2;
   position_deg_.reserve(capacity);
   voltage_v_.reserve(capacity);
+  for (auto& other : other_positions_deg_) {
+    other.reserve(capacity);
+  }
 }
 
-ExcitationOutput JointCommissioner::step(double time_s, double position_deg) noexcept {
+ExcitationOutput JointCommissioner::step(double time_s, double position_deg,
+                                         std::span<const double> other_positions_deg) noexcept {
   ExcitationOutput out = generator_.step(time_s, position_deg);
   out.voltage_v = std::round(out.voltage_v * 1000.0) / 1000.0;  // the wire's resolution
-  if (out.status == ExcitationStatus::kExciting &&
-      position_deg_.size() < position_deg_.capacity()) {
-    position_deg_.push_back(position_deg);  // within the reserved capacity: no allocation
-    voltage_v_.push_back(out.voltage_v);
+  if (out.status != ExcitationStatus::kExciting ||
+      position_deg_.size() >= position_deg_.capacity()) {
+    return out;
+  }
+  if (position_deg_.empty()) {
+    other_count_ = std::min(other_positions_deg.size(), other_positions_deg_.size());
+  }
+  // Within the reserved capacity: no allocation.
+  position_deg_.push_back(position_deg);
+  voltage_v_.push_back(out.voltage_v);
+  for (std::size_t k = 0; k < other_count_; ++k) {
+    other_positions_deg_[k].push_back(k < other_positions_deg.size() ? other_positions_deg[k]
+                                                                     : other_positions_deg_[k].back());
   }
   return out;
 }
 
 Result<JointModel> JointCommissioner::estimate() const {
-  auto model = estimate_joint_model(position_deg_, voltage_v_, params_.estimator);
+  std::array<std::span<const double>, kMaxCoupledJoints> others;
+  for (std::size_t k = 0; k < other_count_; ++k) {
+    others[k] = other_positions_deg_[k];
+  }
+  auto model = estimate_joint_model(position_deg_, voltage_v_,
+                                    std::span(others.data(), other_count_), params_.estimator);
   if (!model) {
     return prefix(model.error(), "joint " + std::to_string(joint_id_));
   }

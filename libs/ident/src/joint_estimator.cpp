@@ -6,73 +6,146 @@
 #include <cmath>
 #include <complex>
 #include <limits>
+#include <numbers>
 #include <string>
 #include <vector>
 
 namespace mrac::ident {
 namespace {
 
-// Regressors of the second difference y[n] = θ[n+1] − 2θ[n] + θ[n−1]:
-// [θ̃[n], Δθ[n], u_τ[n], u_τ[n−1], 1, sgn[n], sgn[n−1]].
-constexpr int kRegressors = 7;
+// Regressors of the second difference y[n] = θ[n+1] − 2θ[n] + θ[n−1], for a dead time
+// τ in [mT, (m+1)T): [θ̃[n], Δθ[n], u[n−m], u[n−m−1], u[n−m−2], 1, sgn[n], sgn[n−1], and the
+// second differences of up to kMaxCoupled other joints]. Three input coefficients make the
+// zero-order-hold discretisation exact for any τ in that range; the other joints' second
+// differences carry the inertial coupling −(M_ik/M_ii)·θ̈_k.
+constexpr int kOwnRegressors = 8;
+constexpr int kRegressors = kOwnRegressors + kMaxCoupledJoints;
+// Instruments (two-stage least squares): the regressors with θ taken two samples earlier, so
+// that the position noise in y (at n+1, n, n−1) is not correlated with them; the other joints'
+// noise is independent of this joint's, so their second differences are their own instruments.
+constexpr int kInstruments = 11 + kMaxCoupledJoints;
 using Vector = Eigen::Matrix<double, kRegressors, 1>;
 using Matrix = Eigen::Matrix<double, kRegressors, kRegressors>;
+using InstrumentVector = Eigen::Matrix<double, kInstruments, 1>;
+using InstrumentMatrix = Eigen::Matrix<double, kInstruments, kInstruments>;
+using CrossMatrix = Eigen::Matrix<double, kInstruments, kRegressors>;
 constexpr std::size_t kMinSamples = 50;
 
 struct Fit {
   Vector p = Vector::Zero();
-  Matrix information = Matrix::Zero();  // ΦᵀΦ
+  Matrix information = Matrix::Zero();  // ΦᵀPzΦ
   double rss = std::numeric_limits<double>::infinity();
   std::size_t samples = 0;
   bool ok = false;
 };
 
-/// The command the joint acts on over [nT, (n+1)T) with dead time τ = mT + δ: the mean of the
-/// delayed zero-order-hold input over the interval.
-double delayed_input_v(std::span<const double> u, std::ptrdiff_t n, std::ptrdiff_t m,
-                       double fraction) noexcept {
-  const auto at = [&](std::ptrdiff_t k) { return k >= 0 ? u[static_cast<std::size_t>(k)] : 0.0; };
-  return (1.0 - fraction) * at(n - m) + fraction * at(n - m - 1);
+/// Zero-phase second-order Butterworth low-pass (forward, then backward) of every column.
+void low_pass(Eigen::MatrixXd& columns, double band_hz, double period_s) {
+  const double k = std::tan(std::numbers::pi * band_hz * period_s);
+  const double norm = 1.0 / (1.0 + std::numbers::sqrt2 * k + k * k);
+  const double b0 = k * k * norm, b1 = 2.0 * b0, b2 = b0;
+  const double a1 = 2.0 * (k * k - 1.0) * norm, a2 = (1.0 - std::numbers::sqrt2 * k + k * k) * norm;
+  const auto pass = [&](Eigen::Ref<Eigen::VectorXd> x, bool backward) {
+    const Eigen::Index n = x.size();
+    if (n == 0) {
+      return;
+    }
+    const auto idx = [&](Eigen::Index i) { return backward ? n - 1 - i : i; };
+    double x1 = x(idx(0)), x2 = x1, y1 = x1, y2 = x1;  // start at rest at the first value
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double x0 = x(idx(i));
+      const double y0 = b0 * x0 + b1 * x1 + b2 * x2 - a1 * y1 - a2 * y2;
+      x2 = x1;
+      x1 = x0;
+      y2 = y1;
+      y1 = y0;
+      x(idx(i)) = y0;
+    }
+  };
+  for (Eigen::Index c = 0; c < columns.cols(); ++c) {
+    pass(columns.col(c), false);
+    pass(columns.col(c), true);
+  }
 }
 
-Fit fit_at_delay(std::span<const double> theta, std::span<const double> u, double delay_s,
+Fit fit_at_delay(std::span<const double> theta, std::span<const double> u,
+                 std::span<const std::span<const double>> coupled, std::ptrdiff_t m,
                  const EstimatorParams& params) {
-  const double period_s = params.period_s;
-  const auto m = static_cast<std::ptrdiff_t>(std::floor(delay_s / period_s + 1e-9));
-  const double fraction = delay_s / period_s - static_cast<double>(m);
-  const double deadband_deg = params.sign_deadband_deg_s * period_s;
+  const double deadband_deg = params.sign_deadband_deg_s * params.period_s;
+  const auto at = [&](std::span<const double> x, std::ptrdiff_t k) {
+    return x[static_cast<std::size_t>(k)];
+  };
+  const auto input = [&](std::ptrdiff_t k) { return k >= 0 ? at(u, k) : 0.0; };
   const auto sign_of_step = [&](std::ptrdiff_t n) {
-    const double step = theta[static_cast<std::size_t>(n)] - theta[static_cast<std::size_t>(n - 1)];
+    const double step = at(theta, n) - at(theta, n - 1);
     return std::abs(step) < deadband_deg ? 0.0 : (step > 0.0 ? 1.0 : -1.0);
   };
   const double start_deg = theta.front();
   Fit fit;
-  Vector g = Vector::Zero();
-  double yy = 0.0;
   const auto count = static_cast<std::ptrdiff_t>(theta.size());
-  for (std::ptrdiff_t n = m + 2; n + 1 < count; ++n) {
-    const auto i = static_cast<std::size_t>(n);
-    Vector phi;
-    phi << theta[i] - start_deg, theta[i] - theta[i - 1], delayed_input_v(u, n, m, fraction),
-        delayed_input_v(u, n - 1, m, fraction), 1.0, sign_of_step(n), sign_of_step(n - 1);
-    const double y = theta[i + 1] - 2.0 * theta[i] + theta[i - 1];
-    fit.information.noalias() += phi * phi.transpose();
-    g.noalias() += phi * y;
-    yy += y * y;
-    ++fit.samples;
+  const std::ptrdiff_t first = 4;
+  const std::ptrdiff_t rows = std::max<std::ptrdiff_t>(0, count - 1 - first);
+  Eigen::MatrixXd regressors(rows, kRegressors);
+  Eigen::MatrixXd instruments(rows, kInstruments);
+  Eigen::VectorXd second_differences(rows);
+  for (std::ptrdiff_t n = first; n + 1 < count; ++n) {
+    Vector phi = Vector::Zero();
+    phi.head<kOwnRegressors>() << at(theta, n) - start_deg, at(theta, n) - at(theta, n - 1), input(n - m),
+        input(n - m - 1), input(n - m - 2), 1.0, sign_of_step(n), sign_of_step(n - 1);
+    InstrumentVector z = InstrumentVector::Zero();
+    z.head<11>() << at(theta, n - 2) - start_deg, at(theta, n - 2) - at(theta, n - 3),
+        at(theta, n - 3) - at(theta, n - 4), input(n - m), input(n - m - 1), input(n - m - 2),
+        input(n - m + 1), input(n - m - 3), 1.0, sign_of_step(n - 2), sign_of_step(n - 3);
+    for (std::size_t k = 0; k < static_cast<std::size_t>(kMaxCoupledJoints); ++k) {
+      const double second_difference =
+          k < coupled.size()
+              ? at(coupled[k], n + 1) - 2.0 * at(coupled[k], n) + at(coupled[k], n - 1)
+              : 0.0;
+      phi(kOwnRegressors + static_cast<int>(k)) = second_difference;
+      z(11 + static_cast<int>(k)) = second_difference;
+    }
+    const std::ptrdiff_t row = n - first;
+    regressors.row(row) = phi.transpose();
+    if (params.instrumental) {
+      instruments.row(row) = z.transpose();
+    } else {  // Z = Φ: ordinary least squares
+      instruments.row(row).setZero();
+      instruments.row(row).head<kRegressors>() = phi.transpose();
+    }
+    second_differences(row) = at(theta, n + 1) - 2.0 * at(theta, n) + at(theta, n - 1);
   }
-  if (fit.samples < kMinSamples) {
+  if (params.band_hz > 0.0) {
+    low_pass(regressors, params.band_hz, params.period_s);
+    low_pass(instruments, params.band_hz, params.period_s);
+    Eigen::MatrixXd y = second_differences;
+    low_pass(y, params.band_hz, params.period_s);
+    second_differences = y.col(0);
+  }
+  fit.samples = static_cast<std::size_t>(rows);
+  const InstrumentMatrix zz = instruments.transpose() * instruments;
+  const CrossMatrix zphi = instruments.transpose() * regressors;
+  const InstrumentVector zy = instruments.transpose() * second_differences;
+  const Matrix phiphi = regressors.transpose() * regressors;
+  const Vector phiy = regressors.transpose() * second_differences;
+  const double yy = second_differences.squaredNorm();
+  // A small ridge keeps an unexcited column (e.g. no Coulomb sign ever) from making it singular.
+  InstrumentMatrix zz_ridge = zz;
+  zz_ridge.diagonal().array() += 1e-12 * (1.0 + zz.diagonal().maxCoeff());
+  const Eigen::LDLT<InstrumentMatrix> zz_ldlt(zz_ridge);
+  if (zz_ldlt.info() != Eigen::Success) {
     return fit;
   }
-  // A small ridge keeps an unexcited column (e.g. no Coulomb sign ever) from making it singular.
-  Matrix regularised = fit.information;
-  regularised.diagonal().array() += 1e-12 * (1.0 + fit.information.diagonal().maxCoeff());
-  const Eigen::LDLT<Matrix> ldlt(regularised);
+  const CrossMatrix projected = zz_ldlt.solve(zphi);  // (ZᵀZ)⁻¹ZᵀΦ
+  fit.information = zphi.transpose() * projected;     // ΦᵀPzΦ
+  Matrix information_ridge = fit.information;
+  information_ridge.diagonal().array() += 1e-12 * (1.0 + fit.information.diagonal().maxCoeff());
+  const Eigen::LDLT<Matrix> ldlt(information_ridge);
   if (ldlt.info() != Eigen::Success) {
     return fit;
   }
-  fit.p = ldlt.solve(g);
-  fit.rss = std::max(0.0, yy - fit.p.dot(g));
+  fit.p = ldlt.solve(projected.transpose() * zy);
+  fit.information = information_ridge;
+  fit.rss = std::max(0.0, yy - 2.0 * fit.p.dot(phiy) + fit.p.dot(phiphi * fit.p));
   fit.ok = fit.p.allFinite();
   return fit;
 }
@@ -98,13 +171,13 @@ Physical to_physical(const Vector& p, double period_s) {
   const C s1 = std::log(z1) / period_s;
   const C s2 = std::log(z2) / period_s;
   const auto h = [&](C z, C s) { return std::abs(s) * period_s < 1e-9 ? C(period_s) : (z - 1.0) / s; };
-  const double beta = p(2) + p(3);
+  const double beta = p(2) + p(3) + p(4);
   Physical out;
   out.damping = -(s1 + s2).real();
   out.stiffness = -(s1 * s2).real();
   out.gain = (C(beta) / (h(z1, s1) * h(z2, s2))).real();
-  out.offset = p(4) / beta;
-  out.coulomb = -(p(5) + p(6)) / beta;
+  out.offset = p(5) / beta;
+  out.coulomb = -(p(6) + p(7)) / beta;
   out.ok = std::isfinite(out.gain) && std::isfinite(out.damping) && beta != 0.0;
   return out;
 }
@@ -113,6 +186,81 @@ Derived as_vector(const Physical& x) {
   Derived v;
   v << x.gain, x.damping, x.stiffness, x.offset, x.coulomb;
   return v;
+}
+
+
+/// The input coefficients β0..β2 / Σβ of the exact discretisation of θ̈ = −a·θ̇ + g_s·θ + K·u
+/// when u is delayed by δ in [0, T): the model's response to a unit pulse over [δ, T + δ),
+/// integrated with RK4, gives β0 = y1, β1 = y2 − α1·y1, β2 = y3 − α1·y2 − α2·y1.
+Eigen::Vector3d pulse_pattern(const Physical& x, double alpha1, double alpha2, double delta_s,
+                              double period_s) {
+  constexpr int kSubsteps = 200;
+  const double h = period_s / kSubsteps;
+  double position = 0.0, velocity = 0.0;
+  std::array<double, 4> samples{};
+  for (int k = 0; k < 3 * kSubsteps; ++k) {
+    const double t = k * h;
+    const double u = (t + 0.5 * h >= delta_s && t + 0.5 * h < delta_s + period_s) ? 1.0 : 0.0;
+    const auto accel = [&](double q, double qd) {
+      return -x.damping * qd + x.stiffness * q + u;
+    };
+    const double k1v = accel(position, velocity), k1x = velocity;
+    const double k2v = accel(position + 0.5 * h * k1x, velocity + 0.5 * h * k1v);
+    const double k2x = velocity + 0.5 * h * k1v;
+    const double k3v = accel(position + 0.5 * h * k2x, velocity + 0.5 * h * k2v);
+    const double k3x = velocity + 0.5 * h * k2v;
+    const double k4v = accel(position + h * k3x, velocity + h * k3v);
+    const double k4x = velocity + h * k3v;
+    position += h / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
+    velocity += h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+    if ((k + 1) % kSubsteps == 0) {
+      samples[static_cast<std::size_t>((k + 1) / kSubsteps)] = position;
+    }
+  }
+  const Eigen::Vector3d beta(samples[1], samples[2] - alpha1 * samples[1],
+                             samples[3] - alpha1 * samples[2] - alpha2 * samples[1]);
+  return beta / beta.sum();
+}
+
+struct DeadTime {
+  double fraction_s = 0.0;
+  double standard_error_s = 0.0;
+};
+
+/// δ in [0, T) whose pulse pattern is closest to the fitted β / Σβ; its standard error from the
+/// pattern's slope and the β's covariance.
+DeadTime fractional_delay(const Vector& p, const Matrix& covariance, const Physical& x,
+                          double period_s) {
+  const double alpha2 = -p(1) - 1.0;
+  const double alpha1 = p(0) + 2.0 + p(1);
+  const Eigen::Vector3d beta = p.segment<3>(2);
+  const Eigen::Vector3d ratio = beta / beta.sum();
+  // d ratio / d beta, for the ratio's covariance.
+  const Eigen::Matrix3d jacobian =
+      (Eigen::Matrix3d::Identity() - ratio * Eigen::RowVector3d::Ones()) / beta.sum();
+  const Eigen::Matrix3d ratio_covariance =
+      jacobian * covariance.block<3, 3>(2, 2) * jacobian.transpose();
+  constexpr int kGrid = 40;
+  DeadTime best;
+  double best_distance = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < kGrid; ++k) {
+    const double delta_s = period_s * k / kGrid;
+    const double distance = (pulse_pattern(x, alpha1, alpha2, delta_s, period_s) - ratio).squaredNorm();
+    if (distance < best_distance) {
+      best_distance = distance;
+      best.fraction_s = delta_s;
+    }
+  }
+  const double step_s = period_s / kGrid;
+  const Eigen::Vector3d slope =
+      (pulse_pattern(x, alpha1, alpha2, best.fraction_s + step_s, period_s) -
+       pulse_pattern(x, alpha1, alpha2, std::max(0.0, best.fraction_s - step_s), period_s)) /
+      (best.fraction_s >= step_s ? 2.0 * step_s : step_s);
+  const double slope_norm2 = slope.squaredNorm();
+  best.standard_error_s =
+      slope_norm2 > 0.0 ? std::sqrt(std::abs(slope.dot(ratio_covariance * slope))) / slope_norm2
+                        : period_s;
+  return best;
 }
 
 }  // namespace
@@ -124,9 +272,6 @@ Result<void> validate(const EstimatorParams& p) {
   if (!(std::isfinite(p.max_dead_time_s) && p.max_dead_time_s >= 0.0 && p.max_dead_time_s <= 1.0)) {
     return fail("max_dead_time_s: " + std::to_string(p.max_dead_time_s) + " must be in [0, 1]");
   }
-  if (!(std::isfinite(p.dead_time_step_s) && p.dead_time_step_s > 0.0)) {
-    return fail("dead_time_step_s: " + std::to_string(p.dead_time_step_s) + " must be > 0");
-  }
   if (!(std::isfinite(p.sign_deadband_deg_s) && p.sign_deadband_deg_s >= 0.0)) {
     return fail("sign_deadband_deg_s: " + std::to_string(p.sign_deadband_deg_s) +
                 " must be finite and >= 0");
@@ -136,6 +281,7 @@ Result<void> validate(const EstimatorParams& p) {
 
 Result<JointModelEstimate> estimate_joint_model(std::span<const double> position_deg,
                                                 std::span<const double> voltage_v,
+                                                std::span<const std::span<const double>> coupled_deg,
                                                 const EstimatorParams& params) {
   if (auto ok = validate(params); !ok) {
     return std::unexpected(ok.error());
@@ -143,30 +289,34 @@ Result<JointModelEstimate> estimate_joint_model(std::span<const double> position
   if (position_deg.size() != voltage_v.size()) {
     return fail("positions and commands differ in length");
   }
-  const auto steps = static_cast<int>(std::floor(params.max_dead_time_s / params.dead_time_step_s));
-  std::vector<double> rss(static_cast<std::size_t>(steps) + 1,
-                          std::numeric_limits<double>::infinity());
-  Fit best;
-  int best_index = -1;
-  for (int k = 0; k <= steps; ++k) {
-    const Fit fit = fit_at_delay(position_deg, voltage_v, k * params.dead_time_step_s, params);
-    if (!fit.ok) {
-      continue;
-    }
-    rss[static_cast<std::size_t>(k)] = fit.rss;
-    if (fit.rss < best.rss && to_physical(fit.p, params.period_s).ok) {
-      best = fit;
-      best_index = k;
+  if (coupled_deg.size() > static_cast<std::size_t>(kMaxCoupledJoints)) {
+    return fail("at most " + std::to_string(kMaxCoupledJoints) + " coupled joints, got " +
+                std::to_string(coupled_deg.size()));
+  }
+  for (const auto& other : coupled_deg) {
+    if (other.size() != position_deg.size()) {
+      return fail("a coupled joint's record differs in length");
     }
   }
-  if (best_index < 0) {
+  const auto delays = static_cast<std::ptrdiff_t>(
+      std::floor(params.max_dead_time_s / params.period_s + 1e-9));
+  Fit best;
+  std::ptrdiff_t best_delay = -1;
+  for (std::ptrdiff_t m = 0; m <= delays; ++m) {
+    const Fit fit = fit_at_delay(position_deg, voltage_v, coupled_deg, m, params);
+    if (fit.ok && fit.rss < best.rss && to_physical(fit.p, params.period_s).ok) {
+      best = fit;
+      best_delay = m;
+    }
+  }
+  if (best_delay < 0) {
     return fail("no fit: " + std::to_string(position_deg.size()) +
                 " samples, too few, unexcited or without a second-order model");
   }
   const Physical x = to_physical(best.p, params.period_s);
   const double dof = static_cast<double>(best.samples) - kRegressors;
   const double variance = best.rss / dof;
-  const Matrix covariance = variance * best.information.inverse();
+  const Matrix covariance = variance * best.information.ldlt().solve(Matrix::Identity());
 
   // Delta method: the Jacobian of the physical parameters by central differences.
   Eigen::Matrix<double, 5, kRegressors> jacobian;
@@ -180,25 +330,16 @@ Result<JointModelEstimate> estimate_joint_model(std::span<const double> position
   }
   const Eigen::Matrix<double, 5, 5> derived = jacobian * covariance * jacobian.transpose();
   const auto se = [&](int i) { return std::sqrt(std::max(0.0, derived(i, i))); };
+  const DeadTime fraction = fractional_delay(best.p, covariance, x, params.period_s);
 
-  // τ: RSS(τ) ≈ RSS* + ½·RSS''·(τ − τ*)² gives var(τ) = 2σ²/RSS''.
-  double dead_time_se_s = params.max_dead_time_s;
-  const auto k = static_cast<std::size_t>(best_index);
-  if (best_index > 0 && best_index < steps && std::isfinite(rss[k - 1]) &&
-      std::isfinite(rss[k + 1])) {
-    const double curvature = (rss[k + 1] - 2.0 * rss[k] + rss[k - 1]) /
-                             (params.dead_time_step_s * params.dead_time_step_s);
-    if (curvature > 0.0) {
-      dead_time_se_s = std::sqrt(2.0 * variance / curvature);
-    }
-  }
   JointModelEstimate out;
   out.gain_deg_s2_per_v = {x.gain, se(0)};
   out.damping_per_s = {x.damping, se(1)};
   out.gravity_stiffness_per_s2 = {x.stiffness, se(2)};
   out.gravity_offset_v = {x.offset, se(3)};
   out.coulomb_v = {x.coulomb, se(4)};
-  out.dead_time_s = {best_index * params.dead_time_step_s, dead_time_se_s};
+  out.dead_time_s = {static_cast<double>(best_delay) * params.period_s + fraction.fraction_s,
+                     fraction.standard_error_s};
   out.residual_rms_deg = std::sqrt(best.rss / static_cast<double>(best.samples));
   out.samples = best.samples;
   return out;

@@ -26,6 +26,10 @@ struct ExcitationParams {
   /// Pull back to the start pose [V/deg]; 0: centering_fraction·voltage_limit/window.
   double centering_gain_v_per_deg = 0.0;
   double centering_fraction = 0.1;
+  /// Outside the excitation window the pull is firmer, hold_fraction·voltage_limit/window, so
+  /// that a held joint barely moves while a neighbour is excited (its reaction would otherwise
+  /// enter the neighbour's fit as inertia).
+  double hold_fraction = 0.5;
   /// The amplitude starts at this fraction of the budget and adapts every segment_s.
   double initial_amplitude_fraction = 0.02;
   double segment_s = 0.5;
@@ -93,6 +97,7 @@ class ExcitationGenerator {
 
   ExcitationParams params_;
   double centering_gain_v_per_deg_;
+  double hold_gain_v_per_deg_;
   double amplitude_v_;
   double level_ = 1.0;
   double next_switch_s_ = 0.0;

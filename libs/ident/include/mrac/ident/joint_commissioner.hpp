@@ -4,7 +4,9 @@
 /// commission_in_process()) and live over DDS (services/commission): the caller calls step()
 /// once per control cycle with the cycle's time and measured position, applies the returned
 /// command, and stops with 0 V on an abort status.
+#include <array>
 #include <cstddef>
+#include <span>
 #include <vector>
 
 #include "mrac/common/error.hpp"
@@ -32,9 +34,11 @@ class JointCommissioner {
   static Result<JointCommissioner> create(int joint_id, const JointCommissioningParams& params);
 
   /// One control cycle: the command to apply [V] (whole millivolts, within the budget) and the
-  /// status; while exciting, the position and command are recorded.
-  /// Real-time: no allocation, locks or I/O.
-  ExcitationOutput step(double time_s, double position_deg) noexcept;
+  /// status; while exciting, the position, the command and the other joints' positions (at
+  /// most kMaxCoupledJoints, the same joints every cycle; for the inertial coupling) are
+  /// recorded. Real-time: no allocation, locks or I/O.
+  ExcitationOutput step(double time_s, double position_deg,
+                        std::span<const double> other_positions_deg = {}) noexcept;
   /// True once the excitation window is over.
   bool finished(double time_s) const noexcept { return generator_.finished(time_s); }
   /// Fits the model to the record (set-up code: allocates). Errors name the joint.
@@ -50,6 +54,8 @@ class JointCommissioner {
   ExcitationGenerator generator_;
   std::vector<double> position_deg_;
   std::vector<double> voltage_v_;
+  std::array<std::vector<double>, kMaxCoupledJoints> other_positions_deg_;
+  std::size_t other_count_ = 0;
 };
 
 }  // namespace mrac::ident

@@ -5,10 +5,13 @@
 /// K [deg/s²/V], damping a [1/s], gravity stiffness g_s [1/s²], gravity offset u_g [V] (the
 /// voltage that holds the start pose), Coulomb friction c [V], dead time τ [s].
 /// The model is fitted in its exact zero-order-hold discretisation (an ARX model on the second
-/// difference of θ, well conditioned at T·a ≈ 1), for each τ on a grid; the best τ wins, and
-/// the continuous parameters follow from the discrete poles. Standard errors: the least-squares
-/// covariance propagated to the parameters (delta method); τ's from the curvature of the
-/// residual over the grid. Set-up code (allocates); the record it reads is filled in the loop.
+/// difference of θ, well conditioned at T·a ≈ 1, with three input coefficients so that any τ
+/// in [mT, (m+1)T) is exact), by two-stage least squares with θ two samples earlier as the
+/// instruments (position noise would bias plain least squares), for each whole-period delay m;
+/// the best m wins, the fraction of τ within the period follows from the three input
+/// coefficients, and K, a and g_s from the discrete poles. Standard errors: the estimator's
+/// covariance propagated to the parameters (delta method); they assume white residuals and are
+/// therefore optimistic. Set-up code (allocates); the record it reads is filled in the loop.
 #include <cstddef>
 #include <span>
 
@@ -18,10 +21,16 @@ namespace mrac::ident {
 
 struct EstimatorParams {
   double period_s = 0.01;
-  double max_dead_time_s = 0.06;   ///< the grid of τ: 0 .. max in steps of dead_time_step_s
-  double dead_time_step_s = 0.001;
+  double max_dead_time_s = 0.06;  ///< whole-period delays 0 .. max are tried
   /// |θ̇| below this counts as standing still for the Coulomb term.
   double sign_deadband_deg_s = 5.0;
+  /// Zero-phase low-pass [Hz] applied to the equation's every column before the fit, so that
+  /// the model is fitted where a rigid second-order joint describes the arm (below the
+  /// compliance's resonance and the drive's lag); 0 = off.
+  double band_hz = 0.0;
+  /// Two-stage least squares with delayed positions as instruments (against the noise bias);
+  /// false: ordinary least squares.
+  bool instrumental = true;
 };
 
 Result<void> validate(const EstimatorParams& params);
@@ -43,11 +52,17 @@ struct JointModelEstimate {
   std::size_t samples = 0;
 };
 
+/// At most this many other joints' positions enter a joint's fit (the arm's other joints).
+inline constexpr int kMaxCoupledJoints = 3;
+
 /// Fits the model to positions θ[n] [deg] and the commands u[n] [V] applied over
-/// [nT, (n+1)T). Errors: too few samples (< 50 after the delay), a singular fit (no
+/// [nT, (n+1)T); `coupled_deg` are the other joints' positions at the same samples (may be
+/// empty), whose accelerations enter as inertial coupling (a held neighbour's reaction would
+/// otherwise be taken for this joint's inertia). Errors: too few samples (< 50 after the delay), a singular fit (no
 /// excitation), or discrete poles that no second-order continuous model has.
 Result<JointModelEstimate> estimate_joint_model(std::span<const double> position_deg,
                                                 std::span<const double> voltage_v,
+                                                std::span<const std::span<const double>> coupled_deg,
                                                 const EstimatorParams& params);
 
 }  // namespace mrac::ident

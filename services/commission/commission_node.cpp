@@ -1,0 +1,231 @@
+#include "commission_node.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+#include "mrac/common/clock.hpp"
+#include "mrac/common/units.hpp"
+#include "mrac/dds/joint_filter.hpp"
+#include "mrac/msg/wire.hpp"
+#include "mrac/service/signals.hpp"
+
+namespace mrac::commission {
+namespace {
+
+constexpr auto kOperationEnabled = static_cast<std::uint8_t>(wire::DriveStateId::kOperationEnabled);
+constexpr auto kRunning = static_cast<std::uint8_t>(wire::SafetyStateId::kRunning);
+/// ControllerStatus-compatible law id for "none of the four laws": the commissioning.
+constexpr std::uint8_t kCommissioningLawId = 255;
+
+}  // namespace
+
+const char* to_string(LiveOutcome outcome) noexcept {
+  switch (outcome) {
+    case LiveOutcome::kDone:
+      return "done";
+    case LiveOutcome::kBoundAbort:
+      return "aborted: a bound would be crossed";
+    case LiveOutcome::kSupervisorStopped:
+      return "aborted: the supervisor left RUNNING";
+    case LiveOutcome::kStartTimeout:
+      return "the supervisor never reached RUNNING with every drive enabled";
+    case LiveOutcome::kInterrupted:
+      return "interrupted";
+  }
+  return "unknown";
+}
+
+CommissionNode::CommissionNode(std::vector<LiveJoint> joints, double rate_hz,
+                               double start_timeout_s)
+    : joints_(std::move(joints)), period_s_(1.0 / rate_hz), start_timeout_s_(start_timeout_s) {
+  for (std::size_t i = 0; i < joints_.size(); ++i) {
+    command_[i].joint_id(static_cast<std::uint32_t>(joints_[i].joint_id));
+    command_[i].law_id(kCommissioningLawId);
+  }
+}
+
+Result<void> CommissionNode::configure() {
+  if (joints_.empty() || joints_.size() > kMaxJoints) {
+    return fail("1 to 4 joints, got " + std::to_string(joints_.size()));
+  }
+  const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 * period_s_));
+  const auto loop = dds::loop_qos(period);
+  for (std::size_t i = 0; i < joints_.size(); ++i) {
+    dds::Participant& participant = *joints_[i].participant;
+    auto pub = dds::Publisher<msg::JointCommand>::create(participant, loop);
+    if (!pub) {
+      return std::unexpected(pub.error());
+    }
+    command_pub_[i] = std::move(*pub);
+    auto loop_in = loop;
+    loop_in.partition = dds::joint_partition(joints_[i].joint_id);
+    dds::SubscriberCallbacks<msg::JointState> callbacks;
+    callbacks.on_sample = [this, i](const msg::JointState& s, const dds::SampleMeta&) {
+      on_state(i, s);
+    };
+    auto sub = dds::Subscriber<msg::JointState>::create(participant, loop_in, callbacks,
+                                                        dds::joint_filter(joints_[i].joint_id));
+    if (!sub) {
+      return std::unexpected(sub.error());
+    }
+    state_sub_[i] = std::move(*sub);
+  }
+  dds::SubscriberCallbacks<msg::SafetyState> on_safety;
+  on_safety.on_sample = [this](const msg::SafetyState& s, const dds::SampleMeta&) {
+    safety_reason_.store(s.reason_code(), std::memory_order_relaxed);
+    safety_state_.store(s.state(), std::memory_order_release);
+  };
+  dds::TopicQos state_qos;
+  state_qos.preset = dds::QosPreset::kState;
+  auto safety = dds::Subscriber<msg::SafetyState>::create(*joints_[0].participant, state_qos,
+                                                          on_safety);
+  if (!safety) {
+    return std::unexpected(safety.error());
+  }
+  safety_sub_ = std::move(*safety);
+  return {};
+}
+
+void CommissionNode::on_state(std::size_t slot, const msg::JointState& s) noexcept {
+  if (s.joint_id() != static_cast<std::uint32_t>(joints_[slot].joint_id) ||
+      !std::isfinite(s.position_rad())) {
+    return;
+  }
+  parked_[slot].store({s.seq(), realtime_ns(), s.position_rad(), s.drive_state(), s.flags()});
+  wake_.notify();
+}
+
+void CommissionNode::publish(std::size_t slot, const Parked& state, double voltage_v) noexcept {
+  msg::JointCommand& c = command_[slot];
+  c.seq(state.seq);
+  c.state_received_ns(state.received_ns);
+  c.writer_seq(++writer_seq_[slot]);
+  c.voltage_v(voltage_v);
+  c.status_bits(0);
+  c.stamp_ns(realtime_ns());
+  command_pub_[slot]->write(c);
+}
+
+void CommissionNode::hold_zero(int cycles) noexcept {
+  std::array<std::uint64_t, kMaxJoints> answered{};
+  const auto until = std::chrono::steady_clock::now() +
+                     std::chrono::duration<double>(cycles * period_s_ + 0.05);
+  while (std::chrono::steady_clock::now() < until) {
+    const std::uint32_t seen = wake_.count();
+    for (std::size_t i = 0; i < joints_.size(); ++i) {
+      const Parked p = parked_[i].load();
+      if (p.seq > answered[i]) {
+        publish(i, p, 0.0);
+        answered[i] = p.seq;
+      }
+    }
+    wake_.wait_for(seen, 2'000'000);
+  }
+}
+
+LiveResult CommissionNode::run() {
+  LiveResult result;
+  std::uint64_t answered = 0;
+  std::uint64_t first_seq = 0;
+  bool exciting = false;
+  const auto start = std::chrono::steady_clock::now();
+  std::array<double, kMaxJoints> position_deg{};
+  std::array<double, kMaxJoints - 1> others_deg{};
+  while (true) {
+    if (service::stop_requested()) {
+      hold_zero(5);
+      result.outcome = LiveOutcome::kInterrupted;
+      result.message = "stopped by a signal";
+      return result;
+    }
+    const std::uint32_t seen = wake_.count();
+    // The cycle every commissioned joint has reported.
+    std::array<Parked, kMaxJoints> cycle{};
+    std::uint64_t seq = ~std::uint64_t{0};
+    std::uint64_t newest = 0;
+    for (std::size_t i = 0; i < joints_.size(); ++i) {
+      cycle[i] = parked_[i].load();
+      seq = std::min(seq, cycle[i].seq);
+      newest = std::max(newest, cycle[i].seq);
+    }
+    if (seq == 0 || seq <= answered || seq != newest) {
+      if (!exciting && std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+                               .count() > start_timeout_s_) {
+        result.outcome = LiveOutcome::kStartTimeout;
+        result.message = "no RUNNING with every drive enabled within " +
+                         std::to_string(start_timeout_s_) + " s";
+        return result;
+      }
+      wake_.wait_for(seen, static_cast<std::int64_t>(2e9 * period_s_));
+      continue;
+    }
+    const bool running = safety_state_.load(std::memory_order_acquire) == kRunning;
+    bool enabled = true;
+    for (std::size_t i = 0; i < joints_.size(); ++i) {
+      enabled = enabled && cycle[i].drive_state == kOperationEnabled &&
+                (cycle[i].flags & wire::kFlagAllEnabled) != 0;
+    }
+    if (!exciting && running && enabled) {
+      exciting = true;
+      first_seq = seq;
+      spdlog::info("supervisor RUNNING, every drive enabled: excitation starts at cycle {}", seq);
+    } else if (exciting && !running) {
+      hold_zero(5);
+      result.outcome = LiveOutcome::kSupervisorStopped;
+      result.message = "the supervisor left RUNNING (state " +
+                       std::to_string(safety_state_.load()) + ", reason " +
+                       std::to_string(safety_reason_.load()) + ") at t = " +
+                       std::to_string(static_cast<double>(seq - first_seq) * period_s_) + " s";
+      return result;
+    }
+    if (exciting && answered != 0 && seq > answered + 1) {
+      result.skipped_cycles += seq - answered - 1;
+    }
+    answered = seq;
+    ++result.cycles;
+    if (!exciting) {
+      for (std::size_t i = 0; i < joints_.size(); ++i) {
+        publish(i, cycle[i], 0.0);
+      }
+      continue;
+    }
+    const double t_s = static_cast<double>(seq - first_seq) * period_s_;
+    for (std::size_t i = 0; i < joints_.size(); ++i) {
+      position_deg[i] = deg_from_rad(cycle[i].position_rad);
+    }
+    bool all_finished = true;
+    for (std::size_t i = 0; i < joints_.size(); ++i) {
+      std::size_t k = 0;
+      for (std::size_t other = 0; other < joints_.size(); ++other) {
+        if (other != i) {
+          others_deg[k++] = position_deg[other];
+        }
+      }
+      const ident::ExcitationOutput out = joints_[i].commissioner.step(
+          t_s, position_deg[i], std::span<const double>(others_deg.data(), k));
+      if (ident::is_abort(out.status)) {
+        for (std::size_t z = 0; z < joints_.size(); ++z) {
+          publish(z, cycle[z], 0.0);
+        }
+        hold_zero(5);
+        result.outcome = LiveOutcome::kBoundAbort;
+        result.message = "joint " + std::to_string(joints_[i].joint_id) + ": " +
+                         ident::to_string(out.status) + " at t = " + std::to_string(t_s) +
+                         " s (position " + std::to_string(position_deg[i]) + " deg)";
+        return result;
+      }
+      publish(i, cycle[i], out.voltage_v);
+      all_finished = all_finished && joints_[i].commissioner.finished(t_s);
+    }
+    if (all_finished) {
+      hold_zero(5);
+      result.outcome = LiveOutcome::kDone;
+      return result;
+    }
+  }
+}
+
+}  // namespace mrac::commission
