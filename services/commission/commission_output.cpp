@@ -1,5 +1,6 @@
 #include "commission_output.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <regex>
 #include <sstream>
@@ -28,6 +29,7 @@ bool is_content(const std::string& line) {
 
 Result<std::string> commissioned_control_yaml(const std::string& base,
                                               std::span<const ident::JointModel> models,
+                                              const control::ReferenceModelParams& reference,
                                               StderrKeys stderr_keys, const std::string& note) {
   std::vector<std::string> lines;
   std::istringstream in(base);
@@ -36,6 +38,7 @@ Result<std::string> commissioned_control_yaml(const std::string& base,
   }
   const std::regex key_line(
       R"(^(\s*(?:- )?)(nominal_gain_deg_s2_per_v|nominal_damping_per_s|nominal_gravity_stiffness_per_s2|nominal_gain_stderr_deg_s2_per_v|nominal_damping_stderr_per_s):\s*([^#]*?)\s*(#.*)?$)");
+  const std::regex box_line(R"(^(\s*)(k1_v_per_deg|k2_v_s_per_deg|phi_v_per_deg):\s*\[[^\]]*\]\s*(#.*)?$)");
   const auto model_of = [&](int joint_id) -> const ident::JointModel* {
     for (const ident::JointModel& m : models) {
       if (m.joint_id == joint_id) {
@@ -74,6 +77,30 @@ Result<std::string> commissioned_control_yaml(const std::string& base,
     }
     std::smatch match;
     const ident::JointModel* model = in_joints ? model_of(joint_id) : nullptr;
+    if (model != nullptr && mrac_dr_indent != std::string::npos &&
+        std::regex_match(line, match, box_line)) {
+      const ident::JointModelEstimate& m = model->model;
+      const double wn2 = reference.natural_frequency_rad_s * reference.natural_frequency_rad_s;
+      const double gain = m.gain_deg_s2_per_v.value;
+      const double stiffness = std::max(0.0, m.gravity_stiffness_per_s2.value);
+      const double damping = m.damping_per_s.value -
+                             2.0 * reference.damping_ratio * reference.natural_frequency_rad_s;
+      const std::string key = match[2];
+      double lo = 0.0, hi = 0.0;
+      if (key == "k1_v_per_deg") {
+        lo = -4.0 * (wn2 + stiffness) / gain;
+        hi = -0.25 * wn2 / gain;
+      } else if (key == "k2_v_s_per_deg") {
+        lo = (damping - 120.0) / gain;
+        hi = (damping + 120.0) / gain;
+      } else {
+        lo = 0.25 * wn2 / gain;
+        hi = 4.0 * wn2 / gain;
+      }
+      out << match[1] << key << ": [" << number(lo) << ", " << number(hi)
+          << "]    # recentred on the commissioned model\n";
+      continue;
+    }
     if (model == nullptr || !std::regex_match(line, match, key_line)) {
       out << line << "\n";
       continue;

@@ -87,9 +87,14 @@ Result<std::string> control_yaml(const fs::path& base_path,
   }
   std::stringstream base;
   base << in.rdbuf();
-  std::optional<Error> first_error;
+  auto base_config = config::load_control_config_file(base_path.string());
+  if (!base_config) {
+    return std::unexpected(base_config.error());
+  }
+  std::optional<Error> last_error;
   for (const auto keys : {commission::StderrKeys::kAsKeys, commission::StderrKeys::kAsComments}) {
-    auto text = commission::commissioned_control_yaml(base.str(), models, keys, note);
+    auto text = commission::commissioned_control_yaml(base.str(), models,
+                                                      base_config->reference_model, keys, note);
     if (!text) {
       return std::unexpected(text.error());
     }
@@ -108,11 +113,9 @@ Result<std::string> control_yaml(const fs::path& base_path,
       }
       return text;
     }
-    if (!first_error) {
-      first_error = parsed.error();
-    }
+    last_error = parsed.error();  // with the keys: a parser without them; else the real error
   }
-  return fail("the commissioned control YAML does not load: " + first_error->message);
+  return fail("the commissioned control YAML does not load: " + last_error->message);
 }
 
 int write_outputs(const Options& options, const fs::path& root,
