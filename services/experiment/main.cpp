@@ -4,7 +4,9 @@
 // first on the same plant (issue 12).
 //   mrac-experiment [--scenario paper|payload|rate1k] [--out DIR] [--json FILE] [--laws a,b]
 //                   [--robot deploy/robots/arm4.yaml] [--control deploy/control/paper.yaml]
-//                   [--root R] [--no-figures]
+//                   [--root R] [--no-figures] [--commission]
+// --commission: the arm is commissioned in process first (commission_step.hpp) and mrac_dr and
+// mrac start from the commissioned nominal models.
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -23,6 +25,7 @@
 #include "mrac/service/options.hpp"
 #include "mrac/service/paths.hpp"
 #include "mrac/sim/nominal_joint_model.hpp"
+#include "commission_step.hpp"
 #include "rms_table.hpp"
 #include "scenario.hpp"
 
@@ -41,6 +44,7 @@ struct Options {
   std::string control = "deploy/control/paper.yaml";
   std::string root;
   bool no_figures = false;
+  bool commission = false;
 };
 
 constexpr const char* kPidZn = "pid_zn";
@@ -222,6 +226,14 @@ int run_experiment(const Options& options) {
                  (!arm ? arm.error() : laws.error()).message.c_str());
     return 1;
   }
+  if (options.commission) {
+    auto commissioned = commission_step(*arm, *laws, scenario->control_period_s, stdout);
+    if (!commissioned) {
+      std::fprintf(stderr, "mrac-experiment: %s\n", commissioned.error().message.c_str());
+      return 1;
+    }
+    *laws = *commissioned;
+  }
   const fs::path out_dir(options.out_dir);
   std::error_code ec;
   fs::create_directories(out_dir, ec);
@@ -252,7 +264,7 @@ int run_experiment(const Options& options) {
     }
   }
   for (const ExperimentLaw& law : *law_ids) {
-    if (law.id == control::LawId::kMracDr) {
+    if (law.id == control::LawId::kMracDr && !options.commission) {
       print_nominal_errors(*arm, *laws);
       break;
     }
@@ -339,6 +351,8 @@ int run(int argc, char** argv) {
   app.add_option("--control", options.control, "Control-law parameters");
   app.add_option("--root", options.root, "Repository root (default: found from the executable)");
   app.add_flag("--no-figures", options.no_figures, "Skip tools/plot_runs.py");
+  app.add_flag("--commission", options.commission,
+               "Commission the arm in process first; mrac_dr and mrac use the identified models");
   if (const int code = service::parse_cli(app, argc, argv); code >= 0) {
     return code;
   }

@@ -1,5 +1,6 @@
 #include "mrac/experiment/commissioning.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <optional>
@@ -94,6 +95,23 @@ Result<ArmModels> commission_in_process(const sim::ArmModel& arm_model,
   return models;
 }
 
+control::GainBounds projection_around(const control::NominalJointModel& nominal,
+                                      const control::ReferenceModelParams& reference) noexcept {
+  const double wn2 = reference.natural_frequency_rad_s * reference.natural_frequency_rad_s;
+  const double gain = nominal.gain_deg_s2_per_v;
+  const double stiffness = std::max(0.0, nominal.gravity_stiffness_per_s2);
+  const double damping =
+      nominal.damping_per_s - 2.0 * reference.damping_ratio * reference.natural_frequency_rad_s;
+  // paper.yaml's ±120/s, widened to ±a for a heavily damped joint (room for a ±30% error of a).
+  const double margin_per_s = std::max(120.0, nominal.damping_per_s);
+  return {.min = {.k1_v_per_deg = -4.0 * (wn2 + stiffness) / gain,
+                  .k2_v_s_per_deg = (damping - margin_per_s) / gain,
+                  .phi_v_per_deg = 0.25 * wn2 / gain},
+          .max = {.k1_v_per_deg = -0.25 * wn2 / gain,
+                  .k2_v_s_per_deg = (damping + margin_per_s) / gain,
+                  .phi_v_per_deg = 4.0 * wn2 / gain}};
+}
+
 JointLawParams with_commissioned_nominal(JointLawParams laws, const ArmModels& models) {
   for (std::size_t j = 0; j < laws.size(); ++j) {
     const ident::JointModelEstimate& m = models[j].model;
@@ -102,7 +120,11 @@ JointLawParams with_commissioned_nominal(JointLawParams laws, const ArmModels& m
         .damping_per_s = m.damping_per_s.value,
         .gravity_stiffness_per_s2 = m.gravity_stiffness_per_s2.value};
     laws[j].mrac.nominal = nominal;
-    laws[j].mrac_dr.mrac.nominal = nominal;
+    control::MracParams& mrac_dr = laws[j].mrac_dr.mrac;
+    mrac_dr.nominal = nominal;
+    if (mrac_dr.adaptation.projection) {
+      mrac_dr.adaptation.projection = projection_around(nominal, mrac_dr.reference_model);
+    }
   }
   return laws;
 }

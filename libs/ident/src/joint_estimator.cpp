@@ -31,8 +31,11 @@ using InstrumentMatrix = Eigen::Matrix<double, kInstruments, kInstruments>;
 using CrossMatrix = Eigen::Matrix<double, kInstruments, kRegressors>;
 constexpr std::size_t kMinSamples = 50;
 
+constexpr std::ptrdiff_t kFirstRow = 4;  // the first n with every lag of the instruments
+
 struct Fit {
   Vector p = Vector::Zero();
+  Eigen::MatrixXd regressors;  // row r is n = kFirstRow + r
   Matrix information = Matrix::Zero();  // ΦᵀPzΦ
   double rss = std::numeric_limits<double>::infinity();
   std::size_t samples = 0;
@@ -83,7 +86,7 @@ Fit fit_at_delay(std::span<const double> theta, std::span<const double> u,
   const double start_deg = theta.front();
   Fit fit;
   const auto count = static_cast<std::ptrdiff_t>(theta.size());
-  const std::ptrdiff_t first = 4;
+  const std::ptrdiff_t first = kFirstRow;
   const std::ptrdiff_t rows = std::max<std::ptrdiff_t>(0, count - 1 - first);
   Eigen::MatrixXd regressors(rows, kRegressors);
   Eigen::MatrixXd instruments(rows, kInstruments);
@@ -122,6 +125,7 @@ Fit fit_at_delay(std::span<const double> theta, std::span<const double> u,
     second_differences = y.col(0);
   }
   fit.samples = static_cast<std::size_t>(rows);
+  fit.regressors = regressors;
   const InstrumentMatrix zz = instruments.transpose() * instruments;
   const CrossMatrix zphi = instruments.transpose() * regressors;
   const InstrumentVector zy = instruments.transpose() * second_differences;
@@ -148,6 +152,75 @@ Fit fit_at_delay(std::span<const double> theta, std::span<const double> u,
   fit.rss = std::max(0.0, yy - 2.0 * fit.p.dot(phiy) + fit.p.dot(phiphi * fit.p));
   fit.ok = fit.p.allFinite();
   return fit;
+}
+
+/// The multi-step prediction error of the discrete model `p`: from the measured θ[n0−1], θ[n0]
+/// of each window of `horizon` steps, θ̂ is simulated with the recorded inputs (commands,
+/// Coulomb signs, the other joints' accelerations) and compared with the measured θ.
+Eigen::VectorXd prediction_errors(const Vector& p, const Fit& fit, std::span<const double> theta,
+                                  std::ptrdiff_t horizon) {
+  const Eigen::Index rows = fit.regressors.rows();
+  Eigen::VectorXd errors = Eigen::VectorXd::Zero(rows);
+  const double start_deg = theta.front();
+  const Eigen::Matrix<double, kRegressors - 2, 1> exogenous_gains = p.tail<kRegressors - 2>();
+  for (Eigen::Index window = 0; window < rows; window += horizon) {
+    const auto n0 = static_cast<std::size_t>(kFirstRow + window);
+    double previous = theta[n0 - 1];
+    double current = theta[n0];
+    for (Eigen::Index r = window; r < std::min<Eigen::Index>(rows, window + horizon); ++r) {
+      const double forced = fit.regressors.row(r).tail<kRegressors - 2>().dot(exogenous_gains);
+      const double next = 2.0 * current - previous + p(0) * (current - start_deg) +
+                          p(1) * (current - previous) + forced;
+      errors(r) = theta[static_cast<std::size_t>(kFirstRow + r + 1)] - next;
+      previous = current;
+      current = next;
+    }
+  }
+  return errors;
+}
+
+/// Levenberg–Marquardt on the multi-step prediction error, from `fit.p`: weights the band
+/// where the rigid model holds more than the one-step (second-difference) equation does.
+Vector refine_multi_step(const Fit& fit, std::span<const double> theta, std::ptrdiff_t horizon) {
+  Vector p = fit.p;
+  Eigen::VectorXd errors = prediction_errors(p, fit, theta, horizon);
+  double cost = errors.squaredNorm();
+  double damping = 1e-3;
+  Eigen::MatrixXd jacobian(errors.size(), kRegressors);
+  for (int iteration = 0; iteration < 30; ++iteration) {
+    for (int i = 0; i < kRegressors; ++i) {
+      const double h = 1e-7 * std::max(1.0, std::abs(p(i)));
+      Vector shifted = p;
+      shifted(i) += h;
+      jacobian.col(i) = (errors - prediction_errors(shifted, fit, theta, horizon)) / h;
+    }
+    const Matrix normal = jacobian.transpose() * jacobian;
+    const Vector gradient = jacobian.transpose() * errors;
+    bool improved = false;
+    for (int attempt = 0; attempt < 8 && !improved; ++attempt) {
+      Matrix damped = normal;
+      damped.diagonal() += damping * (normal.diagonal().array() + 1e-12).matrix();
+      const Vector candidate = p + damped.ldlt().solve(gradient);
+      const Eigen::VectorXd candidate_errors = prediction_errors(candidate, fit, theta, horizon);
+      const double candidate_cost = candidate_errors.squaredNorm();
+      if (std::isfinite(candidate_cost) && candidate_cost < cost) {
+        improved = cost - candidate_cost > 1e-10 * cost;
+        p = candidate;
+        errors = candidate_errors;
+        cost = candidate_cost;
+        damping = std::max(1e-9, damping / 3.0);
+        if (!improved) {
+          return p;
+        }
+      } else {
+        damping *= 4.0;
+      }
+    }
+    if (!improved) {
+      break;
+    }
+  }
+  return p;
 }
 
 struct Physical {
@@ -300,12 +373,27 @@ Result<JointModelEstimate> estimate_joint_model(std::span<const double> position
   }
   const auto delays = static_cast<std::ptrdiff_t>(
       std::floor(params.max_dead_time_s / params.period_s + 1e-9));
+  // Each whole-period delay m is fitted; the one with the smallest residual wins (the
+  // multi-step prediction error when refining, else the one-step one).
   Fit best;
+  double best_cost = std::numeric_limits<double>::infinity();
   std::ptrdiff_t best_delay = -1;
   for (std::ptrdiff_t m = 0; m <= delays; ++m) {
-    const Fit fit = fit_at_delay(position_deg, voltage_v, coupled_deg, m, params);
-    if (fit.ok && fit.rss < best.rss && to_physical(fit.p, params.period_s).ok) {
-      best = fit;
+    Fit fit = fit_at_delay(position_deg, voltage_v, coupled_deg, m, params);
+    if (!fit.ok || !to_physical(fit.p, params.period_s).ok) {
+      continue;
+    }
+    double cost = fit.rss;
+    if (params.prediction_horizon > 1) {
+      const Vector refined = refine_multi_step(fit, position_deg, params.prediction_horizon);
+      if (to_physical(refined, params.period_s).ok) {
+        fit.p = refined;
+      }
+      cost = prediction_errors(fit.p, fit, position_deg, params.prediction_horizon).squaredNorm();
+    }
+    if (cost < best_cost) {
+      best_cost = cost;
+      best = std::move(fit);
       best_delay = m;
     }
   }
@@ -315,8 +403,25 @@ Result<JointModelEstimate> estimate_joint_model(std::span<const double> position
   }
   const Physical x = to_physical(best.p, params.period_s);
   const double dof = static_cast<double>(best.samples) - kRegressors;
-  const double variance = best.rss / dof;
-  const Matrix covariance = variance * best.information.ldlt().solve(Matrix::Identity());
+  Matrix covariance;
+  if (params.prediction_horizon > 1) {
+    // Gauss–Newton covariance of the multi-step criterion at its minimum.
+    const Eigen::VectorXd errors =
+        prediction_errors(best.p, best, position_deg, params.prediction_horizon);
+    Eigen::MatrixXd jacobian(errors.size(), kRegressors);
+    for (int i = 0; i < kRegressors; ++i) {
+      const double h = 1e-7 * std::max(1.0, std::abs(best.p(i)));
+      Vector shifted = best.p;
+      shifted(i) += h;
+      jacobian.col(i) =
+          (errors - prediction_errors(shifted, best, position_deg, params.prediction_horizon)) / h;
+    }
+    Matrix normal = jacobian.transpose() * jacobian;
+    normal.diagonal().array() += 1e-12 * (1.0 + normal.diagonal().maxCoeff());
+    covariance = (errors.squaredNorm() / dof) * normal.ldlt().solve(Matrix::Identity());
+  } else {
+    covariance = (best.rss / dof) * best.information.ldlt().solve(Matrix::Identity());
+  }
 
   // Delta method: the Jacobian of the physical parameters by central differences.
   Eigen::Matrix<double, 5, kRegressors> jacobian;

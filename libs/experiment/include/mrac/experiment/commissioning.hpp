@@ -52,8 +52,15 @@ double commissioning_duration_s(const CommissioningSpec& spec) noexcept;
 /// 0 V; the message names the joint, the bound and the time), or a fit that failed.
 Result<ArmModels> commission_in_process(const sim::ArmModel& arm, const CommissioningSpec& spec);
 
+/// mrac_dr's projection box around `nominal`, by deploy/control/paper.yaml's rule: k1 and φ
+/// within [¼, 4]× their ideal values (k1 with and without g_s), k2 within ±max(120/s, a) of
+/// damping.
+control::GainBounds projection_around(const control::NominalJointModel& nominal,
+                                      const control::ReferenceModelParams& reference) noexcept;
+
 /// `laws` with each joint's nominal model (the paper's MRAC initial gains and mrac_dr's
-/// nominal model) replaced by the commissioned K, a and g_s.
+/// nominal model) replaced by the commissioned K, a and g_s; mrac_dr's projection box, when
+/// on, is recentred on it (projection_around()) since its initial gains must lie in it.
 JointLawParams with_commissioned_nominal(JointLawParams laws, const ArmModels& models);
 
 }  // namespace mrac::experiment

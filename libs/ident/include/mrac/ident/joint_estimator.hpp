@@ -9,10 +9,12 @@
 /// in [mT, (m+1)T) is exact), by two-stage least squares with θ two samples earlier as the
 /// instruments (position noise would bias plain least squares), for each whole-period delay m;
 /// the best m wins, the fraction of τ within the period follows from the three input
-/// coefficients, and K, a and g_s from the discrete poles. Standard errors: the estimator's
+/// coefficients, and K, a and g_s from the discrete poles; then (prediction_horizon) the fit is
+/// refined on its multi-step prediction error. Standard errors: the final criterion's
 /// covariance propagated to the parameters (delta method); they assume white residuals and are
 /// therefore optimistic. Set-up code (allocates); the record it reads is filled in the loop.
 #include <cstddef>
+#include <cstdint>
 #include <span>
 
 #include "mrac/common/error.hpp"
@@ -31,6 +33,11 @@ struct EstimatorParams {
   /// Two-stage least squares with delayed positions as instruments (against the noise bias);
   /// false: ordinary least squares.
   bool instrumental = true;
+  /// > 1: the fit is refined on the error of predictions this many periods ahead (multi-step
+  /// prediction error, Levenberg–Marquardt), which weights low frequencies more than the
+  /// one-step equation; 0 or 1: off. On the calibrated arm it brings K of joints 2 and 4 from
+/// −21% / −24% to within ±15% (docs/commissioning.md).
+  std::ptrdiff_t prediction_horizon = 10;
 };
 
 Result<void> validate(const EstimatorParams& params);
