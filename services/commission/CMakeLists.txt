@@ -2,7 +2,7 @@
 # place of the joint controllers (issue 13, docs/commissioning.md).
 mrac_add_library(commission_output
   SOURCES commission_output.cpp
-  DEPS mrac_ident mrac_control)
+  DEPS mrac_ident mrac_control mrac_experiment_core)
 if(TARGET mrac_commission_output)
   target_include_directories(mrac_commission_output PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 endif()

@@ -6,6 +6,8 @@
 #include <sstream>
 #include <vector>
 
+#include "mrac/experiment/commissioning.hpp"
+
 namespace mrac::commission {
 namespace {
 
@@ -80,23 +82,19 @@ Result<std::string> commissioned_control_yaml(const std::string& base,
     if (model != nullptr && mrac_dr_indent != std::string::npos &&
         std::regex_match(line, match, box_line)) {
       const ident::JointModelEstimate& m = model->model;
-      const double wn2 = reference.natural_frequency_rad_s * reference.natural_frequency_rad_s;
-      const double gain = m.gain_deg_s2_per_v.value;
-      const double stiffness = std::max(0.0, m.gravity_stiffness_per_s2.value);
-      const double damping = m.damping_per_s.value -
-                             2.0 * reference.damping_ratio * reference.natural_frequency_rad_s;
+      const control::GainBounds box = experiment::projection_around(
+          {.gain_deg_s2_per_v = m.gain_deg_s2_per_v.value,
+           .damping_per_s = m.damping_per_s.value,
+           .gravity_stiffness_per_s2 = m.gravity_stiffness_per_s2.value},
+          reference);
       const std::string key = match[2];
-      double lo = 0.0, hi = 0.0;
-      if (key == "k1_v_per_deg") {
-        lo = -4.0 * (wn2 + stiffness) / gain;
-        hi = -0.25 * wn2 / gain;
-      } else if (key == "k2_v_s_per_deg") {
-        lo = (damping - 120.0) / gain;
-        hi = (damping + 120.0) / gain;
-      } else {
-        lo = 0.25 * wn2 / gain;
-        hi = 4.0 * wn2 / gain;
-      }
+      const auto pick = [&](const control::AdaptiveGains& g) {
+        return key == "k1_v_per_deg"     ? g.k1_v_per_deg
+               : key == "k2_v_s_per_deg" ? g.k2_v_s_per_deg
+                                         : g.phi_v_per_deg;
+      };
+      const double lo = pick(box.min);
+      const double hi = pick(box.max);
       out << match[1] << key << ": [" << number(lo) << ", " << number(hi)
           << "]    # recentred on the commissioned model\n";
       continue;

@@ -23,8 +23,7 @@ enum class StderrKeys {
 /// nominal_gain_deg_s2_per_v, nominal_damping_per_s and nominal_gravity_stiffness_per_s2
 /// replaced, at the joint level and under each joint's mrac_dr:, for the joints in `models`
 /// (joint_id 1 is the first list entry); mrac_dr's projection box is recentred on the new model
-/// with paper.yaml's rule (k1 and φ within [¼, 4]× their ideal values, with and without g_s;
-/// k2 within ±120/s of damping), since its initial gains must lie in it. `reference` is the
+/// (experiment::projection_around()), since its initial gains must lie in it. `reference` is the
 /// base file's reference model. A header comment says where the values came from.
 /// Errors: a commissioned joint that the base file does not have.
 Result<std::string> commissioned_control_yaml(const std::string& base,

@@ -154,26 +154,56 @@ Fit fit_at_delay(std::span<const double> theta, std::span<const double> u,
   return fit;
 }
 
-/// The multi-step prediction error of the discrete model `p`: from the measured θ[n0−1], θ[n0]
-/// of each window of `horizon` steps, θ̂ is simulated with the recorded inputs (commands,
-/// Coulomb signs, the other joints' accelerations) and compared with the measured θ.
+/// The multi-step output error of the discrete model `p` (multiple shooting): in each window
+/// of `horizon` steps θ̂ is simulated with the recorded inputs (commands, Coulomb signs, the
+/// other joints' accelerations) from the two initial positions that fit the window best (a
+/// 2×2 least-squares problem per window, since θ̂ is affine in them), and compared with the
+/// measured θ. Estimating the initial positions, instead of taking the noisy measured ones,
+/// keeps the position noise from biasing the fit; `estimate_initial` false takes the measured
+/// ones (biased by the noise, but on the calibrated arm's compliant joints the better fit,
+/// docs/commissioning.md).
 Eigen::VectorXd prediction_errors(const Vector& p, const Fit& fit, std::span<const double> theta,
-                                  std::ptrdiff_t horizon) {
+                                  std::ptrdiff_t horizon, bool estimate_initial) {
   const Eigen::Index rows = fit.regressors.rows();
-  Eigen::VectorXd errors = Eigen::VectorXd::Zero(rows);
+  Eigen::VectorXd errors = Eigen::VectorXd::Zero(rows + 2 * ((rows + horizon - 1) / horizon));
   const double start_deg = theta.front();
   const Eigen::Matrix<double, kRegressors - 2, 1> exogenous_gains = p.tail<kRegressors - 2>();
+  const auto step = [&](double previous, double current, double forced) {
+    return 2.0 * current - previous + p(0) * current + p(1) * (current - previous) + forced;
+  };
+  Eigen::Index out = 0;
+  std::vector<double> forced_path, free_a, free_b;
   for (Eigen::Index window = 0; window < rows; window += horizon) {
+    const Eigen::Index end = std::min<Eigen::Index>(rows, window + horizon);
     const auto n0 = static_cast<std::size_t>(kFirstRow + window);
-    double previous = theta[n0 - 1];
-    double current = theta[n0];
-    for (Eigen::Index r = window; r < std::min<Eigen::Index>(rows, window + horizon); ++r) {
-      const double forced = fit.regressors.row(r).tail<kRegressors - 2>().dot(exogenous_gains);
-      const double next = 2.0 * current - previous + p(0) * (current - start_deg) +
-                          p(1) * (current - previous) + forced;
-      errors(r) = theta[static_cast<std::size_t>(kFirstRow + r + 1)] - next;
-      previous = current;
-      current = next;
+    // Samples n0−1 .. n0+len: the forced path from zero, and the two free paths.
+    const auto len = static_cast<std::size_t>(end - window);
+    forced_path.assign(len + 2, 0.0);
+    free_a.assign(len + 2, 0.0);
+    free_b.assign(len + 2, 0.0);
+    free_a[0] = 1.0;  // θ[n0−1] = 1
+    free_b[1] = 1.0;  // θ[n0] = 1
+    for (std::size_t k = 0; k < len; ++k) {
+      const auto r = static_cast<Eigen::Index>(window) + static_cast<Eigen::Index>(k);
+      const double forced =
+          fit.regressors.row(r).tail<kRegressors - 2>().dot(exogenous_gains) - p(0) * start_deg;
+      forced_path[k + 2] = step(forced_path[k], forced_path[k + 1], forced);
+      free_a[k + 2] = step(free_a[k], free_a[k + 1], 0.0);
+      free_b[k + 2] = step(free_b[k], free_b[k + 1], 0.0);
+    }
+    Eigen::Matrix2d normal = Eigen::Matrix2d::Zero();
+    Eigen::Vector2d rhs = Eigen::Vector2d::Zero();
+    for (std::size_t k = 0; k < len + 2; ++k) {
+      const Eigen::Vector2d basis(free_a[k], free_b[k]);
+      const double target = theta[n0 - 1 + k] - forced_path[k];
+      normal += basis * basis.transpose();
+      rhs += basis * target;
+    }
+    const Eigen::Vector2d initial = estimate_initial ? Eigen::Vector2d(normal.ldlt().solve(rhs))
+                                                     : Eigen::Vector2d(theta[n0 - 1], theta[n0]);
+    for (std::size_t k = 0; k < len + 2; ++k) {
+      errors(out++) = theta[n0 - 1 + k] - forced_path[k] - initial(0) * free_a[k] -
+                      initial(1) * free_b[k];
     }
   }
   return errors;
@@ -181,9 +211,10 @@ Eigen::VectorXd prediction_errors(const Vector& p, const Fit& fit, std::span<con
 
 /// Levenberg–Marquardt on the multi-step prediction error, from `fit.p`: weights the band
 /// where the rigid model holds more than the one-step (second-difference) equation does.
-Vector refine_multi_step(const Fit& fit, std::span<const double> theta, std::ptrdiff_t horizon) {
+Vector refine_multi_step(const Fit& fit, std::span<const double> theta, std::ptrdiff_t horizon,
+                         bool estimate_initial) {
   Vector p = fit.p;
-  Eigen::VectorXd errors = prediction_errors(p, fit, theta, horizon);
+  Eigen::VectorXd errors = prediction_errors(p, fit, theta, horizon, estimate_initial);
   double cost = errors.squaredNorm();
   double damping = 1e-3;
   Eigen::MatrixXd jacobian(errors.size(), kRegressors);
@@ -192,7 +223,7 @@ Vector refine_multi_step(const Fit& fit, std::span<const double> theta, std::ptr
       const double h = 1e-7 * std::max(1.0, std::abs(p(i)));
       Vector shifted = p;
       shifted(i) += h;
-      jacobian.col(i) = (errors - prediction_errors(shifted, fit, theta, horizon)) / h;
+      jacobian.col(i) = (errors - prediction_errors(shifted, fit, theta, horizon, estimate_initial)) / h;
     }
     const Matrix normal = jacobian.transpose() * jacobian;
     const Vector gradient = jacobian.transpose() * errors;
@@ -201,7 +232,7 @@ Vector refine_multi_step(const Fit& fit, std::span<const double> theta, std::ptr
       Matrix damped = normal;
       damped.diagonal() += damping * (normal.diagonal().array() + 1e-12).matrix();
       const Vector candidate = p + damped.ldlt().solve(gradient);
-      const Eigen::VectorXd candidate_errors = prediction_errors(candidate, fit, theta, horizon);
+      const Eigen::VectorXd candidate_errors = prediction_errors(candidate, fit, theta, horizon, estimate_initial);
       const double candidate_cost = candidate_errors.squaredNorm();
       if (std::isfinite(candidate_cost) && candidate_cost < cost) {
         improved = cost - candidate_cost > 1e-10 * cost;
@@ -251,7 +282,9 @@ Physical to_physical(const Vector& p, double period_s) {
   out.gain = (C(beta) / (h(z1, s1) * h(z2, s2))).real();
   out.offset = p(5) / beta;
   out.coulomb = -(p(6) + p(7)) / beta;
-  out.ok = std::isfinite(out.gain) && std::isfinite(out.damping) && beta != 0.0;
+  // A joint that the command accelerates forwards and its motion damps: K > 0, a > 0.
+  out.ok = std::isfinite(out.gain) && std::isfinite(out.damping) && beta != 0.0 &&
+           out.gain > 0.0 && out.damping > 0.0;
   return out;
 }
 
@@ -385,11 +418,13 @@ Result<JointModelEstimate> estimate_joint_model(std::span<const double> position
     }
     double cost = fit.rss;
     if (params.prediction_horizon > 1) {
-      const Vector refined = refine_multi_step(fit, position_deg, params.prediction_horizon);
+      const Vector refined = refine_multi_step(fit, position_deg, params.prediction_horizon,
+                                               params.estimate_initial_positions);
       if (to_physical(refined, params.period_s).ok) {
         fit.p = refined;
       }
-      cost = prediction_errors(fit.p, fit, position_deg, params.prediction_horizon).squaredNorm();
+      cost = prediction_errors(fit.p, fit, position_deg, params.prediction_horizon,
+                                params.estimate_initial_positions).squaredNorm();
     }
     if (cost < best_cost) {
       best_cost = cost;
@@ -407,18 +442,24 @@ Result<JointModelEstimate> estimate_joint_model(std::span<const double> position
   if (params.prediction_horizon > 1) {
     // Gauss–Newton covariance of the multi-step criterion at its minimum.
     const Eigen::VectorXd errors =
-        prediction_errors(best.p, best, position_deg, params.prediction_horizon);
+        prediction_errors(best.p, best, position_deg, params.prediction_horizon,
+                          params.estimate_initial_positions);
     Eigen::MatrixXd jacobian(errors.size(), kRegressors);
     for (int i = 0; i < kRegressors; ++i) {
       const double h = 1e-7 * std::max(1.0, std::abs(best.p(i)));
       Vector shifted = best.p;
       shifted(i) += h;
       jacobian.col(i) =
-          (errors - prediction_errors(shifted, best, position_deg, params.prediction_horizon)) / h;
+          (errors - prediction_errors(shifted, best, position_deg, params.prediction_horizon,
+                                             params.estimate_initial_positions)) / h;
     }
     Matrix normal = jacobian.transpose() * jacobian;
     normal.diagonal().array() += 1e-12 * (1.0 + normal.diagonal().maxCoeff());
-    covariance = (errors.squaredNorm() / dof) * normal.ldlt().solve(Matrix::Identity());
+    const auto windows = static_cast<double>((best.regressors.rows() + params.prediction_horizon - 1) /
+                                             params.prediction_horizon);
+    const double shooting_dof = static_cast<double>(errors.size()) - kRegressors -
+                                (params.estimate_initial_positions ? 2.0 * windows : 0.0);
+    covariance = (errors.squaredNorm() / shooting_dof) * normal.ldlt().solve(Matrix::Identity());
   } else {
     covariance = (best.rss / dof) * best.information.ldlt().solve(Matrix::Identity());
   }

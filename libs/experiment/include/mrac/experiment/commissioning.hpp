@@ -6,7 +6,8 @@
 ///
 /// How to call it (e.g. once per random arm of a Monte-Carlo):
 ///   sim::ArmModel arm = ...;                      // config::load_arm_model_file() or random
-///   experiment::CommissioningSpec spec;           // defaults: ±2 V, ±10°, 60°/s, 20 s, seed 1
+///   experiment::CommissioningSpec spec;           // defaults: ±2 V, ±10°, 60°/s, 20 s per
+///                                                 // joint, one after the other, seed 1
 ///   spec.seed = plant_seed;                       // the excitation's random sequence
 ///   Result<experiment::ArmModels> models = experiment::commission_in_process(arm, spec);
 ///   if (!models) { /* models.error().message says which joint and why */ }
@@ -28,8 +29,10 @@ struct CommissioningSpec {
   ident::ExcitationBounds bounds;  ///< the same for every joint
   double control_period_s = 0.01;
   double excitation_s = 20.0;  ///< per joint
-  /// true: one joint at a time, the others held at their start pose; false: all at once
-  /// (each with its own random sequence).
+  /// true: one joint at a time, the others held at their start pose (the better fit on the
+  /// calibrated arm4.yaml); false: every joint at once, each with its own random sequence
+  /// (with estimator.estimate_initial_positions, within 13% of K and a on every joint of the
+  /// rigid arm4_ideal.yaml). docs/commissioning.md has the numbers.
   bool sequential = true;
   double settle_s = 0.5;  ///< hold before the first and after the last excitation
   std::uint64_t seed = 1;

@@ -35,9 +35,13 @@ struct EstimatorParams {
   bool instrumental = true;
   /// > 1: the fit is refined on the error of predictions this many periods ahead (multi-step
   /// prediction error, Levenberg–Marquardt), which weights low frequencies more than the
-  /// one-step equation; 0 or 1: off. On the calibrated arm it brings K of joints 2 and 4 from
-/// −21% / −24% to within ±15% (docs/commissioning.md).
+  /// one-step equation; 0 or 1: off.
   std::ptrdiff_t prediction_horizon = 10;
+  /// Each window's two initial positions fitted (multiple shooting: unbiased by position noise,
+  /// within 13% on every joint of the rigid arm4_ideal.yaml) or taken as measured (biased by
+  /// the noise, +20% on a noisy synthetic joint, but closer on the compliant joints of the
+  /// calibrated arm4.yaml). docs/commissioning.md has the numbers.
+  bool estimate_initial_positions = false;
 };
 
 Result<void> validate(const EstimatorParams& params);
