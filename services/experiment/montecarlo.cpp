@@ -426,6 +426,28 @@ void print_report(const std::vector<PlantResult>& plants, bool feasible_only) {
 
 }
 
+/// Diverged arms (at either speed) per law, split by the arm's largest payload (start + step):
+/// the payload is what most often breaks an arm this light.
+void print_by_payload(const std::vector<PlantResult>& plants) {
+  constexpr double kSplitKg = 0.4;
+  std::printf("\nDiverged arms (either speed) by the largest payload, below / from %.1f kg:\n",
+              kSplitKg);
+  for (std::size_t l = 0; l < kLawCount; ++l) {
+    std::array<int, 2> diverged{};
+    std::array<int, 2> ran{};
+    for (const PlantResult& p : plants) {
+      const double payload_kg = p.draw.payload_kg + (p.draw.payload_step ? 0.5 : 0.0);
+      const std::size_t heavy = payload_kg >= kSplitKg ? 1 : 0;
+      const LawRun& slow = p.runs[l][0];
+      const LawRun& fast = p.runs[l][1];
+      ran[heavy] += slow.ran || fast.ran ? 1 : 0;
+      diverged[heavy] += slow.diverged || fast.diverged ? 1 : 0;
+    }
+    std::printf("  %-9s %3d of %3d   /   %3d of %3d\n", kLaws[l].name, diverged[0], ran[0],
+                diverged[1], ran[1]);
+  }
+}
+
 }  // namespace
 
 int run_montecarlo(const MonteCarloInput& input) {
@@ -469,6 +491,7 @@ int run_montecarlo(const MonteCarloInput& input) {
     }
   }
   print_report(plants, true);
+  print_by_payload(plants);
   const std::string summary_feasible = summary_json(plants, true);
 
   std::string json = "{\"scenario\": \"montecarlo\", \"plants\": " + std::to_string(input.plants) +
