@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <numbers>
 #include <vector>
 
 #include "adaptation_variants.hpp"
@@ -200,7 +201,7 @@ std::string ideal_json(const sim::ArmModel& arm, const JointLawParams& laws, dou
   loaded.payload_kg += payload_kg;
   sim::JointVector q;
   for (int j = 0; j < kJointCount; ++j) {
-    q(j) = arm.joints[static_cast<std::size_t>(j)].initial_position_deg * M_PI / 180.0;
+    q(j) = arm.joints[static_cast<std::size_t>(j)].initial_position_deg * std::numbers::pi / 180.0;
   }
   std::string json = "[";
   for (int j = 0; j < kJointCount; ++j) {
