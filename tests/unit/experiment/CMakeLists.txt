@@ -10,3 +10,13 @@ if(TARGET mrac_experiment_core)
     target_compile_definitions(experiment_bench PRIVATE MRAC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   endif()
 endif()
+
+# The Monte-Carlo's random arms (services/experiment/random_arm.cpp, issue 13).
+if(TARGET mrac_experiment_core AND TARGET mrac_config_arm)
+  mrac_add_test(random_arm_test SOURCES random_arm_test.cpp
+    ${PROJECT_SOURCE_DIR}/services/experiment/random_arm.cpp
+    ${PROJECT_SOURCE_DIR}/services/experiment/adaptation_variants.cpp
+    DEPS mrac_experiment_core mrac_config_arm)
+  target_include_directories(random_arm_test PRIVATE ${PROJECT_SOURCE_DIR}/services/experiment)
+  target_compile_definitions(random_arm_test PRIVATE MRAC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
