@@ -4,8 +4,11 @@
 // first on the same plant (issue 12).
 //   mrac-experiment [--scenario paper|payload|rate1k] [--out DIR] [--json FILE] [--laws a,b]
 //                   [--robot deploy/robots/arm4.yaml] [--control deploy/control/paper.yaml]
-//                   [--root R] [--no-figures]
+//                   [--root R] [--no-figures] [--commission]
+// --commission: the arm is commissioned in process first (commission_step.hpp) and mrac_dr and
+// mrac start from the commissioned nominal models.
 #include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -22,7 +25,10 @@
 #include "mrac/service/guarded_main.hpp"
 #include "mrac/service/options.hpp"
 #include "mrac/service/paths.hpp"
+#include "adaptation_scenarios.hpp"
+#include "montecarlo.hpp"
 #include "mrac/sim/nominal_joint_model.hpp"
+#include "commission_step.hpp"
 #include "rms_table.hpp"
 #include "scenario.hpp"
 
@@ -41,6 +47,10 @@ struct Options {
   std::string control = "deploy/control/paper.yaml";
   std::string root;
   bool no_figures = false;
+  bool commission = false;
+  int plants = 50;          // montecarlo
+  std::uint64_t seed = 1;   // montecarlo
+  unsigned threads = 0;     // adaptation scenarios and montecarlo; 0 = every core
 };
 
 constexpr const char* kPidZn = "pid_zn";
@@ -127,26 +137,22 @@ Result<JointLawParams> zn_laws(const sim::ArmModel& arm, JointLawParams laws,
   test.control_period_s = scenario.control_period_s;
   std::printf("pid_zn: Ziegler-Nichols ultimate-gain experiment on this plant at %g Hz\n",
               1.0 / scenario.control_period_s);
+  auto tuning = zn_tuned_laws(arm, laws, test);
+  if (!tuning) {
+    return std::unexpected(tuning.error());
+  }
   std::printf("  joint  Ku [V/deg]  Tu [s]   Kp [V/deg]  Ki [V/(deg s)]  Kd [V s/deg]\n");
-  for (int j = 0; j < kJointCount; ++j) {
-    const auto i = static_cast<std::size_t>(j);
-    const UltimateGain ult = find_ultimate_gain(arm, j, test);
-    if (!ult.found) {
-      return fail("pid_zn: joint " + std::to_string(j + 1) +
-                  ": no sustained oscillation found in the gain range");
-    }
-    const control::PidGains gains = control::ziegler_nichols(ult.ku_v_per_deg, ult.tu_s);
-    context.zn_ku_v_per_deg[i] = ult.ku_v_per_deg;
-    context.zn_tu_s[i] = ult.tu_s;
-    laws[i].pid.gains = gains;
-    laws[i].pid.derivative_filter_time_constant_s =
-        std::max(ult.tu_s / 8.0 / 10.0, scenario.control_period_s);
-    std::printf("  %5d  %10.4f  %6.3f   %10.4f  %14.4f  %12.5f\n", j + 1, ult.ku_v_per_deg,
-                ult.tu_s, gains.kp_v_per_deg, gains.ki_v_per_deg_s, gains.kd_v_s_per_deg);
+  for (std::size_t i = 0; i < kJointCount; ++i) {
+    const control::PidGains& gains = tuning->laws[i].pid.gains;
+    context.zn_ku_v_per_deg[i] = tuning->ku_v_per_deg[i];
+    context.zn_tu_s[i] = tuning->tu_s[i];
+    std::printf("  %5zu  %10.4f  %6.3f   %10.4f  %14.4f  %12.5f\n", i + 1,
+                tuning->ku_v_per_deg[i], tuning->tu_s[i], gains.kp_v_per_deg,
+                gains.ki_v_per_deg_s, gains.kd_v_s_per_deg);
   }
   context.has_zn = true;
   std::printf("\n");
-  return laws;
+  return tuning->laws;
 }
 
 /// mrac_dr's nominal model (the control YAML's datasheet estimate) against the plant's own
@@ -201,18 +207,17 @@ void plot(const fs::path& root, const fs::path& out_dir, const Scenario& scenari
   }
 }
 
-int run_experiment(const Options& options) {
-  const auto scenario = find_scenario(options.scenario);
-  if (!scenario) {
-    std::fprintf(stderr, "mrac-experiment: unknown scenario '%s' (paper, payload, rate1k)\n",
-                 options.scenario.c_str());
-    return 2;
-  }
-  auto law_ids = parse_laws(options.laws);
+/// What every scenario reads: the repository root, the arm and the laws; the output folder is
+/// created. On failure an exit code (2: no root, 1: bad file or folder) and the message printed.
+struct Inputs {
+  fs::path root;
+  sim::ArmModel arm;
+  JointLawParams laws;
+};
+std::optional<int> load_inputs(const Options& options, Inputs& inputs) {
   auto root = service::project_root(options.root);
-  if (!law_ids || !root) {
-    std::fprintf(stderr, "mrac-experiment: %s\n",
-                 (!law_ids ? law_ids.error() : root.error()).message.c_str());
+  if (!root) {
+    std::fprintf(stderr, "mrac-experiment: %s\n", root.error().message.c_str());
     return 2;
   }
   auto arm = config::load_arm_model_file(service::resolve(*root, options.robot).string());
@@ -222,14 +227,75 @@ int run_experiment(const Options& options) {
                  (!arm ? arm.error() : laws.error()).message.c_str());
     return 1;
   }
-  const fs::path out_dir(options.out_dir);
   std::error_code ec;
-  fs::create_directories(out_dir, ec);
+  fs::create_directories(options.out_dir, ec);
   if (ec) {
-    std::fprintf(stderr, "mrac-experiment: cannot create %s: %s\n", out_dir.string().c_str(),
+    std::fprintf(stderr, "mrac-experiment: cannot create %s: %s\n", options.out_dir.c_str(),
                  ec.message().c_str());
     return 1;
   }
+  inputs = {*root, *arm, *laws};
+  return std::nullopt;
+}
+
+/// The issue 13 scenarios (adapt_*, montecarlo), which have their own runs and output.
+int run_issue13_scenario(const Options& options) {
+  Inputs in;
+  if (const auto code = load_inputs(options, in)) {
+    return *code;
+  }
+  if (options.scenario == "montecarlo") {
+    return run_montecarlo({.arm = in.arm,
+                           .laws = in.laws,
+                           .plants = options.plants,
+                           .seed = options.seed,
+                           .out_dir = options.out_dir,
+                           .root = in.root,
+                           .json_path = options.json_path,
+                           .figures = !options.no_figures,
+                           .threads = options.threads});
+  }
+  print_nominal_errors(in.arm, in.laws);
+  return run_adaptation_scenario(options.scenario, {.arm = in.arm,
+                                                    .laws = in.laws,
+                                                    .out_dir = options.out_dir,
+                                                    .root = in.root,
+                                                    .json_path = options.json_path,
+                                                    .figures = !options.no_figures,
+                                                    .threads = options.threads});
+}
+
+int run_experiment(const Options& options) {
+  if (is_adaptation_scenario(options.scenario) || options.scenario == "montecarlo") {
+    return run_issue13_scenario(options);
+  }
+  const auto scenario = find_scenario(options.scenario);
+  if (!scenario) {
+    std::fprintf(stderr, "mrac-experiment: unknown scenario '%s' (paper, payload, rate1k)\n",
+                 options.scenario.c_str());
+    return 2;
+  }
+  auto law_ids = parse_laws(options.laws);
+  if (!law_ids) {
+    std::fprintf(stderr, "mrac-experiment: %s\n", law_ids.error().message.c_str());
+    return 2;
+  }
+  Inputs in;
+  if (const auto code = load_inputs(options, in)) {
+    return *code;
+  }
+  if (options.commission) {
+    auto commissioned = commission_step(in.arm, in.laws, scenario->control_period_s, stdout);
+    if (!commissioned) {
+      std::fprintf(stderr, "mrac-experiment: %s\n", commissioned.error().message.c_str());
+      return 1;
+    }
+    in.laws = *commissioned;
+  }
+  const fs::path out_dir(options.out_dir);
+  const fs::path* root = &in.root;
+  const sim::ArmModel* arm = &in.arm;
+  const JointLawParams* laws = &in.laws;
 
   ExperimentContext context;
   context.robot = options.robot;
@@ -252,7 +318,7 @@ int run_experiment(const Options& options) {
     }
   }
   for (const ExperimentLaw& law : *law_ids) {
-    if (law.id == control::LawId::kMracDr) {
+    if (law.id == control::LawId::kMracDr && !options.commission) {
       print_nominal_errors(*arm, *laws);
       break;
     }
@@ -329,8 +395,16 @@ int run_experiment(const Options& options) {
 int run(int argc, char** argv) {
   CLI::App app{"mrac-experiment: every control law on the simulated arm, beside the paper"};
   Options options;
-  app.add_option("--scenario", options.scenario, "paper, payload (+0.5 kg at 20 s) or rate1k")
-      ->check(CLI::IsMember({"paper", "payload", "rate1k"}));
+  app.add_option("--scenario", options.scenario,
+                 "paper, payload (+0.5 kg at 20 s), rate1k, adapt_start, adapt_noise, "
+                 "adapt_payload or montecarlo")
+      ->check(CLI::IsMember(
+          {"paper", "payload", "rate1k", "adapt_start", "adapt_noise", "adapt_payload", "montecarlo"}));
+  app.add_option("--plants", options.plants, "montecarlo: number of random arms")
+      ->check(CLI::Range(1, 100000));
+  app.add_option("--seed", options.seed, "montecarlo: seed of the random arms");
+  app.add_option("--threads", options.threads,
+                 "adapt_* and montecarlo: worker threads (0 = every core)");
   app.add_option("--out", options.out_dir, "Folder for the CSV files and figures");
   app.add_option("--json", options.json_path,
                  "Write the RMS summary as JSON here (default: OUT/<scenario>_summary.json)");
@@ -340,6 +414,8 @@ int run(int argc, char** argv) {
   app.add_option("--control", options.control, "Control-law parameters");
   app.add_option("--root", options.root, "Repository root (default: found from the executable)");
   app.add_flag("--no-figures", options.no_figures, "Skip tools/plot_runs.py");
+  app.add_flag("--commission", options.commission,
+               "Commission the arm in process first; mrac_dr and mrac use the identified models");
   if (const int code = service::parse_cli(app, argc, argv); code >= 0) {
     return code;
   }

@@ -2,28 +2,61 @@
 /// MRAC with disturbance rejection (law `mrac_dr`), the paper's "future work": the MRAC of
 /// eqs. (9) and (12) on a joint that a disturbance observer makes look like its nominal model.
 /// The design and its measurements are in docs/mrac_dr.md.
+#include <optional>
+
 #include "mrac/common/error.hpp"
+#include "mrac/control/confidence_bounds.hpp"
 #include "mrac/control/disturbance_observer.hpp"
 #include "mrac/control/mrac.hpp"
+#include "mrac/control/noise_dead_zone.hpp"
 #include "mrac/control/types.hpp"
 
 namespace mrac::control {
 
+/// The standard errors of the nominal model's K and a, as commissioning reports them;
+/// nullopt = unknown (the configured projection box is used).
+struct NominalModelConfidence {
+  std::optional<double> gain_stderr_deg_s2_per_v;
+  std::optional<double> damping_stderr_per_s;
+};
+
 struct MracDrParams {
   /// The MRAC part; `mrac.nominal` is also the disturbance observer's model.
   MracParams mrac;
+  NominalModelConfidence confidence;
   double disturbance_bandwidth_rad_s = 0.0;  ///< ωf of the observer's low-pass filter
   double disturbance_limit_v = 0.0;          ///< clamp on the compensation [V]; 0 = observer off
   /// Time constant of the low-pass on the velocity signals that drive the adaptation.
   double adaptation_filter_time_constant_s = 0.0;
+  /// Dead zone on s of this many standard deviations of the s that the measured position
+  /// noise alone gives (NoiseDeadZone); 0 = off.
+  double dead_zone_sigmas = 0.0;
+  /// Projection onto the box of ideal gains that `confidence` leaves plausible
+  /// (confidence_bounds()), in place of `mrac.adaptation.projection`, when both standard errors
+  /// are known; `confidence_box.sigmas` = 0 = off.
+  ConfidenceBoxParams confidence_box{.sigmas = 0.0, .min_relative_width = 0.25};
 };
+
+/// The model whose ideal gains mrac_dr starts from (×initial_gain_scale) and leaks towards:
+/// `mrac` itself, but without the gravity stiffness g_s while the observer is on, because the
+/// observer's d̂ already holds gravity (d = θ̈ + a0·θ̇ − K0·u), so within its bandwidth the
+/// joint looks like θ̈ = −a0·θ̇ + K0·u. Counting g_s twice left a steady amplitude error of
+/// g_s/(ωn² + g_s) (9% on joint 2) that the slow adaptation had to remove.
+MracParams adapted_model(const MracDrParams& params) noexcept;
+
+/// The projection box mrac_dr uses: from the confidence when it is on and known, else the
+/// configured one (nullopt = no projection).
+std::optional<GainBounds> effective_projection(const MracDrParams& params) noexcept;
 
 Result<void> validate(const MracDrParams& params);
 
 /// u = k̂·x + φ̂·r − d̂/K0, with d̂ from DisturbanceObserver. The gains adapt by eq. (12), but
 /// the velocity error e2 and the velocity in the regressor are low-pass filtered first: the
 /// Δcounts/period velocity's quantisation noise, present in both s and w, would otherwise bias
-/// k̂2 (E[s·θ̇] contains p22·σv²).
+/// k̂2 (E[s·θ̇] contains p22·σv²). Optional robust modifications (docs/mrac_dr.md): σ- and
+/// e-modification towards the nominal model's gains, a normalised gradient, a dead zone from
+/// the measured noise, projection from the model's confidence. Initial gains outside a
+/// confidence box start on its boundary.
 class MracDr {
  public:
   static Result<MracDr> create(const MracDrParams& params, double period_s);
@@ -41,17 +74,19 @@ class MracDr {
  private:
   MracDr(const MracDrParams& params, const ReferenceModel& reference,
          const GainAdaptation& adaptation, const DisturbanceObserver& observer,
-         double filter_smoothing)
+         const NoiseDeadZone& dead_zone, double filter_smoothing)
       : params_(params),
         reference_(reference),
         adaptation_(adaptation),
         observer_(observer),
+        dead_zone_(dead_zone),
         filter_smoothing_(filter_smoothing) {}
 
   MracDrParams params_;
   ReferenceModel reference_;
   GainAdaptation adaptation_;
   DisturbanceObserver observer_;
+  NoiseDeadZone dead_zone_;
   double filter_smoothing_;  // 1 − exp(−T/τ), 1 when unfiltered
   double filtered_velocity_deg_s_ = 0.0;
   double filtered_velocity_error_deg_s_ = 0.0;

@@ -1,0 +1,241 @@
+#include "montecarlo.hpp"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <numbers>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "adaptation_variants.hpp"
+#include "montecarlo_results.hpp"
+#include "mrac/control/mrac_dr.hpp"
+#include "mrac/experiment/commissioning.hpp"
+#include "mrac/experiment/zn_tuning.hpp"
+#include "mrac/sim/arm_dynamics.hpp"
+#include "mrac/sim/nominal_joint_model.hpp"
+#include "parallel.hpp"
+#include "random_arm.hpp"
+#include "scenario.hpp"
+
+namespace mrac::experiment {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr double kDivergedDeg = 10.0;  // |e| above this at any time (issue 13)
+/// mrac_dr's modifications in the Monte-Carlo (docs/experiment.md: the robust variant).
+constexpr AdaptationVariant kMracDrVariant = AdaptationVariant::kRobust;
+/// Confidence box width when the control YAML leaves it off: a commissioned model has one.
+constexpr double kDefaultConfidenceSigmas = 4.0;
+
+/// The nominal model mrac_dr and mrac start from: the arm commissioned in process (issue 13,
+/// item 1, branch ident), or the control YAML's datasheet estimate when commissioning fails.
+/// The seam where the model source is chosen.
+JointLawParams nominal_laws(const sim::ArmModel& arm, const JointLawParams& base,
+                            PlantResult& plant) {
+  CommissioningSpec spec;
+  spec.seed = plant.draw.noise_seed;
+  auto models = commission_in_process(arm, spec);
+  if (!models) {
+    plant.commissioning_error = models.error().message;
+    return base;  // datasheet-level model of the calibrated arm
+  }
+  plant.commissioned = true;
+  JointLawParams laws = with_commissioned_nominal(base, *models);
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    const ident::JointModelEstimate& m = (*models)[j].model;
+    plant.gain[j] = m.gain_deg_s2_per_v.value;
+    plant.gain_stderr[j] = m.gain_deg_s2_per_v.standard_error;
+    plant.damping[j] = m.damping_per_s.value;
+    plant.damping_stderr[j] = m.damping_per_s.standard_error;
+    plant.gravity[j] = m.gravity_stiffness_per_s2.value;
+    control::MracDrParams& dr = laws[j].mrac_dr;
+    dr.confidence = {.gain_stderr_deg_s2_per_v = m.gain_deg_s2_per_v.standard_error,
+                     .damping_stderr_per_s = m.damping_per_s.standard_error};
+    if (dr.confidence_box.sigmas <= 0.0) {
+      dr.confidence_box.sigmas = kDefaultConfidenceSigmas;
+    }
+  }
+  return laws;
+}
+
+LawRun run_law(const sim::ArmModel& arm, const JointLawParams& laws, control::LawId id,
+               const Speed& speed, bool payload_step) {
+  Scenario scenario = *find_scenario("paper");
+  if (payload_step) {
+    scenario.payload = PayloadStep{20.0, 0.5};
+  }
+  LawRun out;
+  auto result = run(arm, laws, run_spec(scenario, id, speed));
+  if (!result) {
+    out.error = result.error().message;
+    return out;
+  }
+  out.ran = true;
+  out.rms_deg = result->summary.rms_deg;
+  out.max_abs_error_deg = max_abs_error_deg(result->cycles);
+  std::array<std::optional<control::GainBounds>, kJointCount> none{};
+  const GainBoundCheck bounds = check_gain_bounds(
+      result->cycles, id == control::LawId::kMracDr ? mrac_dr_bounds(laws) : none);
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    const bool gains_ok = id == control::LawId::kPid || id == control::LawId::kTdeNtsm ||
+                          bounds.inside[j];
+    out.diverged_joint[j] = !(out.max_abs_error_deg[j] <= kDivergedDeg) || !gains_ok ||
+                            !std::isfinite(out.rms_deg[j]);
+    out.diverged = out.diverged || out.diverged_joint[j];
+  }
+  return out;
+}
+
+// The trajectory moves every joint in phase, q = x·[30°, 30°, 30°, 30°] with x in [−1, 1].
+JointValues gravity_load(const sim::ArmModel& arm, double payload_kg) {
+  const sim::ArmDynamics dynamics(arm, payload_kg);
+  JointValues worst{};
+  for (int k = -20; k <= 20; ++k) {
+    const sim::JointVector q =
+        sim::JointVector::Constant(k / 20.0 * 30.0 * std::numbers::pi / 180.0);
+    const sim::JointVector g = dynamics.gravity_torque(q);
+    for (std::size_t j = 0; j < kJointCount; ++j) {
+      worst[j] = std::max(worst[j], std::abs(g(static_cast<int>(j))));
+    }
+  }
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    const sim::JointParameters& joint = arm.joints[j];
+    const double current_a = std::min(
+        joint.current_limit_a, arm.driver_gain_v_per_v * arm.command_limit_v / joint.resistance_ohm);
+    worst[j] /= current_a * joint.torque_constant_nm_per_a * joint.gear_ratio * arm.gear_efficiency;
+  }
+  return worst;
+}
+
+PlantResult run_plant(const MonteCarloInput& input, int index) {
+  PlantResult plant;
+  plant.index = index;
+  plant.draw = draw_arm(input.seed, index);
+  const sim::ArmModel arm = apply_draw(input.arm, plant.draw);
+  sim::JointVector q0;
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    q0(static_cast<int>(j)) = arm.joints[j].initial_position_deg * std::numbers::pi / 180.0;
+  }
+  plant.gravity_load =
+      gravity_load(arm, arm.payload_kg + (plant.draw.payload_step ? 0.5 : 0.0));
+  for (double load : plant.gravity_load) {
+    plant.feasible = plant.feasible && load <= 1.0;
+  }
+  for (std::size_t j = 0; j < kJointCount; ++j) {  // reported only; no law reads it
+    const sim::NominalJointModel truth = sim::nominal_joint_model(arm, static_cast<int>(j), q0);
+    plant.true_gain[j] = truth.gain_deg_s2_per_v;
+    plant.true_damping[j] = truth.damping_per_s;
+  }
+  const JointLawParams model_laws = with_variant(nominal_laws(arm, input.laws, plant),
+                                                 kMracDrVariant);
+  OscillationTest test;
+  test.bisection_steps = 12;
+  auto zn = zn_tuned_laws(arm, input.laws, test);
+  plant.zn_ok = zn.has_value();
+  if (zn) {
+    plant.zn_ku = zn->ku_v_per_deg;
+    plant.zn_tu = zn->tu_s;
+  } else {
+    plant.zn_error = zn.error().message;
+  }
+  for (std::size_t l = 0; l < kLawCount; ++l) {
+    for (std::size_t s = 0; s < kSpeedCount; ++s) {
+      const bool is_zn = std::string(kLaws[l].name) == "pid_zn";
+      if (is_zn && !zn) {
+        plant.runs[l][s].error = plant.zn_error;
+        continue;
+      }
+      const JointLawParams& laws = is_zn ? zn->laws : model_laws;
+      plant.runs[l][s] = run_law(arm, laws, kLaws[l].id, kSpeeds[s], plant.draw.payload_step);
+    }
+  }
+  return plant;
+}
+
+}  // namespace
+
+int run_montecarlo(const MonteCarloInput& input) {
+  const auto started = std::chrono::steady_clock::now();
+  std::vector<PlantResult> plants(static_cast<std::size_t>(input.plants));
+  parallel_for(plants.size(), input.threads, [&](std::size_t i) {
+    plants[i] = run_plant(input, static_cast<int>(i));
+  });
+  const double elapsed_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+
+  int commissioned = 0;
+  for (const PlantResult& p : plants) {
+    commissioned += p.commissioned ? 1 : 0;
+  }
+  std::printf(
+      "montecarlo: %d arms around the calibrated arm, seed %llu, %.1f s wall; mrac_dr (%s "
+      "variant) and mrac from the commissioned model on %d arms, the datasheet estimate on %d "
+      "(commissioning failed)\n",
+      input.plants, static_cast<unsigned long long>(input.seed), elapsed_s,
+      variant_name(kMracDrVariant), commissioned, input.plants - commissioned);
+  for (const PlantResult& p : plants) {
+    if (!p.commissioned) {
+      std::printf("  arm %d: commissioning failed: %s\n", p.index, p.commissioning_error.c_str());
+    }
+  }
+  const std::string summary = summary_json(plants, false);
+  print_report(plants, false);
+  int feasible = 0;
+  for (const PlantResult& p : plants) {
+    feasible += p.feasible ? 1 : 0;
+  }
+  std::printf(
+      "\n%d of %d arms can hold their own gravity along the trajectory (gravity torque <= the "
+      "motor's largest torque on every joint); the same over those arms only:\n",
+      feasible, input.plants);
+  for (const PlantResult& p : plants) {
+    if (!p.feasible) {
+      std::printf("  arm %d cannot: gravity load / motor torque %s\n", p.index,
+                  json_values(p.gravity_load).c_str());
+    }
+  }
+  print_report(plants, true);
+  print_by_payload(plants);
+  const std::string summary_feasible = summary_json(plants, true);
+
+  std::string json = "{\"scenario\": \"montecarlo\", \"plants\": " + std::to_string(input.plants) +
+                     ", \"seed\": " + std::to_string(input.seed) + ", \"summary\": " + summary +
+                     ", \"mrac_dr_variant\": \"" + variant_name(kMracDrVariant) +
+                     "\", \"commissioned_plants\": " + std::to_string(commissioned) +
+                     ", \"wall_time_s\": " + std::to_string(elapsed_s) +
+                     ", \"feasible_plants\": " + std::to_string(feasible) +
+                     ", \"summary_feasible\": " + summary_feasible + ", \"plants_detail\": [";
+  for (std::size_t i = 0; i < plants.size(); ++i) {
+    json += (i > 0 ? ", " : "") + plant_json(plants[i]);
+  }
+  json += "]}\n";
+  const fs::path path = input.json_path.empty() ? input.out_dir / "montecarlo_summary.json"
+                                                : fs::path(input.json_path);
+  std::ofstream file(path);
+  file << json;
+  file.close();
+  if (!file) {
+    std::fprintf(stderr, "mrac-experiment: cannot write %s\n", path.string().c_str());
+    return 1;
+  }
+  if (input.figures) {
+    const fs::path png = input.out_dir / "montecarlo_boxplot.png";
+    const std::string command = "/usr/bin/python3 '" +
+                                (input.root / "tools/plot_montecarlo.py").string() + "' '" +
+                                path.string() + "' --out '" + png.string() + "'";
+    if (std::system(command.c_str()) != 0) {
+      std::fprintf(stderr, "mrac-experiment: warning: figure %s could not be made\n",
+                   png.string().c_str());
+    }
+  }
+  return 0;
+}
+
+}  // namespace mrac::experiment
