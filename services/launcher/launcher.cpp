@@ -15,6 +15,7 @@
 #include "mrac/launch/operator_args.hpp"
 #include "mrac/service/paths.hpp"
 #include "mrac/service/signals.hpp"
+#include "host_share.hpp"
 #include "spawn.hpp"
 
 namespace mrac::launcher {
@@ -146,7 +147,30 @@ Result<std::unique_ptr<Launcher>> Launcher::configure(const LauncherOptions& opt
     self->timeout_ns_ = ns_from_s(kTimeoutWithoutDuration_s);
   }
 
-  for (const auto& spec : file->processes) {
+  if (file->deployment && options.host.empty()) {
+    self->hosts_plan_ = what_to_run_where(*file, options.argv);
+    return self;
+  }
+  auto share = host_share(*file, options.host, root->string(), self->out_dir_);
+  if (!share) {
+    return std::unexpected(share.error());
+  }
+  auto servers = discovery_servers(*file, share->host, self->out_dir_, share->files);
+  if (!servers) {
+    return std::unexpected(servers.error());
+  }
+  for (const auto& generated : share->files) {
+    self->generated_.emplace_back(generated.path, generated.text);
+  }
+  vars["host"] = share->host;
+  vars["host_address"] = share->address;
+  std::vector<launch::ProcessSpec> specs = std::move(*servers);  // discovery first
+  std::vector<std::string> profiles(specs.size());
+  specs.insert(specs.end(), share->processes.begin(), share->processes.end());
+  profiles.insert(profiles.end(), share->profiles.begin(), share->profiles.end());
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    const auto& spec = specs[i];
+    vars["dds_profile"] = profiles[i];
     auto command = launch::expand_command(spec, vars);
     if (!command) {
       return std::unexpected(command.error());
@@ -190,6 +214,13 @@ int Launcher::run() {
   run_start_ns_ = start_ns;
   std::error_code ec;
   fs::create_directories(logs_dir_, ec);
+  for (const auto& [path, text] : generated_) {
+    fs::create_directories(fs::path(path).parent_path(), ec);
+    if (auto ok = write_atomically(path, text); !ok) {
+      spdlog::error("{}", ok.error().message);
+      return kExitChildFailed;
+    }
+  }
   spdlog::info("{}: {} processes; logs in {}; wall-clock bound {}", launch_file_, children_.size(),
                logs_dir_,
                timeout_ns_ > 0 ? fmt::format("{:.1f} s", static_cast<double>(timeout_ns_) / 1e9)

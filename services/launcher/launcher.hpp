@@ -31,6 +31,8 @@ struct LauncherOptions {
   std::optional<double> timeout_s;  // wall-clock bound; 0 = none; unset: 3 x duration + 120
   double stop_grace_s = 5.0;        // SIGTERM -> SIGKILL
   bool no_rt = false;               // ignore cpu and priority
+  std::string host;                 // --host: this host's share of a deployment file
+  std::vector<std::string> argv;    // mrac-launch's own command line, for what_to_run_where
 };
 
 /// Exit codes of mrac-launch.
@@ -45,6 +47,8 @@ class Launcher {
   /// errors naming the option or the file and key.
   static Result<std::unique_ptr<Launcher>> configure(const LauncherOptions& options);
 
+  /// For a deployment file without --host: what to run where (the launcher runs nothing).
+  const std::string& hosts_plan() const { return hosts_plan_; }
   /// Every executable exists and is executable (not checked by --dry-run).
   Result<void> check_executables() const;
   /// The command of every process, one per line (for --dry-run).
@@ -85,6 +89,8 @@ class Launcher {
   bool lockstep_ = false;        // variable lockstep is true: no SCHED_FIFO
   std::int64_t run_start_ns_ = 0;
   std::vector<Child> children_;
+  std::vector<std::pair<std::string, std::string>> generated_;  // path, text: written by run()
+  std::string hosts_plan_;
   std::string end_reason_;
   bool run_complete_ = false;
   bool timed_out_ = false;

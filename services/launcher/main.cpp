@@ -91,6 +91,9 @@ int run(int argc, char** argv) {
   app.add_flag("--no-rt", options.no_rt, "Ignore the CPU affinity and SCHED_FIFO priorities");
   app.add_option("--root", options.root, "Repository root (default: found from the executable)");
   app.add_flag("--dry-run", cli.dry_run, "Print every process's command line and exit");
+  app.add_option("--host", options.host,
+                 "Run this host's share of a deployment file (its `hosts`); without it, a "
+                 "deployment file only prints what to run where");
   std::string footer = "Launch variables checked by mrac-launch:";
   for (const auto& line : mrac::launch::known_variables()) {
     footer += "\n  " + line;
@@ -105,9 +108,14 @@ int run(int argc, char** argv) {
     std::fprintf(stderr, "mrac-launch: %s\n", error.c_str());
     return mrac::launcher::kExitBadConfig;
   }
+  options.argv.assign(argv, argv + argc);
   auto launcher = mrac::launcher::Launcher::configure(options);
   if (!launcher) {
     std::fprintf(stderr, "mrac-launch: %s\n", launcher.error().message.c_str());
+    return mrac::launcher::kExitBadConfig;
+  }
+  if (!(*launcher)->hosts_plan().empty()) {
+    std::fputs((*launcher)->hosts_plan().c_str(), stdout);
     return mrac::launcher::kExitBadConfig;
   }
   if (cli.dry_run) {

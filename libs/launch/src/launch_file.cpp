@@ -4,6 +4,7 @@
 #include <cctype>
 #include <set>
 
+#include "deployment_parse.hpp"
 #include "mrac/config/config_node.hpp"
 #include "mrac/launch/operator_args.hpp"
 
@@ -189,7 +190,7 @@ Result<ProcessSpec> parse_process(const ConfigNode& node) {
 }
 
 Result<LaunchFile> parse_root(const ConfigNode& root) {
-  if (auto ok = root.allow_only({"defaults", "processes"}); !ok) {
+  if (auto ok = root.allow_only({"defaults", "processes", "hosts", "discovery"}); !ok) {
     return std::unexpected(ok.error());
   }
   LaunchFile file;
@@ -218,6 +219,11 @@ Result<LaunchFile> parse_root(const ConfigNode& root) {
     }
     file.processes.push_back(std::move(*spec));
   }
+  auto deployment = parse_deployment(root, file.processes);
+  if (!deployment) {
+    return std::unexpected(deployment.error());
+  }
+  file.deployment = std::move(*deployment);
   return file;
 }
 

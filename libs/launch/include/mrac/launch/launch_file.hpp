@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "mrac/common/error.hpp"
+#include "mrac/launch/deployment.hpp"
 #include "mrac/launch/variables.hpp"
 
 namespace mrac::launch {
@@ -38,10 +39,13 @@ struct LaunchFile {
   std::string source;  ///< the file name used in messages
   Variables defaults;
   std::vector<ProcessSpec> processes;
+  /// The hosts and their processes (deployment.hpp); nullopt: every process on this host.
+  std::optional<Deployment> deployment;
 };
 
 /// Variables the launcher sets itself; a launch file may not define them.
-inline constexpr const char* kReservedVariables[] = {"root", "bin", "lockstep_flag"};
+inline constexpr const char* kReservedVariables[] = {"root", "bin", "lockstep_flag", "dds_profile",
+                                                    "host", "host_address"};
 
 Result<LaunchFile> load_launch_file(const std::string& path);
 Result<LaunchFile> parse_launch_file(const std::string& text, const std::string& source);

@@ -1,0 +1,12 @@
+# The system over network namespaces, one per host (issue 14). Needs CAP_NET_ADMIN: without it
+# every case skips with the reason. Label multihost; run one at a time (RUN_SERIAL).
+add_library(mrac_multihost_test_support STATIC netns_lab.cpp multihost_run.cpp)
+target_include_directories(mrac_multihost_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(mrac_multihost_test_support PRIVATE
+  MRAC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" MRAC_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+target_link_libraries(mrac_multihost_test_support PUBLIC mrac_test_support mrac_launch
+  PRIVATE mrac_warnings)
+mrac_add_test(multihost_exactly_once_test SOURCES exactly_once_test.cpp
+  DEPS mrac_multihost_test_support LABELS integration multihost TIMEOUT 120 RUN_SERIAL)
+mrac_add_test(multihost_test SOURCES multihost_test.cpp
+  DEPS mrac_multihost_test_support mrac_system_test_support mrac_common LABELS integration multihost TIMEOUT 300 RUN_SERIAL)
