@@ -1,0 +1,8 @@
+# Deployment artefacts (issue 14): the systemd units verify; skip (77) without systemd-analyze.
+if(MRAC_BUILD_TESTS)
+  add_test(NAME deploy.systemd_units_verify
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/systemd_verify.sh ${PROJECT_SOURCE_DIR}
+            ${CMAKE_BINARY_DIR}/test-out/systemd_verify)
+  set_tests_properties(deploy.systemd_units_verify PROPERTIES
+    LABELS "integration;deploy" TIMEOUT 60 SKIP_RETURN_CODE 77)
+endif()
