@@ -3,7 +3,7 @@
 
 MRAC_PACKAGES=(
   g++ cmake make pkg-config
-  libfastrtps-dev libfastcdr-dev fastddsgen
+  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   libeigen3-dev libspdlog-dev libyaml-cpp-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   tshark python3-matplotlib iproute2 tmux

@@ -190,6 +190,17 @@ Result<std::unique_ptr<Launcher>> Launcher::configure(const LauncherOptions& opt
   return self;
 }
 
+Result<void> Launcher::write_generated() const {
+  for (const auto& [path, text] : generated_) {
+    std::error_code ec;
+    fs::create_directories(fs::path(path).parent_path(), ec);
+    if (auto ok = write_atomically(path, text); !ok) {
+      return ok;
+    }
+  }
+  return {};
+}
+
 Result<void> Launcher::check_executables() const {
   for (const auto& child : children_) {
     if (access(child.command.exec.c_str(), X_OK) != 0) {
@@ -214,12 +225,9 @@ int Launcher::run() {
   run_start_ns_ = start_ns;
   std::error_code ec;
   fs::create_directories(logs_dir_, ec);
-  for (const auto& [path, text] : generated_) {
-    fs::create_directories(fs::path(path).parent_path(), ec);
-    if (auto ok = write_atomically(path, text); !ok) {
-      spdlog::error("{}", ok.error().message);
-      return kExitChildFailed;
-    }
+  if (auto ok = write_generated(); !ok) {
+    spdlog::error("{}", ok.error().message);
+    return kExitChildFailed;
   }
   spdlog::info("{}: {} processes; logs in {}; wall-clock bound {}", launch_file_, children_.size(),
                logs_dir_,

@@ -49,6 +49,8 @@ class Launcher {
 
   /// For a deployment file without --host: what to run where (the launcher runs nothing).
   const std::string& hosts_plan() const { return hosts_plan_; }
+  /// Writes the generated DDS profiles (deployment files with --host) under <out>/dds.
+  Result<void> write_generated() const;
   /// Every executable exists and is executable (not checked by --dry-run).
   Result<void> check_executables() const;
   /// The command of every process, one per line (for --dry-run).

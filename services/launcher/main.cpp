@@ -22,6 +22,7 @@ struct Cli {
   std::vector<std::string> sets;
   bool lockstep = false;
   bool dry_run = false;
+  bool profiles_only = false;
 };
 
 // Collects the overrides and checks the launcher's own numeric options; "" when fine.
@@ -91,6 +92,9 @@ int run(int argc, char** argv) {
   app.add_flag("--no-rt", options.no_rt, "Ignore the CPU affinity and SCHED_FIFO priorities");
   app.add_option("--root", options.root, "Repository root (default: found from the executable)");
   app.add_flag("--dry-run", cli.dry_run, "Print every process's command line and exit");
+  app.add_flag("--profiles-only", cli.profiles_only,
+               "With --host: write the host's generated DDS profiles to <out>/dds and exit "
+               "(for the systemd units)");
   app.add_option("--host", options.host,
                  "Run this host's share of a deployment file (its `hosts`); without it, a "
                  "deployment file only prints what to run where");
@@ -117,6 +121,19 @@ int run(int argc, char** argv) {
   if (!(*launcher)->hosts_plan().empty()) {
     std::fputs((*launcher)->hosts_plan().c_str(), stdout);
     return mrac::launcher::kExitBadConfig;
+  }
+  if (cli.profiles_only) {
+    if (options.host.empty()) {
+      std::fprintf(stderr, "mrac-launch: --profiles-only needs --host\n");
+      return mrac::launcher::kExitBadConfig;
+    }
+    if (auto ok = (*launcher)->write_generated(); !ok) {
+      std::fprintf(stderr, "mrac-launch: %s\n", ok.error().message.c_str());
+      return mrac::launcher::kExitChildFailed;
+    }
+    std::printf("DDS profiles of host %s written to %s/dds\n", options.host.c_str(),
+                (*launcher)->out_dir().c_str());
+    return mrac::launcher::kExitOk;
   }
   if (cli.dry_run) {
     (*launcher)->print_plan(stdout);

@@ -10,3 +10,7 @@ mrac_add_test(multihost_exactly_once_test SOURCES exactly_once_test.cpp
   DEPS mrac_multihost_test_support LABELS integration multihost TIMEOUT 120 RUN_SERIAL)
 mrac_add_test(multihost_test SOURCES multihost_test.cpp
   DEPS mrac_multihost_test_support mrac_system_test_support mrac_common LABELS integration multihost TIMEOUT 300 RUN_SERIAL)
+mrac_add_executable(discovery_probe SOURCES discovery_probe.cpp DEPS mrac_service_dds)
+mrac_add_test(multihost_discovery_test SOURCES discovery_test.cpp
+  DEPS mrac_multihost_test_support mrac_system_test_support mrac_common
+  LABELS integration multihost TIMEOUT 240 RUN_SERIAL)

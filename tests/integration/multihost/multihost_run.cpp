@@ -18,7 +18,9 @@ using namespace std::chrono_literals;
 
 MultihostRun::MultihostRun(const NetnsLab& lab, const MultihostOptions& options)
     : lab_(lab), out_(scratch_dir(options.name)), domain_(test_domain_id(options.salt * 17 + 5)) {
-  const std::string file = std::string(MRAC_SOURCE_DIR) + "/" + options.launch_file;
+  const std::string file = options.launch_file.starts_with("/")
+                               ? options.launch_file
+                               : std::string(MRAC_SOURCE_DIR) + "/" + options.launch_file;
   auto parsed = launch::load_launch_file(file);
   if (!parsed || !parsed->deployment) {
     throw std::runtime_error(file + ": not a deployment file: " +

@@ -14,7 +14,7 @@ namespace mrac::test {
 
 struct MultihostOptions {
   std::string name;         ///< scratch folder name
-  std::string launch_file;  ///< relative to the source tree, e.g. deploy/launch/multihost.yaml
+  std::string launch_file;  ///< absolute, or relative to the source tree (deploy/launch/...)
   std::vector<std::string> launch_args;  ///< e.g. {"--law", "mrac", "--duration", "20"}
   unsigned salt = 0;
   std::string robot = "deploy/robots/arm4_ideal.yaml";
