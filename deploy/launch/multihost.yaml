@@ -60,8 +60,8 @@ processes:
     priority: 50
 
   - name: arm_sim
-    exec: mrac-arm-sim
-    args: [--domain, "${domain}", --dds-profile, "${dds_profile}", --root, "${root}", --log-level, "${log_level}",
+    exec: mrac-arm-sim            # no DDS: CAN-ETH only, so no --dds-profile
+    args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
            --robot, "${robot}", --rate, "${rate_hz}",
            --bus, "caneth:${can_port_sim}@127.0.0.1:${can_port_gw}"]
     cpu: [0]

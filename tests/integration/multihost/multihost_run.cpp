@@ -98,8 +98,7 @@ std::map<std::string, int> MultihostRun::stop_all() {
 std::string MultihostRun::logs() const {
   std::string text;
   for (const auto& host : hosts_) {
-    text += "---- " + host + "\n" + read_file(out_ + "/" + host + "_stdout.log") +
-            read_file(out(host) + "/logs/launch.log");
+    text += "---- " + host + "\n" + read_file(out_ + "/" + host + "_stdout.log");
   }
   return text;
 }

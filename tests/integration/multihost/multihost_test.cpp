@@ -195,7 +195,7 @@ TEST(Multihost, SevenHostsReachRunningAndCompleteAPointToPointMove) {
   std::this_thread::sleep_for(1s);
   const auto move = multi.tool("motion", "mrac-move", {"--goal", "20,-15,10,25"}, 20s);
   EXPECT_EQ(move.exit_code, 0) << move.output;
-  std::this_thread::sleep_for(2s);
+  std::this_thread::sleep_for(8s);  // settling, as the single-host System.PointToPoint... test
   multi.stop_all();
   const std::array<double, 4> goal_deg = {20.0, -15.0, 10.0, 25.0};
   std::array<double, 4> final_deg = {NAN, NAN, NAN, NAN};
