@@ -17,6 +17,7 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(MracDependencies)
 include(MracTargets)
 include(MracIdl)
+include(MracInstall)
 
 if(MRAC_BUILD_TESTS)
   enable_testing()

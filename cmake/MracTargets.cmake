@@ -57,6 +57,8 @@ function(mrac_add_library name)
 endfunction()
 
 # mrac_add_executable(<target> OUTPUT <file name in bin/> SOURCES ... DEPS ...)
+# A tool with an OUTPUT name (mrac-*) is installed to bin/, in the install component of its
+# target's name (cmake --install build --component mrac_launcher installs that one).
 function(mrac_add_executable target)
   cmake_parse_arguments(ARG "" "OUTPUT" "SOURCES;DEPS" ${ARGN})
   mrac_sources_exist(ok ${target} ${ARG_SOURCES})
@@ -67,6 +69,7 @@ function(mrac_add_executable target)
   target_link_libraries(${target} PRIVATE mrac_warnings ${ARG_DEPS})
   if(ARG_OUTPUT)
     set_target_properties(${target} PROPERTIES OUTPUT_NAME ${ARG_OUTPUT})
+    install(TARGETS ${target} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT ${target})
   endif()
 endfunction()
 

@@ -24,6 +24,11 @@ Result<fs::path> project_root(const std::string& root_override) {
     if (fs::exists(dir / "deploy" / "dds" / "loopback.xml")) {
       return dir;
     }
+    // Installed (cmake --install, the Debian package): <prefix>/bin/../share/mrac-arm/deploy.
+    if (const fs::path installed = dir / "share" / "mrac-arm";
+        fs::exists(installed / "deploy" / "dds" / "loopback.xml")) {
+      return installed;
+    }
     if (dir == dir.root_path()) {
       break;
     }

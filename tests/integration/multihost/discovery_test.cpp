@@ -14,6 +14,7 @@
 #include "mrac/common/clock.hpp"
 #include "mrac/launch/host_profile.hpp"
 #include "mrac/launch/launch_file.hpp"
+#include "lab_test.hpp"
 #include "multihost_run.hpp"
 #include "system_run.hpp"
 
@@ -21,6 +22,7 @@ namespace mrac::test {
 namespace {
 
 using namespace std::chrono_literals;
+using MultihostDiscovery = LabTest;
 
 constexpr int kHosts = 3;
 constexpr int kProbesPerHost = 4;  // 12 participants in all
@@ -119,7 +121,7 @@ double all_matched_ms(const NetnsLab& lab, bool server, const std::string& name)
   return slowest_ms;
 }
 
-TEST(MultihostDiscovery, TwelveParticipantsOnThreeHostsAllMatchWithStaticPeersAndWithServers) {
+TEST_F(MultihostDiscovery, TwelveParticipantsOnThreeHostsAllMatchWithStaticPeersAndWithServers) {
   if (!fast_discovery_server_installed()) {
     GTEST_SKIP() << "fast-discovery-server is missing (Debian package fastdds-tools; "
                     "deploy/lib/setup.sh installs it)";
@@ -162,7 +164,7 @@ double late_commands(const std::string& recording, double at_ns) {
   return late;
 }
 
-TEST(MultihostDiscovery, KillingThePrimaryServerKeepsTheLoopAndARestartedControllerUsesTheBackup) {
+TEST_F(MultihostDiscovery, KillingThePrimaryServerKeepsTheLoopAndARestartedControllerUsesTheBackup) {
   if (!fast_discovery_server_installed()) {
     GTEST_SKIP() << "fast-discovery-server is missing (Debian package fastdds-tools)";
   }

@@ -15,13 +15,14 @@
 #include "mrac/launch/host_profile.hpp"
 #include "mrac/launch/launch_file.hpp"
 #include "capture.hpp"
-#include "netns_lab.hpp"
+#include "lab_test.hpp"
 #include "process.hpp"
 
 namespace mrac::test {
 namespace {
 
 using namespace std::chrono_literals;
+using MultihostTransport = LabTest;
 
 constexpr const char* kDeployment =
     "hosts:\n"
@@ -102,7 +103,7 @@ Wire pub_sub(const NetnsLab* lab, const std::string& name, bool shm_too) {
   auto peer = [&](int host, const std::string& process, const std::string& role) {
     return ChildProcess::start(
         lab->in_host(host, {bin_path("dds_peer"), "--role", role, "--count", count, "--rate-hz",
-                            "100", "--deadline-ms", "1000", "--timeout-s", "40", "--domain",
+                            "100", "--deadline-ms", "1000", "--timeout-s", shm_too ? "12" : "40", "--domain",
                             std::to_string(domain), "--dds-profile",
                             write_profile(*file, process, dir, shm_too)}),
         dir + "/" + process + ".log");
@@ -169,7 +170,7 @@ Wire pub_sub(const NetnsLab* lab, const std::string& name, bool shm_too) {
     GTEST_SKIP() << why;                                                                 \
   }
 
-TEST(MultihostTransport, SameHostAndCrossHostReadersEachGetEverySampleExactlyOnce) {
+TEST_F(MultihostTransport, SameHostAndCrossHostReadersEachGetEverySampleExactlyOnce) {
   MRAC_LAB_OR_SKIP(lab, 2);
   auto wire = pub_sub(&*lab, "multihost_exactly_once", false);
   EXPECT_EQ(wire.samples_to["10.77.14.1"], 200U) << "the same-host reader: each sample once";
@@ -179,7 +180,7 @@ TEST(MultihostTransport, SameHostAndCrossHostReadersEachGetEverySampleExactlyOnc
 // Why the profile has no SHM user-data locator: with both, the same-host reader is sent every
 // sample over UDP as well as over SHM (it drops the second copy). Fails when a Fast DDS update
 // stops sending the UDP copy; then SHM between the processes of one host becomes possible.
-TEST(MultihostTransport, WithShmAndUdpLocatorsFastDdsSendsSameHostSamplesOverBoth) {
+TEST_F(MultihostTransport, WithShmAndUdpLocatorsFastDdsSendsSameHostSamplesOverBoth) {
   MRAC_LAB_OR_SKIP(lab, 2);
   auto wire = pub_sub(&*lab, "multihost_shm_and_udp", true);
   // Best effort: the samples written before a reader matched are lost (measured: 8 of 200).

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "mrac/common/clock.hpp"
+#include "lab_test.hpp"
 #include "multihost_run.hpp"
 #include "system_run.hpp"
 
@@ -15,6 +16,7 @@ namespace mrac::test {
 namespace {
 
 using namespace std::chrono_literals;
+using Multihost = LabTest;
 using Row = std::map<std::string, double>;
 constexpr double kDegPerRad = 57.29577951308232;
 constexpr double kQuickStopActive = 5.0;
@@ -76,7 +78,7 @@ ChildProcess single_host(const std::string& out, unsigned salt,
     GTEST_SKIP() << why_##var;      \
   }
 
-TEST(Multihost, LockStepPaperRunAcrossThreeHostsEqualsTheSingleHostRunWithinAThousandth) {
+TEST_F(Multihost, LockStepPaperRunAcrossThreeHostsEqualsTheSingleHostRunWithinAThousandth) {
   MRAC_LAB(lab, 3);
   const std::vector<std::string> args = {"--lockstep", "--law",     "mrac", "--trajectory",
                                          "sine:T=20",  "--duration", "40",  "--timeout", "200"};
@@ -100,7 +102,7 @@ TEST(Multihost, LockStepPaperRunAcrossThreeHostsEqualsTheSingleHostRunWithinATho
   }
 }
 
-TEST(Multihost, RealTime100HzFor30sAcrossThreeHostsHasAtMostAThousandthLateCommands) {
+TEST_F(Multihost, RealTime100HzFor30sAcrossThreeHostsHasAtMostAThousandthLateCommands) {
   MRAC_LAB(lab, 3);
   const std::vector<std::string> args = {"--law", "mrac", "--duration", "30", "--rate", "100"};
   Loop multi_loop;
@@ -127,7 +129,7 @@ TEST(Multihost, RealTime100HzFor30sAcrossThreeHostsHasAtMostAThousandthLateComma
   EXPECT_LE(multi_loop.late, 0.001 * 4.0 * multi_loop.cycles);
 }
 
-TEST(Multihost, CuttingTheJointsOneTwoHostsLinkQuickStopsAndFaultsAndAResetBringsRunningBack) {
+TEST_F(Multihost, CuttingTheJointsOneTwoHostsLinkQuickStopsAndFaultsAndAResetBringsRunningBack) {
   MRAC_LAB(lab, 3);
   MultihostRun multi(*lab, {"multihost_link_cut", "deploy/launch/multihost.yaml",
                             {"--law", "mrac", "--duration", "90", "--rate", "100"}, 45});
@@ -185,7 +187,7 @@ TEST(Multihost, CuttingTheJointsOneTwoHostsLinkQuickStopsAndFaultsAndAResetBring
   EXPECT_TRUE(running) << "no RUNNING after the reset\n" << multi.logs();
 }
 
-TEST(Multihost, SevenHostsReachRunningAndCompleteAPointToPointMove) {
+TEST_F(Multihost, SevenHostsReachRunningAndCompleteAPointToPointMove) {
   MRAC_LAB(lab, 7);
   MultihostRun multi(*lab, {"multihost_seven", "deploy/launch/multihost7.yaml",
                             {"--law", "mrac_dr", "--trajectory", "hold", "--duration", "60",
@@ -210,11 +212,6 @@ TEST(Multihost, SevenHostsReachRunningAndCompleteAPointToPointMove) {
                 final_deg[j], goal_deg[j]);
     EXPECT_NEAR(final_deg[j], goal_deg[j], 0.5) << "joint " << j + 1;  // as on one host
   }
-}
-
-TEST(Multihost, NothingIsLeftBehind) {
-  // Runs last in this executable: every lab above was removed when its test ended.
-  EXPECT_TRUE(lab_namespaces("mh" + std::to_string(getpid())).empty());
 }
 
 }  // namespace

@@ -2,7 +2,9 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <sstream>
 
 #include "process.hpp"
@@ -77,6 +79,32 @@ std::vector<std::string> lab_namespaces(const std::string& prefix) {
     }
   }
   return out;
+}
+
+}  // namespace mrac::test
+
+namespace mrac::test {
+
+std::string leftover_processes() {
+  const std::string bin = MRAC_BIN_DIR;
+  const std::string out = std::filesystem::path(MRAC_BIN_DIR).parent_path().string() + "/test-out";
+  std::string found;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename().string();
+    if (name.empty() || name.find_first_not_of("0123456789") != std::string::npos) {
+      continue;
+    }
+    const int pid = std::stoi(name);
+    if (pid == getpid() || pid == getppid()) {
+      continue;
+    }
+    std::string cmdline = read_file(entry.path().string() + "/cmdline");
+    std::replace(cmdline.begin(), cmdline.end(), '\0', ' ');
+    if (cmdline.find(bin) != std::string::npos || cmdline.find(out) != std::string::npos) {
+      found += name + " " + cmdline.substr(0, 200) + "\n";
+    }
+  }
+  return found;
 }
 
 }  // namespace mrac::test

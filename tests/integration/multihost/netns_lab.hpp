@@ -40,3 +40,11 @@ class NetnsLab {
 std::vector<std::string> lab_namespaces(const std::string& prefix);
 
 }  // namespace mrac::test
+
+namespace mrac::test {
+
+/// Processes still running from this build (a cmdline naming build/bin or build/test-out),
+/// other than this test and its parent: "pid cmdline" lines, empty when none.
+std::string leftover_processes();
+
+}  // namespace mrac::test

@@ -12,8 +12,9 @@ namespace mrac::service {
 std::filesystem::path executable_dir();
 
 /// The repository/installation root: `root_override` when not empty, else found from the
-/// executable's location (the first ancestor holding deploy/dds/loopback.xml), else the source
-/// tree the build came from (an out-of-tree build).
+/// executable's location (the first ancestor holding deploy/dds/loopback.xml, or an installed
+/// share/mrac-arm/deploy/dds/loopback.xml, e.g. /usr/bin -> /usr/share/mrac-arm), else the
+/// source tree the build came from (an out-of-tree build).
 Result<std::filesystem::path> project_root(const std::string& root_override);
 
 /// A sibling executable, e.g. sibling_executable("mrac-gateway").
