@@ -136,12 +136,24 @@ Result<std::vector<launch::ProcessSpec>> discovery_servers(const launch::LaunchF
     }
     launch::ProcessSpec spec;
     spec.name = i == 0 ? "discovery_primary" : "discovery_backup";
-    spec.exec = exec;
+    // Through sh -c 'cd DIR && exec ...' (same PID): a BACKUP server keeps its state in files
+    // in its working directory, which is then <out>/dds, not wherever mrac-launch was started.
+    spec.exec = "/bin/sh";
     const std::string path = out_dir + "/dds/" + spec.name + ".xml";
-    spec.args = {"-i", std::to_string(i), "-l", launch::host_address(*file.deployment, host),
-                 "-p", std::to_string(server.port), "-x", path};
+    spec.args = {"-c",
+                 "cd \"$0\" && exec \"$@\"",
+                 out_dir + "/dds",
+                 exec,
+                 "-i",
+                 std::to_string(i),
+                 "-l",
+                 launch::host_address(*file.deployment, host),
+                 "-p",
+                 std::to_string(server.port),
+                 "-x",
+                 path};
     if (i > 0) {
-      spec.args.emplace_back("-b");  // a BACKUP keeps its state in a file; the XML says so too
+      spec.args.emplace_back("-b");  // a BACKUP; the XML says so too
     }
     spec.where = file.source + ": discovery.servers[" + std::to_string(i) + "]";
     files.push_back({path, std::move(*xml)});

@@ -66,7 +66,9 @@ double all_matched_ms(const NetnsLab& lab, bool server, const std::string& name)
     const std::string xml_path = dir + "/server" + std::to_string(i) + ".xml";
     std::ofstream(xml_path) << launch::server_profile_xml(d, i).value_or("");
     const int host = d.servers[i].host == "h1" ? 1 : 3;
-    std::vector<std::string> argv = {"/usr/bin/fast-discovery-server", "-i", std::to_string(i),
+    // In `dir`: a BACKUP server writes its state files to its working directory.
+    std::vector<std::string> argv = {"/bin/sh", "-c", "cd \"$0\" && exec \"$@\"", dir,
+                                     "/usr/bin/fast-discovery-server", "-i", std::to_string(i),
                                      "-l", lab.address(host), "-p",
                                      std::to_string(d.servers[i].port), "-x", xml_path};
     servers.push_back(ChildProcess::start(lab.in_host(host, argv),
