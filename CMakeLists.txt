@@ -42,3 +42,8 @@ foreach(dir IN LISTS MRAC_SUBDIRS)
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# Everything `cmake --install` and cpack install: `cmake --build build --target mrac_tools`.
+# (Installing does not build all first: the tests are not part of the package.)
+get_property(MRAC_TOOLS GLOBAL PROPERTY MRAC_INSTALLED_TOOLS)
+add_custom_target(mrac_tools DEPENDS ${MRAC_TOOLS})

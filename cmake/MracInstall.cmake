@@ -4,9 +4,11 @@
 #                                 root, found from bin/../share/mrac-arm without --root
 #   lib/systemd/system/           the units; lib/systemd/system-generators/ their RT limits
 #   share/doc/mrac-arm/           docs, the host.env example
-#   cmake --install build --prefix /usr [--component deploy]   |   cpack --config build/CPackConfig.cmake
+#   cmake --build build --target mrac_tools && cmake --install build --prefix /usr
+#   cpack --config build/CPackConfig.cmake (after mrac_tools), or --component deploy / mrac_<tool>
 set(CMAKE_INSTALL_DOCDIR "share/doc/mrac-arm" CACHE PATH "Documentation (FHS)")
 include(GNUInstallDirs)
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY ON)  # install what is built: mrac_tools, or components
 set(MRAC_SHARE_DIR ${CMAKE_INSTALL_DATADIR}/mrac-arm)
 install(DIRECTORY deploy/dds deploy/robots deploy/control deploy/launch
         DESTINATION ${MRAC_SHARE_DIR}/deploy COMPONENT deploy)

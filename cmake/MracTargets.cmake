@@ -70,6 +70,7 @@ function(mrac_add_executable target)
   if(ARG_OUTPUT)
     set_target_properties(${target} PROPERTIES OUTPUT_NAME ${ARG_OUTPUT})
     install(TARGETS ${target} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT ${target})
+    set_property(GLOBAL APPEND PROPERTY MRAC_INSTALLED_TOOLS ${target})
   endif()
 endfunction()
 

@@ -6,3 +6,10 @@ if(MRAC_BUILD_TESTS)
   set_tests_properties(deploy.systemd_units_verify PROPERTIES
     LABELS "integration;deploy" TIMEOUT 60 SKIP_RETURN_CODE 77)
 endif()
+if(MRAC_BUILD_TESTS AND TARGET mrac_launcher AND TARGET mrac_monitor)
+  add_test(NAME deploy.install_into_destdir_and_run
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR}
+            ${CMAKE_BINARY_DIR}/test-out/install_test)
+  set_tests_properties(deploy.install_into_destdir_and_run PROPERTIES
+    LABELS "integration;deploy" TIMEOUT 90)
+endif()
