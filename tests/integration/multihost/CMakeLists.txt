@@ -14,3 +14,5 @@ mrac_add_executable(discovery_probe SOURCES discovery_probe.cpp DEPS mrac_servic
 mrac_add_test(multihost_discovery_test SOURCES discovery_test.cpp
   DEPS mrac_multihost_test_support mrac_system_test_support mrac_common
   LABELS integration multihost TIMEOUT 240 RUN_SERIAL)
+mrac_add_test(multihost_deployment_cli_test SOURCES deployment_cli_test.cpp
+  DEPS mrac_test_support LABELS integration multihost tools TIMEOUT 60)
