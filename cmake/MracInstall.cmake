@@ -16,6 +16,8 @@ install(FILES deploy/systemd/mrac-joint@.service deploy/systemd/mrac-gateway.ser
               deploy/systemd/mrac-supervisor.service deploy/systemd/mrac-planner.service
               deploy/systemd/mrac-recorder.service deploy/systemd/mrac.target
         DESTINATION lib/systemd/system COMPONENT deploy)
+install(FILES deploy/systemd/mrac.sysusers DESTINATION lib/sysusers.d RENAME mrac.conf
+        COMPONENT deploy)
 install(PROGRAMS deploy/systemd/mrac-host-generator
         DESTINATION lib/systemd/system-generators COMPONENT deploy)
 install(FILES deploy/systemd/host.env.example README.md
@@ -36,4 +38,5 @@ set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "iproute2")
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "fastdds-tools, chrony | linuxptp")
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS "tshark")
+set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA ${CMAKE_CURRENT_LIST_DIR}/deb/postinst)
 include(CPack)

@@ -13,3 +13,10 @@ if(MRAC_BUILD_TESTS AND TARGET mrac_launcher AND TARGET mrac_monitor)
   set_tests_properties(deploy.install_into_destdir_and_run PROPERTIES
     LABELS "integration;deploy" TIMEOUT 90)
 endif()
+if(MRAC_BUILD_TESTS)
+  add_test(NAME deploy.debian_package_unpacks_and_runs
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR}
+            ${CMAKE_BINARY_DIR}/test-out/deb_test deb)
+  set_tests_properties(deploy.debian_package_unpacks_and_runs PROPERTIES
+    LABELS "integration;deploy" TIMEOUT 90 SKIP_RETURN_CODE 77)
+endif()

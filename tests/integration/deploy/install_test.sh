@@ -1,17 +1,30 @@
 #!/usr/bin/env bash
 # Installs deploy/ and two tools (mrac-launch, mrac-monitor) into a DESTDIR and runs them from
-# there without --root: they must find share/mrac-arm from their own bin/.
-#   install_test.sh BUILD_DIR SCRATCH_DIR
+# there without --root: they must find share/mrac-arm from their own bin/. With `deb`, the same
+# from the Debian package (build/mrac-arm_*_amd64.deb, made by cpack) unpacked with dpkg-deb -x.
+#   install_test.sh BUILD_DIR SCRATCH_DIR [deb]     exit 77: deb asked for, none built
 set -euo pipefail
 build=$1
 scratch=$2
+mode=${3:-cmake}
 rm -rf "$scratch"
 mkdir -p "$scratch"
 trap 'rm -rf "$scratch/root"' EXIT
 root="$scratch/root"
-for component in deploy mrac_launcher mrac_monitor; do
-  DESTDIR="$root" cmake --install "$build" --prefix /usr --component "$component" > /dev/null
-done
+if [[ $mode == deb ]]; then
+  debs=("$build"/mrac-arm_*_amd64.deb)
+  if [[ ! -f ${debs[0]} ]]; then
+    echo "no package: cmake --build build --target mrac_tools && (cd build && cpack)" >&2
+    exit 77
+  fi
+  dpkg-deb -x "${debs[0]}" "$root"
+  dpkg-deb -f "${debs[0]}" Depends | grep -q libfastrtps ||
+    { echo "the package does not depend on Fast DDS" >&2; exit 1; }
+else
+  for component in deploy mrac_launcher mrac_monitor; do
+    DESTDIR="$root" cmake --install "$build" --prefix /usr --component "$component" > /dev/null
+  done
+fi
 share="$root/usr/share/mrac-arm"
 for f in usr/bin/mrac-launch usr/bin/mrac-monitor usr/share/mrac-arm/deploy/dds/loopback.xml \
          usr/share/mrac-arm/deploy/launch/multihost.yaml usr/share/mrac-arm/deploy/robots/arm4.yaml \
