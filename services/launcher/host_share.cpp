@@ -131,7 +131,8 @@ Result<std::vector<launch::ProcessSpec>> discovery_servers(const launch::LaunchF
     const std::string exec = find_in_path("fast-discovery-server");
     if (exec.empty()) {
       return fail(file.source + ": discovery server " + std::to_string(i) + " runs on host '" +
-                  host + "', but fast-discovery-server (Debian package fastdds-tools) is not in "
+                  host +
+                  "', but fast-discovery-server (Debian package fastdds-tools) is not in "
                   "PATH");
     }
     launch::ProcessSpec spec;

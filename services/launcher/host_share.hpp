@@ -17,8 +17,8 @@ struct GeneratedFile {
 };
 
 struct HostShare {
-  std::string host;     ///< "" for a launch file without hosts
-  std::string address;  ///< the host's address ("" without hosts)
+  std::string host;                            ///< "" for a launch file without hosts
+  std::string address;                         ///< the host's address ("" without hosts)
   std::vector<launch::ProcessSpec> processes;  ///< of this host, in file order
   /// Per process (same order): the DDS profile to pass as ${dds_profile}.
   std::vector<std::string> profiles;

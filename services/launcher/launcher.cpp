@@ -11,11 +11,11 @@
 #include <fstream>
 #include <thread>
 
+#include "host_share.hpp"
 #include "mrac/common/clock.hpp"
 #include "mrac/launch/operator_args.hpp"
 #include "mrac/service/paths.hpp"
 #include "mrac/service/signals.hpp"
-#include "host_share.hpp"
 #include "spawn.hpp"
 
 namespace mrac::launcher {

@@ -48,8 +48,8 @@ Result<HostSpec> parse_host(const ConfigNode& node) {
     return std::unexpected(name.error());
   }
   if (!is_host_name(*name)) {
-    return std::unexpected(node.error_at(
-        "name", "'" + *name + "' must be 1-32 letters, digits, '_' or '-'"));
+    return std::unexpected(
+        node.error_at("name", "'" + *name + "' must be 1-32 letters, digits, '_' or '-'"));
   }
   host.name = *name;
   auto address = node.string("address");
@@ -132,7 +132,8 @@ Result<void> check_unicast_address(std::string_view address) {
   }
   const std::uint32_t host_order = ntohl(parsed.s_addr);
   const std::uint32_t first = host_order >> 24U;
-  if (host_order == 0 || host_order == 0xFFFFFFFFU || first == 127 || (first >= 224 && first < 240)) {
+  if (host_order == 0 || host_order == 0xFFFFFFFFU || first == 127 ||
+      (first >= 224 && first < 240)) {
     return fail("'" + text +
                 "' is not a unicast address another host can reach (not 0.0.0.0, 127.x, "
                 "multicast or broadcast)");
@@ -204,8 +205,8 @@ Result<std::optional<Deployment>> parse_deployment(const ConfigNode& root,
             node.error_at(key, "'" + process + "' is not a process of the file"));
       }
       if (auto [at, inserted] = host_of_process.emplace(process, host->name); !inserted) {
-        return std::unexpected(node.error_at(
-            key, "'" + process + "' already runs on host '" + at->second + "'"));
+        return std::unexpected(
+            node.error_at(key, "'" + process + "' already runs on host '" + at->second + "'"));
       }
     }
     deployment.hosts.push_back(std::move(*host));

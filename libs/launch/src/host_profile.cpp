@@ -10,11 +10,10 @@ constexpr std::string_view kQosEnd = "</profiles>";
 constexpr std::string_view kServerProfile = "mrac_discovery_server";
 
 std::string udp_locator(const std::string& address, int port = 0) {
-  return port == 0 ? fmt::format("<locator><udpv4><address>{}</address></udpv4></locator>",
-                                 address)
-                   : fmt::format(
-                         "<locator><udpv4><address>{}</address><port>{}</port></udpv4></locator>",
-                         address, port);
+  return port == 0
+             ? fmt::format("<locator><udpv4><address>{}</address></udpv4></locator>", address)
+             : fmt::format("<locator><udpv4><address>{}</address><port>{}</port></udpv4></locator>",
+                           address, port);
 }
 
 std::string transports(const std::string& address) {
@@ -52,8 +51,9 @@ std::string remote_servers(const Deployment& deployment, std::size_t skip) {
 
 std::string discovery(const Deployment& deployment) {
   if (deployment.discovery == DiscoveryMode::kServer) {
-    return std::string("          <discovery_config>\n"
-                       "            <discoveryProtocol>CLIENT</discoveryProtocol>\n") +
+    return std::string(
+               "          <discovery_config>\n"
+               "            <discoveryProtocol>CLIENT</discoveryProtocol>\n") +
            remote_servers(deployment, deployment.servers.size()) +
            "            <clientAnnouncementPeriod><nanosec>250000000</nanosec>"
            "</clientAnnouncementPeriod>\n" +
@@ -93,9 +93,10 @@ Result<std::string> host_profile_xml(const Deployment& deployment, const HostSpe
   // The loopback profile's separate metatrafficUnicastLocatorList comes after discovery.
   std::string builtin = discovery(deployment);
   const std::string initial_peers_tag = "          <initialPeersList>";
-  const std::string metatraffic = "          <avoid_builtin_multicast>true</avoid_builtin_multicast>\n"
-                                  "          <metatrafficUnicastLocatorList>" +
-                                  udp_locator(host.address) + "</metatrafficUnicastLocatorList>\n";
+  const std::string metatraffic =
+      "          <avoid_builtin_multicast>true</avoid_builtin_multicast>\n"
+      "          <metatrafficUnicastLocatorList>" +
+      udp_locator(host.address) + "</metatrafficUnicastLocatorList>\n";
   if (const auto at = builtin.find(initial_peers_tag); at != std::string::npos) {
     builtin.insert(at, metatraffic);
   } else {

@@ -53,8 +53,7 @@ TEST(DeploymentCli, AnUnknownHostOrHostOnASingleHostFileIsAClearError) {
   std::ofstream(bad) << text;
   r = launch({bad, "--out", dir + "/out"}, dir);
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.output.find("'joint9' is not a process of the file"), std::string::npos)
-      << r.output;
+  EXPECT_NE(r.output.find("'joint9' is not a process of the file"), std::string::npos) << r.output;
 }
 
 TEST(DeploymentCli, ProfilesOnlyWritesOneProfilePerProcessOfTheHost) {

@@ -2,7 +2,6 @@
 // unicast peers and a primary + backup Fast DDS discovery server (fast-discovery-server from
 // Debian's fastdds-tools). Times from start to all matched, and losing the primary mid-run.
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <algorithm>
@@ -11,10 +10,10 @@
 #include <fstream>
 #include <thread>
 
+#include "lab_test.hpp"
 #include "mrac/common/clock.hpp"
 #include "mrac/launch/host_profile.hpp"
 #include "mrac/launch/launch_file.hpp"
-#include "lab_test.hpp"
 #include "multihost_run.hpp"
 #include "system_run.hpp"
 
@@ -34,8 +33,9 @@ std::string deployment_text(bool server) {
       "  - {name: h2, address: 10.77.14.2, processes: [p2_1, p2_2, p2_3, p2_4]}\n"
       "  - {name: h3, address: 10.77.14.3, processes: [p3_1, p3_2, p3_3, p3_4]}\n";
   if (server) {
-    text += "discovery:\n  mode: server\n  servers:\n    - {host: h1, port: 11811}\n"
-            "    - {host: h3, port: 11812}\n";
+    text +=
+        "discovery:\n  mode: server\n  servers:\n    - {host: h1, port: 11811}\n"
+        "    - {host: h3, port: 11812}\n";
   }
   text += "processes:\n";
   for (int h = 1; h <= kHosts; ++h) {
@@ -47,7 +47,9 @@ std::string deployment_text(bool server) {
   return text;
 }
 
-bool fast_discovery_server_installed() { return access("/usr/bin/fast-discovery-server", X_OK) == 0; }
+bool fast_discovery_server_installed() {
+  return access("/usr/bin/fast-discovery-server", X_OK) == 0;
+}
 
 // Starts 12 probes (4 per host) at one instant; the slowest one's start-to-all-matched time in
 // ms, or a negative value when one did not match everything within 20 s.
@@ -67,12 +69,21 @@ double all_matched_ms(const NetnsLab& lab, bool server, const std::string& name)
     std::ofstream(xml_path) << launch::server_profile_xml(d, i).value_or("");
     const int host = d.servers[i].host == "h1" ? 1 : 3;
     // In `dir`: a BACKUP server writes its state files to its working directory.
-    std::vector<std::string> argv = {"/bin/sh", "-c", "cd \"$0\" && exec \"$@\"", dir,
-                                     "/usr/bin/fast-discovery-server", "-i", std::to_string(i),
-                                     "-l", lab.address(host), "-p",
-                                     std::to_string(d.servers[i].port), "-x", xml_path};
-    servers.push_back(ChildProcess::start(lab.in_host(host, argv),
-                                          dir + "/server" + std::to_string(i) + ".log"));
+    std::vector<std::string> argv = {"/bin/sh",
+                                     "-c",
+                                     "cd \"$0\" && exec \"$@\"",
+                                     dir,
+                                     "/usr/bin/fast-discovery-server",
+                                     "-i",
+                                     std::to_string(i),
+                                     "-l",
+                                     lab.address(host),
+                                     "-p",
+                                     std::to_string(d.servers[i].port),
+                                     "-x",
+                                     xml_path};
+    servers.push_back(
+        ChildProcess::start(lab.in_host(host, argv), dir + "/server" + std::to_string(i) + ".log"));
   }
   if (server) {
     std::this_thread::sleep_for(1s);  // the servers up before the clients, as in a deployment
@@ -83,15 +94,15 @@ double all_matched_ms(const NetnsLab& lab, bool server, const std::string& name)
   for (int h = 1; h <= kHosts; ++h) {
     for (const auto& process : d.hosts[static_cast<std::size_t>(h - 1)].processes) {
       const std::string xml_path = dir + "/" + process + ".xml";
-      std::ofstream(xml_path) << launch::host_profile_xml(d, d.hosts[static_cast<std::size_t>(h - 1)],
-                                                          process, loopback)
+      std::ofstream(xml_path) << launch::host_profile_xml(
+                                     d, d.hosts[static_cast<std::size_t>(h - 1)], process, loopback)
                                      .value_or("");
       logs.push_back(dir + "/" + process + ".log");
       probes.push_back(ChildProcess::start(
-          lab.in_host(h, {bin_path("discovery_probe"), "--peers",
-                          std::to_string(kHosts * kProbesPerHost), "--start-ns",
-                          std::to_string(start_ns), "--timeout-s", "20", "--name", process,
-                          "--domain", std::to_string(domain), "--dds-profile", xml_path}),
+          lab.in_host(
+              h, {bin_path("discovery_probe"), "--peers", std::to_string(kHosts * kProbesPerHost),
+                  "--start-ns", std::to_string(start_ns), "--timeout-s", "20", "--name", process,
+                  "--domain", std::to_string(domain), "--dds-profile", xml_path}),
           logs.back()));
     }
   }
@@ -135,9 +146,10 @@ TEST_F(MultihostDiscovery, TwelveParticipantsOnThreeHostsAllMatchWithStaticPeers
   }
   const double static_ms = all_matched_ms(*lab, false, "multihost_discovery_static");
   const double server_ms = all_matched_ms(*lab, true, "multihost_discovery_server");
-  std::printf("MULTIHOST discovery, 12 participants on 3 hosts, start to all matched: static "
-              "peers %.0f ms, discovery server (primary + backup) %.0f ms\n",
-              static_ms, server_ms);
+  std::printf(
+      "MULTIHOST discovery, 12 participants on 3 hosts, start to all matched: static "
+      "peers %.0f ms, discovery server (primary + backup) %.0f ms\n",
+      static_ms, server_ms);
   EXPECT_GE(static_ms, 0.0);
   EXPECT_GE(server_ms, 0.0);
 }
@@ -166,7 +178,8 @@ double late_commands(const std::string& recording, double at_ns) {
   return late;
 }
 
-TEST_F(MultihostDiscovery, KillingThePrimaryServerKeepsTheLoopAndARestartedControllerUsesTheBackup) {
+TEST_F(MultihostDiscovery,
+       KillingThePrimaryServerKeepsTheLoopAndARestartedControllerUsesTheBackup) {
   if (!fast_discovery_server_installed()) {
     GTEST_SKIP() << "fast-discovery-server is missing (Debian package fastdds-tools)";
   }
@@ -184,8 +197,8 @@ TEST_F(MultihostDiscovery, KillingThePrimaryServerKeepsTheLoopAndARestartedContr
                "    - {host: joints34, port: 11812}\n");
   const std::string file = scratch_dir("multihost_ds_file") + "/multihost_ds.yaml";
   std::ofstream(file) << text;
-  MultihostRun multi(*lab, {"multihost_ds", file,
-                            {"--law", "mrac", "--duration", "90", "--rate", "100"}, 47});
+  MultihostRun multi(
+      *lab, {"multihost_ds", file, {"--law", "mrac", "--duration", "90", "--rate", "100"}, 47});
   ASSERT_TRUE(multi.wait_for_safety("joints34", "RUNNING", 60s)) << multi.logs();
   std::this_thread::sleep_for(10s);  // a baseline window of late commands before the kill
   const std::string io_log = read_file(multi.out("io") + "/logs/launch.log");
@@ -200,9 +213,10 @@ TEST_F(MultihostDiscovery, KillingThePrimaryServerKeepsTheLoopAndARestartedContr
   const double late_start = late_commands(recording, kill_ns - 10e9);
   const double late_kill = late_commands(recording, kill_ns);
   const double late_after = late_commands(recording, after_ns);
-  std::printf("MULTIHOST discovery server: late commands in the 10 s before the primary's kill: "
-              "%.0f, in the 10 s after: %.0f (of 4000 each)\n",
-              late_kill - late_start, late_after - late_kill);
+  std::printf(
+      "MULTIHOST discovery server: late commands in the 10 s before the primary's kill: "
+      "%.0f, in the 10 s after: %.0f (of 4000 each)\n",
+      late_kill - late_start, late_after - late_kill);
   // "Without late commands": the real-time criterion, at most 0.1 % of the 4000 commands of
   // the 10 s (single cycles with all four late are this loaded machine's stalls, seen on one
   // host too: docs/performance.md).

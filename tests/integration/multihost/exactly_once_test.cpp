@@ -12,10 +12,10 @@
 #include <sstream>
 #include <thread>
 
-#include "mrac/launch/host_profile.hpp"
-#include "mrac/launch/launch_file.hpp"
 #include "capture.hpp"
 #include "lab_test.hpp"
+#include "mrac/launch/host_profile.hpp"
+#include "mrac/launch/launch_file.hpp"
 #include "process.hpp"
 
 namespace mrac::test {
@@ -44,9 +44,8 @@ std::string write_profile(const launch::LaunchFile& file, const std::string& pro
       host = p == process ? &h : host;
     }
   }
-  auto xml = launch::host_profile_xml(d, *host, process,
-                                      read_file(std::string(MRAC_SOURCE_DIR) +
-                                                "/deploy/dds/loopback.xml"));
+  auto xml = launch::host_profile_xml(
+      d, *host, process, read_file(std::string(MRAC_SOURCE_DIR) + "/deploy/dds/loopback.xml"));
   EXPECT_TRUE(xml.has_value());
   std::string text = xml.value_or("");
   if (shm_too) {
@@ -57,8 +56,10 @@ std::string write_profile(const launch::LaunchFile& file, const std::string& pro
     const std::string descriptors = "<transport_descriptors>";
     text.insert(text.find(descriptors) + descriptors.size(),
                 "<transport_descriptor><transport_id>shm</transport_id><type>SHM</type>"
-                "<rtps_dump_file>" + dir + "/" + process + "_shm_dump.txt</rtps_dump_file>"
-                "</transport_descriptor>");
+                "<rtps_dump_file>" +
+                    dir + "/" + process +
+                    "_shm_dump.txt</rtps_dump_file>"
+                    "</transport_descriptor>");
     const std::string transports = "<userTransports>";
     text.insert(text.find(transports) + transports.size(), "<transport_id>shm</transport_id>");
   }
@@ -89,13 +90,13 @@ Wire pub_sub(const NetnsLab* lab, const std::string& name, bool shm_too) {
   const unsigned first_port = 7400 + 250 * domain;
 
   const std::string pcap = dir + "/a.pcap";
-  auto capture = ChildProcess::start(
-      lab->in_host(1, {"/usr/bin/tshark", "-i", "any", "-q", "-w", pcap, "-f",
-                       "udp portrange " + std::to_string(first_port) + "-" +
-                           std::to_string(first_port + 249)}),
-      dir + "/tshark.log");
-  for (int i = 0; i < 100 && read_file(dir + "/tshark.log").find("Capturing on") ==
-                                 std::string::npos; ++i) {
+  auto capture =
+      ChildProcess::start(lab->in_host(1, {"/usr/bin/tshark", "-i", "any", "-q", "-w", pcap, "-f",
+                                           "udp portrange " + std::to_string(first_port) + "-" +
+                                               std::to_string(first_port + 249)}),
+                          dir + "/tshark.log");
+  for (int i = 0;
+       i < 100 && read_file(dir + "/tshark.log").find("Capturing on") == std::string::npos; ++i) {
     std::this_thread::sleep_for(50ms);
   }
   std::this_thread::sleep_for(1s);  // dumpcap starts after tshark prints "Capturing on"
@@ -103,8 +104,8 @@ Wire pub_sub(const NetnsLab* lab, const std::string& name, bool shm_too) {
   auto peer = [&](int host, const std::string& process, const std::string& role) {
     return ChildProcess::start(
         lab->in_host(host, {bin_path("dds_peer"), "--role", role, "--count", count, "--rate-hz",
-                            "100", "--deadline-ms", "1000", "--timeout-s", shm_too ? "12" : "40", "--domain",
-                            std::to_string(domain), "--dds-profile",
+                            "100", "--deadline-ms", "1000", "--timeout-s", shm_too ? "12" : "40",
+                            "--domain", std::to_string(domain), "--dds-profile",
                             write_profile(*file, process, dir, shm_too)}),
         dir + "/" + process + ".log");
   };
@@ -135,10 +136,10 @@ Wire pub_sub(const NetnsLab* lab, const std::string& name, bool shm_too) {
     EXPECT_EQ(remote_code.value_or(-1), 0);
   }
 
-  const auto fields = run(lab->in_host(1, {"/usr/bin/tshark", "-r", pcap, "-Y",
-                                           "rtps.sm.id == 0x15", "-T", "fields", "-e", "ip.dst",
-                                           "-e", "rtps.sm.wrEntityId"}),
-                          60s, dir + "/fields.txt");
+  const auto fields =
+      run(lab->in_host(1, {"/usr/bin/tshark", "-r", pcap, "-Y", "rtps.sm.id == 0x15", "-T",
+                           "fields", "-e", "ip.dst", "-e", "rtps.sm.wrEntityId"}),
+          60s, dir + "/fields.txt");
   EXPECT_EQ(fields.exit_code, 0) << fields.output.substr(0, 2000);
   std::istringstream lines(fields.output);
   for (std::string line; std::getline(lines, line);) {
@@ -152,22 +153,22 @@ Wire pub_sub(const NetnsLab* lab, const std::string& name, bool shm_too) {
       }
     }
   }
-  std::printf("%s: UDP DATA from host a: %zu discovery; samples to 10.77.14.1 (same host): %zu, "
-              "to 10.77.14.2: %zu\n",
-              name.c_str(), wire.discovery, wire.samples_to["10.77.14.1"],
-              wire.samples_to["10.77.14.2"]);
+  std::printf(
+      "%s: UDP DATA from host a: %zu discovery; samples to 10.77.14.1 (same host): %zu, "
+      "to 10.77.14.2: %zu\n",
+      name.c_str(), wire.discovery, wire.samples_to["10.77.14.1"], wire.samples_to["10.77.14.2"]);
   EXPECT_GT(wire.discovery, 0U) << "the capture saw discovery, so it worked";
   return wire;
 }
 
-#define MRAC_LAB_OR_SKIP(var, hosts)                                                     \
-  if (!tshark_installed()) {                                                             \
+#define MRAC_LAB_OR_SKIP(var, hosts)                                                          \
+  if (!tshark_installed()) {                                                                  \
     GTEST_SKIP() << "tshark is not installed (deploy/test.sh installs it): no capture check"; \
-  }                                                                                      \
-  std::string why;                                                                       \
-  auto var = NetnsLab::create(hosts, why);                                               \
-  if (!(var)) {                                                                          \
-    GTEST_SKIP() << why;                                                                 \
+  }                                                                                           \
+  std::string why;                                                                            \
+  auto var = NetnsLab::create(hosts, why);                                                    \
+  if (!(var)) {                                                                               \
+    GTEST_SKIP() << why;                                                                      \
   }
 
 TEST_F(MultihostTransport, SameHostAndCrossHostReadersEachGetEverySampleExactlyOnce) {

@@ -23,10 +23,11 @@ MultihostRun::MultihostRun(const NetnsLab& lab, const MultihostOptions& options)
                                : std::string(MRAC_SOURCE_DIR) + "/" + options.launch_file;
   auto parsed = launch::load_launch_file(file);
   if (!parsed || !parsed->deployment) {
-    throw std::runtime_error(file + ": not a deployment file: " +
-                             (parsed ? "no hosts" : parsed.error().message));
+    throw std::runtime_error(
+        file + ": not a deployment file: " + (parsed ? "no hosts" : parsed.error().message));
   }
-  const unsigned port = 20000U + (static_cast<unsigned>(getpid()) * 31U + options.salt * 2U) % 20000U;
+  const unsigned port =
+      20000U + (static_cast<unsigned>(getpid()) * 31U + options.salt * 2U) % 20000U;
   int index = 0;
   for (const auto& host : parsed->deployment->hosts) {
     ++index;
@@ -110,7 +111,8 @@ std::optional<double> json_nested_number(const std::string& json, const std::str
     return std::nullopt;
   }
   const auto end = json.find('}', at);
-  const std::string inner = json.substr(at, end == std::string::npos ? std::string::npos : end - at);
+  const std::string inner =
+      json.substr(at, end == std::string::npos ? std::string::npos : end - at);
   const std::string needle = "\"" + key + "\":";
   const auto pos = inner.find(needle);
   if (pos == std::string::npos) {

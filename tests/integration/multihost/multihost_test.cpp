@@ -7,8 +7,8 @@
 #include <csignal>
 #include <thread>
 
-#include "mrac/common/clock.hpp"
 #include "lab_test.hpp"
+#include "mrac/common/clock.hpp"
 #include "multihost_run.hpp"
 #include "system_run.hpp"
 
@@ -65,23 +65,24 @@ Loop loop_stats(const std::string& path) {
 ChildProcess single_host(const std::string& out, unsigned salt,
                          const std::vector<std::string>& args) {
   const unsigned port = 20000U + (static_cast<unsigned>(getpid()) * 31U + salt * 2U) % 20000U;
-  return ChildProcess::start(launch_argv(std::string(MRAC_SOURCE_DIR) + "/deploy/launch/sim.yaml",
-                                         test_domain_id(salt * 17 + 3), out, port,
-                                         "deploy/robots/arm4_ideal.yaml", args),
-                             out + "/launch_stdout.log");
+  return ChildProcess::start(
+      launch_argv(std::string(MRAC_SOURCE_DIR) + "/deploy/launch/sim.yaml",
+                  test_domain_id(salt * 17 + 3), out, port, "deploy/robots/arm4_ideal.yaml", args),
+      out + "/launch_stdout.log");
 }
 
-#define MRAC_LAB(var, hosts)        \
-  std::string why_##var;            \
+#define MRAC_LAB(var, hosts)                     \
+  std::string why_##var;                         \
   auto var = NetnsLab::create(hosts, why_##var); \
-  if (!(var)) {                     \
-    GTEST_SKIP() << why_##var;      \
+  if (!(var)) {                                  \
+    GTEST_SKIP() << why_##var;                   \
   }
 
 TEST_F(Multihost, LockStepPaperRunAcrossThreeHostsEqualsTheSingleHostRunWithinAThousandth) {
   MRAC_LAB(lab, 3);
-  const std::vector<std::string> args = {"--lockstep", "--law",     "mrac", "--trajectory",
-                                         "sine:T=20",  "--duration", "40",  "--timeout", "200"};
+  const std::vector<std::string> args = {"--lockstep",   "--law",     "mrac",
+                                         "--trajectory", "sine:T=20", "--duration",
+                                         "40",           "--timeout", "200"};
   const std::string single_out = scratch_dir("multihost_lockstep_single");
   auto single = single_host(single_out, 41, args);
   MultihostRun multi(*lab, {"multihost_lockstep", "deploy/launch/multihost.yaml", args, 42});
@@ -96,8 +97,8 @@ TEST_F(Multihost, LockStepPaperRunAcrossThreeHostsEqualsTheSingleHostRunWithinAT
   ASSERT_EQ(measured.size(), 4U);
   ASSERT_EQ(expected.size(), 4U);
   for (std::size_t j = 0; j < 4; ++j) {
-    std::printf("MULTIHOST lockstep joint %zu RMS: 3 hosts %.6f deg, single host %.6f deg\n",
-                j + 1, measured[j], expected[j]);
+    std::printf("MULTIHOST lockstep joint %zu RMS: 3 hosts %.6f deg, single host %.6f deg\n", j + 1,
+                measured[j], expected[j]);
     EXPECT_NEAR(measured[j], expected[j], 0.001 * expected[j]) << "joint " << j + 1;
   }
 }
@@ -118,12 +119,13 @@ TEST_F(Multihost, RealTime100HzFor30sAcrossThreeHostsHasAtMostAThousandthLateCom
   auto single = single_host(single_out, 44, args);
   ASSERT_EQ(single.wait_for(120s).value_or(-1), 0) << read_file(single_out + "/logs/launch.log");
   const Loop single_loop = loop_stats(single_out + "/gateway_stats.json");
-  std::printf("MULTIHOST rt100 3 hosts: %.0f cycles, %.0f late of %.0f commands, loop latency "
-              "p50 %.0f us p99 %.0f us | single host: %.0f cycles, %.0f late, p50 %.0f us p99 "
-              "%.0f us\n",
-              multi_loop.cycles, multi_loop.late, 4 * multi_loop.cycles, multi_loop.latency_p50_us,
-              multi_loop.latency_p99_us, single_loop.cycles, single_loop.late,
-              single_loop.latency_p50_us, single_loop.latency_p99_us);
+  std::printf(
+      "MULTIHOST rt100 3 hosts: %.0f cycles, %.0f late of %.0f commands, loop latency "
+      "p50 %.0f us p99 %.0f us | single host: %.0f cycles, %.0f late, p50 %.0f us p99 "
+      "%.0f us\n",
+      multi_loop.cycles, multi_loop.late, 4 * multi_loop.cycles, multi_loop.latency_p50_us,
+      multi_loop.latency_p99_us, single_loop.cycles, single_loop.late, single_loop.latency_p50_us,
+      single_loop.latency_p99_us);
   EXPECT_GE(multi_loop.cycles, 2900.0);
   EXPECT_GE(multi_loop.late, 0.0) << "no late_commands in gateway_stats.json";
   EXPECT_LE(multi_loop.late, 0.001 * 4.0 * multi_loop.cycles);
@@ -131,8 +133,10 @@ TEST_F(Multihost, RealTime100HzFor30sAcrossThreeHostsHasAtMostAThousandthLateCom
 
 TEST_F(Multihost, CuttingTheJointsOneTwoHostsLinkQuickStopsAndFaultsAndAResetBringsRunningBack) {
   MRAC_LAB(lab, 3);
-  MultihostRun multi(*lab, {"multihost_link_cut", "deploy/launch/multihost.yaml",
-                            {"--law", "mrac", "--duration", "90", "--rate", "100"}, 45});
+  MultihostRun multi(*lab, {"multihost_link_cut",
+                            "deploy/launch/multihost.yaml",
+                            {"--law", "mrac", "--duration", "90", "--rate", "100"},
+                            45});
   ASSERT_TRUE(multi.wait_for_safety("io", "RUNNING", 60s)) << multi.logs();
   std::this_thread::sleep_for(3s);  // mid-motion
   const double cut_ns = static_cast<double>(realtime_ns());
@@ -164,9 +168,10 @@ TEST_F(Multihost, CuttingTheJointsOneTwoHostsLinkQuickStopsAndFaultsAndAResetBri
       break;
     }
   }
-  std::printf("MULTIHOST link cut: joint 1 quick stop %.0f ms, joint 2 %.0f ms, FAULT %.0f ms "
-              "(reason %.0f)\n",
-              quick_ms[0], quick_ms[1], fault_ms, reason);
+  std::printf(
+      "MULTIHOST link cut: joint 1 quick stop %.0f ms, joint 2 %.0f ms, FAULT %.0f ms "
+      "(reason %.0f)\n",
+      quick_ms[0], quick_ms[1], fault_ms, reason);
   // 5 cycles measured on one host (47 ms); bound 5x. FAULT: silence timeout 100 ms or the
   // quick stop, whichever first; bound 5x the 100 ms.
   EXPECT_LE(quick_ms[0], 250.0);
@@ -189,10 +194,11 @@ TEST_F(Multihost, CuttingTheJointsOneTwoHostsLinkQuickStopsAndFaultsAndAResetBri
 
 TEST_F(Multihost, SevenHostsReachRunningAndCompleteAPointToPointMove) {
   MRAC_LAB(lab, 7);
-  MultihostRun multi(*lab, {"multihost_seven", "deploy/launch/multihost7.yaml",
-                            {"--law", "mrac_dr", "--trajectory", "hold", "--duration", "60",
-                             "--rate", "100"},
-                            46});
+  MultihostRun multi(
+      *lab, {"multihost_seven",
+             "deploy/launch/multihost7.yaml",
+             {"--law", "mrac_dr", "--trajectory", "hold", "--duration", "60", "--rate", "100"},
+             46});
   ASSERT_TRUE(multi.wait_for_safety("motion", "RUNNING", 60s)) << multi.logs();
   std::this_thread::sleep_for(1s);
   const auto move = multi.tool("motion", "mrac-move", {"--goal", "20,-15,10,25"}, 20s);

@@ -19,8 +19,8 @@ const std::string kScript = std::string(MRAC_SOURCE_DIR) + "/tests/integration/m
 RunResult netns(const std::vector<std::string>& args, const std::string& log_name) {
   std::vector<std::string> argv = {"/bin/bash", kScript};
   argv.insert(argv.end(), args.begin(), args.end());
-  return run(argv, 30s, scratch_dir("netns_" + log_name + "_" + std::to_string(getpid())) +
-                            "/netns.log");
+  return run(argv, 30s,
+             scratch_dir("netns_" + log_name + "_" + std::to_string(getpid())) + "/netns.log");
 }
 
 }  // namespace

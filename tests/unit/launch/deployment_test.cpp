@@ -50,7 +50,8 @@ TEST(Deployment, AFileWithoutHostsHasNoDeployment) {
 
 TEST(Deployment, BadFilesNameTheProblem) {
   EXPECT_NE(parse_error("hosts:\n  - {name: io, address: 10.77.14.1, processes: [gateway, "
-                        "joint1, joint2, jointX]}\n" + kProcesses)
+                        "joint1, joint2, jointX]}\n" +
+                        kProcesses)
                 .find("'jointX' is not a process of the file"),
             std::string::npos);
   EXPECT_NE(parse_error("hosts:\n  - {name: io, address: 10.77.14.1, processes: [gateway]}\n" +
@@ -73,19 +74,24 @@ TEST(Deployment, BadFilesNameTheProblem) {
                 .find("'10.77.14.1' is already used by another host"),
             std::string::npos);
   EXPECT_NE(parse_error("hosts:\n  - {name: a, address: 10.77.14, processes: [gateway, joint1, "
-                        "joint2]}\n" + kProcesses)
+                        "joint2]}\n" +
+                        kProcesses)
                 .find("'10.77.14' is not a dotted-quad IPv4 address"),
             std::string::npos);
   EXPECT_NE(parse_error("hosts:\n  - {name: a, address: 127.0.0.1, processes: [gateway, joint1, "
-                        "joint2]}\n" + kProcesses)
+                        "joint2]}\n" +
+                        kProcesses)
                 .find("not a unicast address another host can reach"),
             std::string::npos);
   EXPECT_NE(parse_error("hosts:\n  - {name: a, address: 239.255.0.1, processes: [gateway, "
-                        "joint1, joint2]}\n" + kProcesses)
+                        "joint1, joint2]}\n" +
+                        kProcesses)
                 .find("not a unicast address another host can reach"),
             std::string::npos);
-  EXPECT_NE(parse_error(kHosts + "discovery: {mode: server, servers: [{host: nowhere, port: "
-                                 "11811}]}\n" + kProcesses)
+  EXPECT_NE(parse_error(kHosts +
+                        "discovery: {mode: server, servers: [{host: nowhere, port: "
+                        "11811}]}\n" +
+                        kProcesses)
                 .find("'nowhere' is not a host of the file"),
             std::string::npos);
   EXPECT_NE(parse_error(kHosts + "discovery: {mode: gossip}\n" + kProcesses).find("gossip"),

@@ -44,8 +44,8 @@ struct LaunchFile {
 };
 
 /// Variables the launcher sets itself; a launch file may not define them.
-inline constexpr const char* kReservedVariables[] = {"root", "bin", "lockstep_flag", "dds_profile",
-                                                    "host", "host_address"};
+inline constexpr const char* kReservedVariables[] = {"root",        "bin",  "lockstep_flag",
+                                                     "dds_profile", "host", "host_address"};
 
 Result<LaunchFile> load_launch_file(const std::string& path);
 Result<LaunchFile> parse_launch_file(const std::string& text, const std::string& source);
