@@ -7,8 +7,11 @@
 #   netns.sh down PREFIX            removes every namespace named PREFIX-* (and what is in it)
 #   netns.sh link PREFIX I up|down  the bridge-side veth of host I (a cable pulled / plugged)
 #   netns.sh stale                  removes namespaces "mh<pid>-*" whose <pid> no longer runs
+#   netns.sh watch PREFIX           (started by `up`) removes PREFIX's namespaces once <pid> ends
 #
-# PREFIX is "mh<pid of the owner>", so that a crashed run's leftovers are found and removed.
+# PREFIX is "mh<pid of the owner>". Every exit path of the owner removes everything: its own
+# cleanup (RAII in the tests), else the watcher `up` leaves behind (the owner was SIGKILLed or
+# timed out), else the next run's `stale`. `down` SIGKILLs what still runs inside first.
 # Exit status non-zero on any failure; `up` removes what it made when it fails (trap).
 set -euo pipefail
 
@@ -56,6 +59,16 @@ up() {
     ip -n "$host_ns" link set eth0 up
   done
   trap - ERR
+  # Detached (own session, no inherited output): outlives the owner, ends with the namespaces.
+  setsid bash "$0" watch "$prefix" < /dev/null > /dev/null 2>&1 &
+}
+
+watch() {
+  local prefix=$1 pid=${1#mh}
+  while kill -0 "$pid" 2>/dev/null && ip netns list | grep -q "^${prefix}-"; do
+    sleep 0.5
+  done
+  down "$prefix"
 }
 
 link() {
@@ -80,5 +93,6 @@ case "${1:-}" in
   down) (($# == 2)) || die "usage: down PREFIX"; down "$2" ;;
   link) (($# == 4)) || die "usage: link PREFIX I up|down"; link "$2" "$3" "$4" ;;
   stale) stale ;;
+  watch) (($# == 2)) || die "usage: watch PREFIX"; watch "$2" ;;
   *) die "usage: netns.sh up|down|link|stale ..." ;;
 esac
