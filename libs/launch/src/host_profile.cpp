@@ -16,13 +16,15 @@ std::string udp_locator(const std::string& address, int port = 0) {
                            address, port);
 }
 
+// maxInitialPeersRange 16: participant ids 0-15 per host (its processes and a few tools). Every
+// participant announces itself to each port of each host every second: 16 x hosts datagrams.
 std::string transports(const std::string& address) {
   return fmt::format(R"(    <transport_descriptors>
       <transport_descriptor>
         <transport_id>mrac_udp_host</transport_id>
         <type>UDPv4</type>
         <interfaceWhiteList><address>{}</address></interfaceWhiteList>
-        <maxInitialPeersRange>32</maxInitialPeersRange>
+        <maxInitialPeersRange>16</maxInitialPeersRange>
       </transport_descriptor>
     </transport_descriptors>
 )",
