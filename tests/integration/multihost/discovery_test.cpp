@@ -210,6 +210,18 @@ TEST_F(MultihostDiscovery,
   const double after_ns = static_cast<double>(realtime_ns());
   const std::string recording = multi.out("joints34") + "/recording";
   std::this_thread::sleep_for(1s);  // the recorder flushed past after_ns
+  // The case needs a running loop at the kill: a fault before it (seen once: planner silent
+  // 4 s before, at load 5) would make "no late commands" vacuous, drives being disabled.
+  double state_at_kill = NAN;
+  double reason_at_kill = NAN;
+  for (const auto& r : read_csv(recording + "/SafetyState.csv")) {
+    if (r.at("stamp_ns") <= kill_ns) {
+      state_at_kill = r.at("state");
+      reason_at_kill = r.at("reason_code");
+    }
+  }
+  ASSERT_EQ(state_at_kill, 2.0) << "not RUNNING when the primary was killed (reason "
+                                << reason_at_kill << "): the case did not happen";
   const double late_start = late_commands(recording, kill_ns - 10e9);
   const double late_kill = late_commands(recording, kill_ns);
   const double late_after = late_commands(recording, after_ns);
@@ -221,7 +233,14 @@ TEST_F(MultihostDiscovery,
   // the 10 s (single cycles with all four late are this loaded machine's stalls, seen on one
   // host too: docs/performance.md).
   EXPECT_LE(late_after - late_kill, 4.0) << "the loop kept running without late commands";
-  EXPECT_TRUE(multi.wait_for_safety("joints34", "RUNNING", 5s)) << "still RUNNING";
+  // Read from the recording: a monitor started now would itself need the backup to discover.
+  double state_after = NAN;
+  for (const auto& r : read_csv(recording + "/SafetyState.csv")) {
+    if (r.at("stamp_ns") <= after_ns) {
+      state_after = r.at("state");
+    }
+  }
+  EXPECT_EQ(state_after, 2.0) << "still RUNNING 10 s after the kill";
 
   // A controller restarted now can only discover through the backup.
   const std::string joints_log = read_file(multi.out("joints12") + "/logs/launch.log");
