@@ -22,6 +22,7 @@ struct Cli {
   std::vector<std::string> sets;
   bool lockstep = false;
   bool dry_run = false;
+  bool profiles_only = false;
 };
 
 // Collects the overrides and checks the launcher's own numeric options; "" when fine.
@@ -101,6 +102,12 @@ int run(int argc, char** argv) {
   app.add_flag("--no-rt", options.no_rt, "Ignore the CPU affinity and SCHED_FIFO priorities");
   app.add_option("--root", options.root, "Repository root (default: found from the executable)");
   app.add_flag("--dry-run", cli.dry_run, "Print every process's command line and exit");
+  app.add_flag("--profiles-only", cli.profiles_only,
+               "With --host: write the host's generated DDS profiles to <out>/dds and exit "
+               "(for the systemd units)");
+  app.add_option("--host", options.host,
+                 "Run this host's share of a deployment file (its `hosts`); without it, a "
+                 "deployment file only prints what to run where");
   std::string footer = "Launch variables checked by mrac-launch:";
   for (const auto& line : mrac::launch::known_variables()) {
     footer += "\n  " + line;
@@ -119,10 +126,28 @@ int run(int argc, char** argv) {
     std::fprintf(stderr, "mrac-launch: %s\n", error.c_str());
     return mrac::launcher::kExitBadConfig;
   }
+  options.argv.assign(argv, argv + argc);
   auto launcher = mrac::launcher::Launcher::configure(options);
   if (!launcher) {
     std::fprintf(stderr, "mrac-launch: %s\n", launcher.error().message.c_str());
     return mrac::launcher::kExitBadConfig;
+  }
+  if (!(*launcher)->hosts_plan().empty()) {
+    std::fputs((*launcher)->hosts_plan().c_str(), stdout);
+    return mrac::launcher::kExitBadConfig;
+  }
+  if (cli.profiles_only) {
+    if (options.host.empty()) {
+      std::fprintf(stderr, "mrac-launch: --profiles-only needs --host\n");
+      return mrac::launcher::kExitBadConfig;
+    }
+    if (auto ok = (*launcher)->write_generated(); !ok) {
+      std::fprintf(stderr, "mrac-launch: %s\n", ok.error().message.c_str());
+      return mrac::launcher::kExitChildFailed;
+    }
+    std::printf("DDS profiles of host %s written to %s/dds\n", options.host.c_str(),
+                (*launcher)->out_dir().c_str());
+    return mrac::launcher::kExitOk;
   }
   if (cli.dry_run) {
     (*launcher)->print_plan(stdout);
