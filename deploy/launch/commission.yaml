@@ -61,5 +61,5 @@ processes:
   - name: planner
     exec: mrac-planner
     args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
-           --trajectory, hold, --duration, 0, --rate, "${rate_hz}", --robot, "${robot}"]
+           --trajectory, hold, --duration-s, 0, --rate, "${rate_hz}", --robot, "${robot}"]
     priority: 50

@@ -126,7 +126,7 @@ processes:
   - name: planner
     exec: mrac-planner
     args: [--domain, "${domain}", --dds-profile, "${dds_profile}", --root, "${root}", --log-level, "${log_level}",
-           --trajectory, "${trajectory}", --duration, "${duration_s}", --rate, "${rate_hz}",
+           --trajectory, "${trajectory}", --duration-s, "${duration_s}", --rate, "${rate_hz}",
            --robot, "${robot}"]
     priority: 50
     ends_run: true
