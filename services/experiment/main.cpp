@@ -198,6 +198,9 @@ void plot(const fs::path& root, const fs::path& out_dir, const Scenario& scenari
       shell_quoted(scenario.name + ", " + speed.name +
                    " (T = " + std::to_string(static_cast<int>(speed.trajectory_period_s)) + " s)") +
       " --out " + shell_quoted(png.string());
+  if (scenario.payload) {  // the payload step, a dashed line in every panel
+    command += " --mark-s " + std::to_string(scenario.payload->time_s);
+  }
   for (const fs::path& csv : csvs) {
     command += " " + shell_quoted(csv.string());
   }
