@@ -6,7 +6,7 @@
 //   mrac-commission [--joints 1,2,3,4]                          live, over DDS, in place of the
 //                                                               mrac-joint controllers
 //   common: [--control BASE.yaml] [--out FILE.yaml] [--json FILE.json] [--voltage-limit-v 2]
-//           [--window-deg 10] [--max-velocity-deg-s 60] [--excitation-s 20] [--sequential]
+//           [--window-deg 10] [--max-velocity-deg-s 60] [--excitation-s 20] [--simultaneous]
 //           [--seed 1]
 // Exit codes: 0 done, 1 an abort or a runtime failure, 2 bad usage.
 #include <spdlog/spdlog.h>
@@ -43,7 +43,7 @@ struct Options {
   std::string joints = "1,2,3,4";
   double rate_hz = 100.0;
   double start_timeout_s = 30.0;
-  bool sequential = false;
+  bool simultaneous = false;
   experiment::CommissioningSpec spec;
 };
 
@@ -259,13 +259,13 @@ int run(int argc, char** argv) {
       ->check(service::finite_range(1.0, 1000.0));
   app.add_option("--excitation-s", options.spec.excitation_s, "Excitation time per joint, s")
       ->check(service::finite_range(2.0, 600.0));
-  app.add_flag("--sequential", options.sequential,
-               "Excite one joint after the other, the others held (default: all at once)");
+  app.add_flag("--simultaneous", options.simultaneous,
+               "Excite every joint at once (default: one after the other, the others held)");
   app.add_option("--seed", options.spec.seed, "Seed of the excitation's random sequence");
   if (const int code = service::parse_cli(app, argc, argv); code >= 0) {
     return code;
   }
-  options.spec.sequential = options.sequential;
+  options.spec.sequential = !options.simultaneous;
   if (const int code = service::init_logging("mrac-commission", common); code >= 0) {
     return code;
   }
