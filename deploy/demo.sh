@@ -17,8 +17,15 @@ port=$(( 30000 + ($$ % 5000) * 2 ))
 failed=0
 
 echo
-echo "== 1. The paper's experiment in one process (mrac-experiment) =="
-"$bin/mrac-experiment" --scenario paper --root "$root" --out "$out/experiment" \
+echo "== 0. Commissioning: each joint's model identified on the simulated arm (mrac-commission) =="
+echo "   (no model given; every RMS below uses these nominal models, docs/commissioning.md)"
+mkdir -p "$out/commission"
+"$bin/mrac-commission" --in-process --root "$root" --out "$out/commission/commissioned.yaml" \
+  --json "$out/commission/commissioned.json"
+
+echo
+echo "== 1. The paper's experiment in one process (mrac-experiment --commission) =="
+"$bin/mrac-experiment" --scenario paper --commission --root "$root" --out "$out/experiment" \
   --json "$out/experiment/paper.json"
 
 echo
@@ -35,7 +42,7 @@ for spec in slow:20 fast:10; do
     if "$bin/mrac-launch" "$root/deploy/launch/sim.yaml" --root "$root" --lockstep --law "$law" \
          --trajectory "sine:T=$period" --duration 40 --domain "$domain" --out "$run" \
          --set "can_port_sim=$port" --set "can_port_gw=$((port + 1))" --timeout 300 \
-         > "$run.launch.log" 2>&1 &&
+         --set "control=$out/commission/commissioned.yaml" > "$run.launch.log" 2>&1 &&
        "$bin/mrac-report" "$run" --law "$law" --speed "$speed" --period-s "$period" \
          --duration 40 --json "$run/report.json"; then
       reports+=("$run/report.json")
