@@ -80,8 +80,8 @@ Result<void> CommissionNode::configure() {
   };
   dds::TopicQos state_qos;
   state_qos.preset = dds::QosPreset::kState;
-  auto safety = dds::Subscriber<msg::SafetyState>::create(*joints_[0].participant, state_qos,
-                                                          on_safety);
+  auto safety =
+      dds::Subscriber<msg::SafetyState>::create(*joints_[0].participant, state_qos, on_safety);
   if (!safety) {
     return std::unexpected(safety.error());
   }
@@ -111,8 +111,8 @@ void CommissionNode::publish(std::size_t slot, const Parked& state, double volta
 
 void CommissionNode::hold_zero(int cycles) noexcept {
   std::array<std::uint64_t, kMaxJoints> answered{};
-  const auto until = std::chrono::steady_clock::now() +
-                     std::chrono::duration<double>(cycles * period_s_ + 0.05);
+  const auto until =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(cycles * period_s_ + 0.05);
   while (std::chrono::steady_clock::now() < until) {
     const std::uint32_t seen = wake_.count();
     for (std::size_t i = 0; i < joints_.size(); ++i) {
@@ -152,11 +152,12 @@ LiveResult CommissionNode::run() {
       newest = std::max(newest, cycle[i].seq);
     }
     if (seq == 0 || seq <= answered || seq != newest) {
-      if (!exciting && std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-                               .count() > start_timeout_s_) {
+      if (!exciting &&
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >
+              start_timeout_s_) {
         result.outcome = LiveOutcome::kStartTimeout;
-        result.message = "no RUNNING with every drive enabled within " +
-                         std::to_string(start_timeout_s_) + " s";
+        result.message =
+            "no RUNNING with every drive enabled within " + std::to_string(start_timeout_s_) + " s";
         return result;
       }
       wake_.wait_for(seen, static_cast<std::int64_t>(2e9 * period_s_));
@@ -175,10 +176,10 @@ LiveResult CommissionNode::run() {
     } else if (exciting && !running) {
       hold_zero(5);
       result.outcome = LiveOutcome::kSupervisorStopped;
-      result.message = "the supervisor left RUNNING (state " +
-                       std::to_string(safety_state_.load()) + ", reason " +
-                       std::to_string(safety_reason_.load()) + ") at t = " +
-                       std::to_string(static_cast<double>(seq - first_seq) * period_s_) + " s";
+      result.message =
+          "the supervisor left RUNNING (state " + std::to_string(safety_state_.load()) +
+          ", reason " + std::to_string(safety_reason_.load()) +
+          ") at t = " + std::to_string(static_cast<double>(seq - first_seq) * period_s_) + " s";
       return result;
     }
     if (exciting && answered != 0 && seq > answered + 1) {

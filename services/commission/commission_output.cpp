@@ -40,7 +40,8 @@ Result<std::string> commissioned_control_yaml(const std::string& base,
   }
   const std::regex key_line(
       R"(^(\s*(?:- )?)(nominal_gain_deg_s2_per_v|nominal_damping_per_s|nominal_gravity_stiffness_per_s2|nominal_gain_stderr_deg_s2_per_v|nominal_damping_stderr_per_s):\s*([^#]*?)\s*(#.*)?$)");
-  const std::regex box_line(R"(^(\s*)(k1_v_per_deg|k2_v_s_per_deg|phi_v_per_deg):\s*\[[^\]]*\]\s*(#.*)?$)");
+  const std::regex box_line(
+      R"(^(\s*)(k1_v_per_deg|k2_v_s_per_deg|phi_v_per_deg):\s*\[[^\]]*\]\s*(#.*)?$)");
   const auto model_of = [&](int joint_id) -> const ident::JointModel* {
     for (const ident::JointModel& m : models) {
       if (m.joint_id == joint_id) {
@@ -52,7 +53,8 @@ Result<std::string> commissioned_control_yaml(const std::string& base,
 
   std::ostringstream out;
   out << "# Commissioned by mrac-commission (docs/commissioning.md): " << note << "\n"
-      << "# Every joint's nominal model (nominal_* here and under mrac_dr:) is the identified one;\n"
+      << "# Every joint's nominal model (nominal_* here and under mrac_dr:) is the identified "
+         "one;\n"
       << "# the rest is the base control YAML.\n";
   int joint_id = 0;
   bool in_joints = false;
@@ -152,7 +154,8 @@ std::string commission_json(std::span<const ident::JointModel> models) {
         << ", \"coulomb_stderr\": " << number(m.coulomb_v.standard_error)
         << ", \"dead_time_s\": " << number(m.dead_time_s.value)
         << ", \"dead_time_stderr\": " << number(m.dead_time_s.standard_error)
-        << ", \"residual_rms_deg\": " << number(m.residual_rms_deg) << ", \"samples\": " << m.samples
+        << ", \"residual_rms_deg\": " << number(m.residual_rms_deg)
+        << ", \"samples\": " << m.samples
         << ",\n   \"excitation\": {\"voltage_limit_v\": " << number(b.voltage_limit_v)
         << ", \"position_window_deg\": " << number(b.position_window_deg)
         << ", \"max_velocity_deg_s\": " << number(b.max_velocity_deg_s)

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "commission_step.hpp"
 #include "mrac/config/arm_config.hpp"
 #include "mrac/config/control_config.hpp"
 #include "mrac/experiment/run_format.hpp"
@@ -25,7 +26,6 @@
 #include "mrac/service/options.hpp"
 #include "mrac/service/paths.hpp"
 #include "mrac/sim/nominal_joint_model.hpp"
-#include "commission_step.hpp"
 #include "rms_table.hpp"
 #include "scenario.hpp"
 

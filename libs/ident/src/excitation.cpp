@@ -45,10 +45,12 @@ Result<void> validate(const ExcitationParams& p) {
   if (!(std::isfinite(p.centering_gain_v_per_deg) && p.centering_gain_v_per_deg >= 0.0)) {
     return bad("centering_gain_v_per_deg", p.centering_gain_v_per_deg, "finite and >= 0");
   }
-  if (!fraction(p.centering_fraction) || !fraction(p.hold_fraction) || !fraction(p.initial_amplitude_fraction) ||
-      !fraction(p.grow_below) || !fraction(p.shrink_above) || p.grow_below >= p.shrink_above) {
+  if (!fraction(p.centering_fraction) || !fraction(p.hold_fraction) ||
+      !fraction(p.initial_amplitude_fraction) || !fraction(p.grow_below) ||
+      !fraction(p.shrink_above) || p.grow_below >= p.shrink_above) {
     return fail(
-        "centering_fraction, hold_fraction, initial_amplitude_fraction, grow_below, shrink_above: each must be "
+        "centering_fraction, hold_fraction, initial_amplitude_fraction, grow_below, shrink_above: "
+        "each must be "
         "in (0, 1), grow_below < shrink_above");
   }
   if (!positive(p.segment_s)) {
@@ -161,8 +163,8 @@ ExcitationOutput ExcitationGenerator::step(double time_s, double position_deg) n
       } else {
         level_ = uniform() < 0.5 ? -1.0 : 1.0;
       }
-      next_switch_s_ = time_s + params_.min_hold_s +
-                       uniform() * (params_.max_hold_s - params_.min_hold_s);
+      next_switch_s_ =
+          time_s + params_.min_hold_s + uniform() * (params_.max_hold_s - params_.min_hold_s);
     }
     excitation_v = level_ * amplitude_v_;
     summary_.final_amplitude_v = amplitude_v_;

@@ -21,7 +21,8 @@ Result<JointCommissioner> JointCommissioner::create(int joint_id,
 JointCommissioner::JointCommissioner(int joint_id, const JointCommissioningParams& params)
     : joint_id_(joint_id), params_(params), generator_(params.excitation) {
   const auto capacity = static_cast<std::size_t>(
-      std::ceil(params.excitation.duration_s / params.estimator.period_s)) + 2;
+                            std::ceil(params.excitation.duration_s / params.estimator.period_s)) +
+                        2;
   position_deg_.reserve(capacity);
   voltage_v_.reserve(capacity);
   for (auto& other : other_positions_deg_) {
@@ -44,8 +45,8 @@ ExcitationOutput JointCommissioner::step(double time_s, double position_deg,
   position_deg_.push_back(position_deg);
   voltage_v_.push_back(out.voltage_v);
   for (std::size_t k = 0; k < other_count_; ++k) {
-    other_positions_deg_[k].push_back(k < other_positions_deg.size() ? other_positions_deg[k]
-                                                                     : other_positions_deg_[k].back());
+    other_positions_deg_[k].push_back(
+        k < other_positions_deg.size() ? other_positions_deg[k] : other_positions_deg_[k].back());
   }
   return out;
 }

@@ -1,8 +1,8 @@
 #include "mrac/ident/joint_estimator.hpp"
 
 #include <Eigen/Cholesky>
-#include <Eigen/LU>
 #include <Eigen/Core>
+#include <Eigen/LU>
 #include <cmath>
 #include <complex>
 #include <limits>
@@ -35,7 +35,7 @@ constexpr std::ptrdiff_t kFirstRow = 4;  // the first n with every lag of the in
 
 struct Fit {
   Vector p = Vector::Zero();
-  Eigen::MatrixXd regressors;  // row r is n = kFirstRow + r
+  Eigen::MatrixXd regressors;           // row r is n = kFirstRow + r
   Matrix information = Matrix::Zero();  // ΦᵀPzΦ
   double rss = std::numeric_limits<double>::infinity();
   std::size_t samples = 0;
@@ -93,8 +93,8 @@ Fit fit_at_delay(std::span<const double> theta, std::span<const double> u,
   Eigen::VectorXd second_differences(rows);
   for (std::ptrdiff_t n = first; n + 1 < count; ++n) {
     Vector phi = Vector::Zero();
-    phi.head<kOwnRegressors>() << at(theta, n) - start_deg, at(theta, n) - at(theta, n - 1), input(n - m),
-        input(n - m - 1), input(n - m - 2), 1.0, sign_of_step(n), sign_of_step(n - 1);
+    phi.head<kOwnRegressors>() << at(theta, n) - start_deg, at(theta, n) - at(theta, n - 1),
+        input(n - m), input(n - m - 1), input(n - m - 2), 1.0, sign_of_step(n), sign_of_step(n - 1);
     InstrumentVector z = InstrumentVector::Zero();
     z.head<11>() << at(theta, n - 2) - start_deg, at(theta, n - 2) - at(theta, n - 3),
         at(theta, n - 3) - at(theta, n - 4), input(n - m), input(n - m - 1), input(n - m - 2),
@@ -125,6 +125,9 @@ Fit fit_at_delay(std::span<const double> theta, std::span<const double> u,
     second_differences = y.col(0);
   }
   fit.samples = static_cast<std::size_t>(rows);
+  if (fit.samples < kMinSamples) {
+    return fit;
+  }
   fit.regressors = regressors;
   const InstrumentMatrix zz = instruments.transpose() * instruments;
   const CrossMatrix zphi = instruments.transpose() * regressors;
@@ -202,8 +205,8 @@ Eigen::VectorXd prediction_errors(const Vector& p, const Fit& fit, std::span<con
     const Eigen::Vector2d initial = estimate_initial ? Eigen::Vector2d(normal.ldlt().solve(rhs))
                                                      : Eigen::Vector2d(theta[n0 - 1], theta[n0]);
     for (std::size_t k = 0; k < len + 2; ++k) {
-      errors(out++) = theta[n0 - 1 + k] - forced_path[k] - initial(0) * free_a[k] -
-                      initial(1) * free_b[k];
+      errors(out++) =
+          theta[n0 - 1 + k] - forced_path[k] - initial(0) * free_a[k] - initial(1) * free_b[k];
     }
   }
   return errors;
@@ -223,7 +226,8 @@ Vector refine_multi_step(const Fit& fit, std::span<const double> theta, std::ptr
       const double h = 1e-7 * std::max(1.0, std::abs(p(i)));
       Vector shifted = p;
       shifted(i) += h;
-      jacobian.col(i) = (errors - prediction_errors(shifted, fit, theta, horizon, estimate_initial)) / h;
+      jacobian.col(i) =
+          (errors - prediction_errors(shifted, fit, theta, horizon, estimate_initial)) / h;
     }
     const Matrix normal = jacobian.transpose() * jacobian;
     const Vector gradient = jacobian.transpose() * errors;
@@ -232,7 +236,8 @@ Vector refine_multi_step(const Fit& fit, std::span<const double> theta, std::ptr
       Matrix damped = normal;
       damped.diagonal() += damping * (normal.diagonal().array() + 1e-12).matrix();
       const Vector candidate = p + damped.ldlt().solve(gradient);
-      const Eigen::VectorXd candidate_errors = prediction_errors(candidate, fit, theta, horizon, estimate_initial);
+      const Eigen::VectorXd candidate_errors =
+          prediction_errors(candidate, fit, theta, horizon, estimate_initial);
       const double candidate_cost = candidate_errors.squaredNorm();
       if (std::isfinite(candidate_cost) && candidate_cost < cost) {
         improved = cost - candidate_cost > 1e-10 * cost;
@@ -274,7 +279,9 @@ Physical to_physical(const Vector& p, double period_s) {
   }
   const C s1 = std::log(z1) / period_s;
   const C s2 = std::log(z2) / period_s;
-  const auto h = [&](C z, C s) { return std::abs(s) * period_s < 1e-9 ? C(period_s) : (z - 1.0) / s; };
+  const auto h = [&](C z, C s) {
+    return std::abs(s) * period_s < 1e-9 ? C(period_s) : (z - 1.0) / s;
+  };
   const double beta = p(2) + p(3) + p(4);
   Physical out;
   out.damping = -(s1 + s2).real();
@@ -283,8 +290,8 @@ Physical to_physical(const Vector& p, double period_s) {
   out.offset = p(5) / beta;
   out.coulomb = -(p(6) + p(7)) / beta;
   // A joint that the command accelerates forwards and its motion damps: K > 0, a > 0.
-  out.ok = std::isfinite(out.gain) && std::isfinite(out.damping) && beta != 0.0 &&
-           out.gain > 0.0 && out.damping > 0.0;
+  out.ok = std::isfinite(out.gain) && std::isfinite(out.damping) && beta != 0.0 && out.gain > 0.0 &&
+           out.damping > 0.0;
   return out;
 }
 
@@ -293,7 +300,6 @@ Derived as_vector(const Physical& x) {
   v << x.gain, x.damping, x.stiffness, x.offset, x.coulomb;
   return v;
 }
-
 
 /// The input coefficients β0..β2 / Σβ of the exact discretisation of θ̈ = −a·θ̇ + g_s·θ + K·u
 /// when u is delayed by δ in [0, T): the model's response to a unit pulse over [δ, T + δ),
@@ -307,9 +313,7 @@ Eigen::Vector3d pulse_pattern(const Physical& x, double alpha1, double alpha2, d
   for (int k = 0; k < 3 * kSubsteps; ++k) {
     const double t = k * h;
     const double u = (t + 0.5 * h >= delta_s && t + 0.5 * h < delta_s + period_s) ? 1.0 : 0.0;
-    const auto accel = [&](double q, double qd) {
-      return -x.damping * qd + x.stiffness * q + u;
-    };
+    const auto accel = [&](double q, double qd) { return -x.damping * qd + x.stiffness * q + u; };
     const double k1v = accel(position, velocity), k1x = velocity;
     const double k2v = accel(position + 0.5 * h * k1x, velocity + 0.5 * h * k1v);
     const double k2x = velocity + 0.5 * h * k1v;
@@ -351,7 +355,8 @@ DeadTime fractional_delay(const Vector& p, const Matrix& covariance, const Physi
   double best_distance = std::numeric_limits<double>::infinity();
   for (int k = 0; k < kGrid; ++k) {
     const double delta_s = period_s * k / kGrid;
-    const double distance = (pulse_pattern(x, alpha1, alpha2, delta_s, period_s) - ratio).squaredNorm();
+    const double distance =
+        (pulse_pattern(x, alpha1, alpha2, delta_s, period_s) - ratio).squaredNorm();
     if (distance < best_distance) {
       best_distance = distance;
       best.fraction_s = delta_s;
@@ -385,10 +390,9 @@ Result<void> validate(const EstimatorParams& p) {
   return {};
 }
 
-Result<JointModelEstimate> estimate_joint_model(std::span<const double> position_deg,
-                                                std::span<const double> voltage_v,
-                                                std::span<const std::span<const double>> coupled_deg,
-                                                const EstimatorParams& params) {
+Result<JointModelEstimate> estimate_joint_model(
+    std::span<const double> position_deg, std::span<const double> voltage_v,
+    std::span<const std::span<const double>> coupled_deg, const EstimatorParams& params) {
   if (auto ok = validate(params); !ok) {
     return std::unexpected(ok.error());
   }
@@ -404,8 +408,8 @@ Result<JointModelEstimate> estimate_joint_model(std::span<const double> position
       return fail("a coupled joint's record differs in length");
     }
   }
-  const auto delays = static_cast<std::ptrdiff_t>(
-      std::floor(params.max_dead_time_s / params.period_s + 1e-9));
+  const auto delays =
+      static_cast<std::ptrdiff_t>(std::floor(params.max_dead_time_s / params.period_s + 1e-9));
   // Each whole-period delay m is fitted; the one with the smallest residual wins (the
   // multi-step prediction error when refining, else the one-step one).
   Fit best;
@@ -424,7 +428,8 @@ Result<JointModelEstimate> estimate_joint_model(std::span<const double> position
         fit.p = refined;
       }
       cost = prediction_errors(fit.p, fit, position_deg, params.prediction_horizon,
-                                params.estimate_initial_positions).squaredNorm();
+                               params.estimate_initial_positions)
+                 .squaredNorm();
     }
     if (cost < best_cost) {
       best_cost = cost;
@@ -441,9 +446,8 @@ Result<JointModelEstimate> estimate_joint_model(std::span<const double> position
   Matrix covariance;
   if (params.prediction_horizon > 1) {
     // Gauss–Newton covariance of the multi-step criterion at its minimum.
-    const Eigen::VectorXd errors =
-        prediction_errors(best.p, best, position_deg, params.prediction_horizon,
-                          params.estimate_initial_positions);
+    const Eigen::VectorXd errors = prediction_errors(
+        best.p, best, position_deg, params.prediction_horizon, params.estimate_initial_positions);
     Eigen::MatrixXd jacobian(errors.size(), kRegressors);
     for (int i = 0; i < kRegressors; ++i) {
       const double h = 1e-7 * std::max(1.0, std::abs(best.p(i)));
@@ -451,12 +455,13 @@ Result<JointModelEstimate> estimate_joint_model(std::span<const double> position
       shifted(i) += h;
       jacobian.col(i) =
           (errors - prediction_errors(shifted, best, position_deg, params.prediction_horizon,
-                                             params.estimate_initial_positions)) / h;
+                                      params.estimate_initial_positions)) /
+          h;
     }
     Matrix normal = jacobian.transpose() * jacobian;
     normal.diagonal().array() += 1e-12 * (1.0 + normal.diagonal().maxCoeff());
-    const auto windows = static_cast<double>((best.regressors.rows() + params.prediction_horizon - 1) /
-                                             params.prediction_horizon);
+    const auto windows = static_cast<double>(
+        (best.regressors.rows() + params.prediction_horizon - 1) / params.prediction_horizon);
     const double shooting_dof = static_cast<double>(errors.size()) - kRegressors -
                                 (params.estimate_initial_positions ? 2.0 * windows : 0.0);
     covariance = (errors.squaredNorm() / shooting_dof) * normal.ldlt().solve(Matrix::Identity());
@@ -472,7 +477,8 @@ Result<JointModelEstimate> estimate_joint_model(std::span<const double> position
     up(i) += h;
     down(i) -= h;
     jacobian.col(i) = (as_vector(to_physical(up, params.period_s)) -
-                       as_vector(to_physical(down, params.period_s))) / (2.0 * h);
+                       as_vector(to_physical(down, params.period_s))) /
+                      (2.0 * h);
   }
   const Eigen::Matrix<double, 5, 5> derived = jacobian * covariance * jacobian.transpose();
   const auto se = [&](int i) { return std::sqrt(std::max(0.0, derived(i, i))); };

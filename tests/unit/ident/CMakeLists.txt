@@ -10,3 +10,4 @@ if(TARGET mrac_commission_output AND TARGET mrac_config_control)
   mrac_add_test(commission_output_test SOURCES commission_output_test.cpp
     DEPS mrac_commission_output mrac_config_control)
 endif()
+mrac_add_test(commissioner_allocation_test SOURCES commissioner_allocation_test.cpp DEPS mrac_ident)

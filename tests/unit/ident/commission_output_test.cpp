@@ -35,8 +35,8 @@ const control::ReferenceModelParams kReference{.natural_frequency_rad_s = 16.5,
                                                .damping_ratio = 0.9103};
 
 TEST(CommissionOutputTest, TheControlYamlLoadsWithTheCommissionedModelsEverywhere) {
-  auto text = commissioned_control_yaml(paper_yaml(), models(), kReference,
-                                        StderrKeys::kAsComments, "test");
+  auto text = commissioned_control_yaml(paper_yaml(), models(), kReference, StderrKeys::kAsComments,
+                                        "test");
   ASSERT_TRUE(text.has_value()) << text.error().message;
   auto root = config::ConfigNode::parse(*text, "commissioned");
   ASSERT_TRUE(root.has_value()) << root.error().message;
@@ -57,8 +57,8 @@ TEST(CommissionOutputTest, TheControlYamlLoadsWithTheCommissionedModelsEverywher
 }
 
 TEST(CommissionOutputTest, StderrKeysAreWrittenUnderMracDrOnly) {
-  auto text = commissioned_control_yaml(paper_yaml(), models(), kReference, StderrKeys::kAsKeys,
-                                        "test");
+  auto text =
+      commissioned_control_yaml(paper_yaml(), models(), kReference, StderrKeys::kAsKeys, "test");
   ASSERT_TRUE(text.has_value());
   std::size_t count = 0;
   for (auto pos = text->find("nominal_gain_stderr_deg_s2_per_v: "); pos != std::string::npos;
@@ -73,18 +73,18 @@ TEST(CommissionOutputTest, AJointTheBaseDoesNotHaveIsAnError) {
   auto many = models();
   many.push_back(many.back());
   many.back().joint_id = 5;
-  auto text = commissioned_control_yaml(paper_yaml(), many, kReference, StderrKeys::kAsComments,
-                                        "test");
+  auto text =
+      commissioned_control_yaml(paper_yaml(), many, kReference, StderrKeys::kAsComments, "test");
   ASSERT_FALSE(text.has_value());
   EXPECT_NE(text.error().message.find("joint 5"), std::string::npos);
 }
 
 TEST(CommissionOutputTest, TheJsonHasTheIssuesFields) {
   const std::string json = commission_json(models());
-  for (const char* key : {"\"joints\": [", "\"id\": 4", "\"gain_deg_s2_per_v\": 4000",
-                          "\"gain_stderr\": 40", "\"damping_per_s\": 34",
-                          "\"gravity_stiffness_per_s2\": 20", "\"coulomb_v\":",
-                          "\"dead_time_s\": 0.01", "\"excitation\": {\"voltage_limit_v\": 2"}) {
+  for (const char* key :
+       {"\"joints\": [", "\"id\": 4", "\"gain_deg_s2_per_v\": 4000", "\"gain_stderr\": 40",
+        "\"damping_per_s\": 34", "\"gravity_stiffness_per_s2\": 20",
+        "\"coulomb_v\":", "\"dead_time_s\": 0.01", "\"excitation\": {\"voltage_limit_v\": 2"}) {
     EXPECT_NE(json.find(key), std::string::npos) << key;
   }
 }

@@ -39,13 +39,14 @@ std::array<Errors, kJointCount> commission_and_compare(const sim::ArmModel& arm,
     const sim::NominalJointModel truth = sim::nominal_joint_model(arm, j, sim::JointVector::Zero());
     errors[i] = {m.gain_deg_s2_per_v.value / truth.gain_deg_s2_per_v - 1.0,
                  m.damping_per_s.value / truth.damping_per_s - 1.0};
-    std::printf("joint %d: K %.1f +- %.1f (true %.1f, %+.1f%%)  a %.2f +- %.2f (true %.2f, %+.1f%%)"
-                "  g_s %.1f (true %.1f)  dead time %.1f ms\n",
-                j + 1, m.gain_deg_s2_per_v.value, m.gain_deg_s2_per_v.standard_error,
-                truth.gain_deg_s2_per_v, 100.0 * errors[i].gain, m.damping_per_s.value,
-                m.damping_per_s.standard_error, truth.damping_per_s, 100.0 * errors[i].damping,
-                m.gravity_stiffness_per_s2.value, truth.gravity_stiffness_per_s2,
-                1e3 * m.dead_time_s.value);
+    std::printf(
+        "joint %d: K %.1f +- %.1f (true %.1f, %+.1f%%)  a %.2f +- %.2f (true %.2f, %+.1f%%)"
+        "  g_s %.1f (true %.1f)  dead time %.1f ms\n",
+        j + 1, m.gain_deg_s2_per_v.value, m.gain_deg_s2_per_v.standard_error,
+        truth.gain_deg_s2_per_v, 100.0 * errors[i].gain, m.damping_per_s.value,
+        m.damping_per_s.standard_error, truth.damping_per_s, 100.0 * errors[i].damping,
+        m.gravity_stiffness_per_s2.value, truth.gravity_stiffness_per_s2,
+        1e3 * m.dead_time_s.value);
     EXPECT_GT(m.gain_deg_s2_per_v.standard_error, 0.0);
     EXPECT_GT(m.damping_per_s.standard_error, 0.0);
     const ident::ExcitationSummary& e = (*models)[i].excitation;
@@ -95,7 +96,8 @@ TEST(CommissioningTest, TheSameSeedGivesTheSameModels) {
   auto second = commission_in_process(arm, CommissioningSpec{});
   ASSERT_TRUE(first && second);
   for (std::size_t i = 0; i < first->size(); ++i) {
-    EXPECT_EQ((*first)[i].model.gain_deg_s2_per_v.value, (*second)[i].model.gain_deg_s2_per_v.value);
+    EXPECT_EQ((*first)[i].model.gain_deg_s2_per_v.value,
+              (*second)[i].model.gain_deg_s2_per_v.value);
   }
 }
 

@@ -53,8 +53,8 @@ TEST(ExcitationTest, StaysWithinItsBoundsAndGrowsItsAmplitude) {
     joint.advance(out.voltage_v);
   }
   const ExcitationSummary& s = generator.summary();
-  EXPECT_GT(s.final_amplitude_v, 5.0 * params.initial_amplitude_fraction *
-                                     params.bounds.voltage_limit_v);
+  EXPECT_GT(s.final_amplitude_v,
+            5.0 * params.initial_amplitude_fraction * params.bounds.voltage_limit_v);
   EXPECT_LT(s.peak_excursion_deg, params.bounds.position_window_deg);
   EXPECT_LT(s.peak_velocity_deg_s, params.bounds.max_velocity_deg_s);
   EXPECT_GT(s.peak_excursion_deg, 0.2 * params.bounds.position_window_deg);

@@ -44,7 +44,8 @@ Record simulate(const Plant& plant, double noise_deg, int samples) {
     r.voltage_v.push_back(u);
     for (int k = 0; k < kSubsteps; ++k) {
       applied.push_back(u);
-      const double delayed = applied.size() > delay_steps ? applied[applied.size() - 1 - delay_steps] : 0.0;
+      const double delayed =
+          applied.size() > delay_steps ? applied[applied.size() - 1 - delay_steps] : 0.0;
       v += h * (-plant.damping_per_s * v + plant.stiffness_per_s2 * x +
                 plant.gain_deg_s2_per_v * delayed);
       x += h * v;

@@ -48,7 +48,7 @@ struct ExcitationParams {
 Result<void> validate(const ExcitationParams& params);
 
 enum class ExcitationStatus : std::uint8_t {
-  kHolding,        ///< before or after the excitation: feedback only
+  kHolding,  ///< before or after the excitation: feedback only
   kExciting,
   kWindowWouldBeCrossed,
   kVelocityLimitCrossed,

@@ -69,11 +69,10 @@ inline constexpr int kMaxCoupledJoints = 3;
 /// Fits the model to positions θ[n] [deg] and the commands u[n] [V] applied over
 /// [nT, (n+1)T); `coupled_deg` are the other joints' positions at the same samples (may be
 /// empty), whose accelerations enter as inertial coupling (a held neighbour's reaction would
-/// otherwise be taken for this joint's inertia). Errors: too few samples (< 50 after the delay), a singular fit (no
-/// excitation), or discrete poles that no second-order continuous model has.
-Result<JointModelEstimate> estimate_joint_model(std::span<const double> position_deg,
-                                                std::span<const double> voltage_v,
-                                                std::span<const std::span<const double>> coupled_deg,
-                                                const EstimatorParams& params);
+/// otherwise be taken for this joint's inertia). Errors: too few samples (< 50 after the delay), a
+/// singular fit (no excitation), or discrete poles that no second-order continuous model has.
+Result<JointModelEstimate> estimate_joint_model(
+    std::span<const double> position_deg, std::span<const double> voltage_v,
+    std::span<const std::span<const double>> coupled_deg, const EstimatorParams& params);
 
 }  // namespace mrac::ident
