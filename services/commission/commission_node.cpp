@@ -38,9 +38,13 @@ const char* to_string(LiveOutcome outcome) noexcept {
   return "unknown";
 }
 
-CommissionNode::CommissionNode(std::vector<LiveJoint> joints, double rate_hz,
+CommissionNode::CommissionNode(std::vector<LiveJoint> joints,
+                               std::vector<ident::JointCommissioner> commissioners, double rate_hz,
                                double start_timeout_s)
-    : joints_(std::move(joints)), period_s_(1.0 / rate_hz), start_timeout_s_(start_timeout_s) {
+    : joints_(std::move(joints)),
+      commissioners_(std::move(commissioners)),
+      period_s_(1.0 / rate_hz),
+      start_timeout_s_(start_timeout_s) {
   for (std::size_t i = 0; i < joints_.size(); ++i) {
     command_[i].joint_id(static_cast<std::uint32_t>(joints_[i].joint_id));
     command_[i].law_id(kCommissioningLawId);
@@ -48,8 +52,8 @@ CommissionNode::CommissionNode(std::vector<LiveJoint> joints, double rate_hz,
 }
 
 Result<void> CommissionNode::configure() {
-  if (joints_.empty() || joints_.size() > kMaxJoints) {
-    return fail("1 to 4 joints, got " + std::to_string(joints_.size()));
+  if (joints_.empty() || joints_.size() > kMaxJoints || commissioners_.size() != joints_.size()) {
+    return fail("1 to 4 joints, each with its commissioner, got " + std::to_string(joints_.size()));
   }
   const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 * period_s_));
   const auto loop = dds::loop_qos(period);
@@ -133,7 +137,7 @@ LiveResult CommissionNode::run() {
   bool exciting = false;
   const auto start = std::chrono::steady_clock::now();
   std::array<double, kMaxJoints> position_deg{};
-  std::array<double, kMaxJoints - 1> others_deg{};
+  std::array<double, kMaxJoints> voltage_v{};
   while (true) {
     if (service::stop_requested()) {
       hold_zero(5);
@@ -197,29 +201,25 @@ LiveResult CommissionNode::run() {
     for (std::size_t i = 0; i < joints_.size(); ++i) {
       position_deg[i] = deg_from_rad(cycle[i].position_rad);
     }
+    const std::size_t count = joints_.size();
+    const ident::JointsCycle step = ident::step_joints(std::span(commissioners_.data(), count), t_s,
+                                                       std::span(position_deg.data(), count),
+                                                       std::span(voltage_v.data(), count));
+    for (std::size_t i = 0; i < count; ++i) {
+      publish(i, cycle[i], voltage_v[i]);  // all 0 V on an abort
+    }
+    if (step.aborted >= 0) {
+      const auto i = static_cast<std::size_t>(step.aborted);
+      hold_zero(5);
+      result.outcome = LiveOutcome::kBoundAbort;
+      result.message = "joint " + std::to_string(joints_[i].joint_id) + ": " +
+                       ident::to_string(step.status) + " at t = " + std::to_string(t_s) +
+                       " s (position " + std::to_string(position_deg[i]) + " deg)";
+      return result;
+    }
     bool all_finished = true;
-    for (std::size_t i = 0; i < joints_.size(); ++i) {
-      std::size_t k = 0;
-      for (std::size_t other = 0; other < joints_.size(); ++other) {
-        if (other != i) {
-          others_deg[k++] = position_deg[other];
-        }
-      }
-      const ident::ExcitationOutput out = joints_[i].commissioner.step(
-          t_s, position_deg[i], std::span<const double>(others_deg.data(), k));
-      if (ident::is_abort(out.status)) {
-        for (std::size_t z = 0; z < joints_.size(); ++z) {
-          publish(z, cycle[z], 0.0);
-        }
-        hold_zero(5);
-        result.outcome = LiveOutcome::kBoundAbort;
-        result.message = "joint " + std::to_string(joints_[i].joint_id) + ": " +
-                         ident::to_string(out.status) + " at t = " + std::to_string(t_s) +
-                         " s (position " + std::to_string(position_deg[i]) + " deg)";
-        return result;
-      }
-      publish(i, cycle[i], out.voltage_v);
-      all_finished = all_finished && joints_[i].commissioner.finished(t_s);
+    for (std::size_t i = 0; i < count; ++i) {
+      all_finished = all_finished && commissioners_[i].finished(t_s);
     }
     if (all_finished) {
       hold_zero(5);

@@ -23,7 +23,6 @@ namespace mrac::commission {
 struct LiveJoint {
   int joint_id = 1;
   dds::Participant* participant = nullptr;  ///< named mrac-joint-<joint_id>
-  ident::JointCommissioner commissioner;
 };
 
 enum class LiveOutcome {
@@ -43,12 +42,16 @@ struct LiveResult {
 
 class CommissionNode {
  public:
-  CommissionNode(std::vector<LiveJoint> joints, double rate_hz, double start_timeout_s);
+  /// `commissioners[i]` commissions `joints[i]`.
+  CommissionNode(std::vector<LiveJoint> joints, std::vector<ident::JointCommissioner> commissioners,
+                 double rate_hz, double start_timeout_s);
   /// Creates the writers and readers. Errors name the DDS entity.
   Result<void> configure();
   /// Runs until done, an abort or a signal.
   LiveResult run();
-  const std::vector<LiveJoint>& joints() const noexcept { return joints_; }
+  const std::vector<ident::JointCommissioner>& commissioners() const noexcept {
+    return commissioners_;
+  }
 
  private:
   struct Parked {
@@ -67,6 +70,7 @@ class CommissionNode {
   void hold_zero(int cycles) noexcept;
 
   std::vector<LiveJoint> joints_;
+  std::vector<ident::JointCommissioner> commissioners_;
   double period_s_;
   double start_timeout_s_;
   std::array<rt::Seqlock<Parked>, kMaxJoints> parked_{};

@@ -186,6 +186,7 @@ int run_live(const Options& options, const service::CommonOptions& common, const
   spec.control_period_s = 1.0 / options.rate_hz;
   std::vector<std::unique_ptr<mrac::dds::Participant>> participants;
   std::vector<commission::LiveJoint> joints;
+  std::vector<ident::JointCommissioner> commissioners;
   for (std::size_t i = 0; i < ids->size(); ++i) {
     const int id = (*ids)[i];
     auto commissioner = ident::JointCommissioner::create(
@@ -199,11 +200,13 @@ int run_live(const Options& options, const service::CommonOptions& common, const
       spdlog::error("{}", participant.error().message);
       return 1;
     }
-    joints.push_back({id, participant->get(), std::move(*commissioner)});
+    joints.push_back({id, participant->get()});
+    commissioners.push_back(std::move(*commissioner));
     participants.push_back(std::move(*participant));
   }
   service::install_stop_handlers();
-  commission::CommissionNode node(std::move(joints), options.rate_hz, options.start_timeout_s);
+  commission::CommissionNode node(std::move(joints), std::move(commissioners), options.rate_hz,
+                                  options.start_timeout_s);
   if (auto ok = node.configure(); !ok) {
     spdlog::error("{}", ok.error().message);
     return 1;
@@ -222,8 +225,8 @@ int run_live(const Options& options, const service::CommonOptions& common, const
                  result.skipped_cycles, result.cycles);
   }
   std::vector<ident::JointModel> models;
-  for (const commission::LiveJoint& joint : node.joints()) {
-    auto model = joint.commissioner.estimate();
+  for (const ident::JointCommissioner& commissioner : node.commissioners()) {
+    auto model = commissioner.estimate();
     if (!model) {
       spdlog::error("{}", model.error().message);
       return 1;

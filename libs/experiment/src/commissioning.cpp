@@ -55,7 +55,7 @@ Result<ArmModels> commission_in_process(const sim::ArmModel& arm_model,
   const auto last_cycle =
       static_cast<std::int64_t>(std::llround(commissioning_duration_s(spec) / period_s));
   std::array<double, kJointCount> position_deg{};
-  std::array<double, kJointCount - 1> others_deg{};
+  std::array<double, kJointCount> voltage_v{};
   for (std::int64_t n = 0; n <= last_cycle; ++n) {
     const double t_s = static_cast<double>(n) * period_s;
     for (int j = 0; j < kJointCount; ++j) {
@@ -63,23 +63,13 @@ Result<ArmModels> commission_in_process(const sim::ArmModel& arm_model,
       position_deg[i] =
           static_cast<double>(arm.encoder_counts(j)) * arm_model.joints[i].encoder_resolution_deg;
     }
+    const ident::JointsCycle cycle = ident::step_joints(joints, t_s, position_deg, voltage_v);
     for (int j = 0; j < kJointCount; ++j) {
-      const auto i = static_cast<std::size_t>(j);
-      std::size_t k = 0;
-      for (std::size_t other = 0; other < position_deg.size(); ++other) {
-        if (other != i) {
-          others_deg[k++] = position_deg[other];
-        }
-      }
-      const ident::ExcitationOutput out = joints[i].step(t_s, position_deg[i], others_deg);
-      if (ident::is_abort(out.status)) {
-        for (int stopped = 0; stopped < kJointCount; ++stopped) {
-          arm.set_command_v(stopped, 0.0);
-        }
-        return fail("joint " + std::to_string(j + 1) + ": aborted at t = " + std::to_string(t_s) +
-                    " s: " + ident::to_string(out.status));
-      }
-      arm.set_command_v(j, out.voltage_v);
+      arm.set_command_v(j, voltage_v[static_cast<std::size_t>(j)]);  // all 0 V on an abort
+    }
+    if (cycle.aborted >= 0) {
+      return fail("joint " + std::to_string(cycle.aborted + 1) + ": aborted at t = " +
+                  std::to_string(t_s) + " s: " + ident::to_string(cycle.status));
     }
     arm.advance(period_s);
   }

@@ -98,7 +98,7 @@ void ExcitationGenerator::adapt_amplitude() noexcept {
   const ExcitationBounds& b = params_.bounds;
   const double excursion = segment_peak_excursion_deg_ / b.position_window_deg;
   const double velocity = segment_peak_velocity_deg_s_ / b.max_velocity_deg_s;
-  const double worst = std::max(excursion, velocity);
+  const double worst = std::max({excursion, velocity, segment_peak_neighbour_use_});
   // Leave the feedback room within the budget.
   const double max_amplitude_v = (1.0 - params_.centering_fraction) * b.voltage_limit_v;
   if (worst > params_.shrink_above) {
@@ -108,9 +108,11 @@ void ExcitationGenerator::adapt_amplitude() noexcept {
   }
   segment_peak_excursion_deg_ = 0.0;
   segment_peak_velocity_deg_s_ = 0.0;
+  segment_peak_neighbour_use_ = 0.0;
 }
 
-ExcitationOutput ExcitationGenerator::step(double time_s, double position_deg) noexcept {
+ExcitationOutput ExcitationGenerator::step(double time_s, double position_deg,
+                                           double neighbour_bound_use) noexcept {
   if (!started_) {
     started_ = true;
     summary_.start_position_deg = position_deg;
@@ -135,8 +137,11 @@ ExcitationOutput ExcitationGenerator::step(double time_s, double position_deg) n
   summary_.peak_velocity_deg_s = std::max(summary_.peak_velocity_deg_s, std::abs(velocity_deg_s));
   segment_peak_excursion_deg_ = std::max(segment_peak_excursion_deg_, std::abs(excursion_deg));
   segment_peak_velocity_deg_s_ = std::max(segment_peak_velocity_deg_s_, std::abs(velocity_deg_s));
+  segment_peak_neighbour_use_ = std::max(segment_peak_neighbour_use_, neighbour_bound_use);
 
   const ExcitationBounds& b = params_.bounds;
+  bound_use_ = std::max(std::abs(excursion_deg) / b.position_window_deg,
+                        std::abs(velocity_deg_s) / b.max_velocity_deg_s);
   if (std::abs(velocity_deg_s) > b.max_velocity_deg_s) {
     return {0.0, ExcitationStatus::kVelocityLimitCrossed};
   }
@@ -145,8 +150,18 @@ ExcitationOutput ExcitationGenerator::step(double time_s, double position_deg) n
   }
 
   const bool exciting = time_s >= params_.start_s && !finished(time_s);
-  const double feedback_v =
-      -(exciting ? centering_gain_v_per_deg_ : hold_gain_v_per_deg_) * excursion_deg;
+  if (exciting) {
+    bound_use_ = 0.0;  // a neighbour excited at the same time does not back off for this one
+  }
+  // After the excitation the pull firms up over a second: a step to the hold gain at a few
+  // degrees out would kick a fast joint past its velocity limit.
+  constexpr double kHoldRamp_s = 1.0;
+  const double since_end_s = time_s - (params_.start_s + params_.duration_s);
+  const double hold_weight =
+      exciting ? 0.0 : (since_end_s < 0.0 ? 1.0 : std::min(1.0, since_end_s / kHoldRamp_s));
+  const double feedback_v = -(centering_gain_v_per_deg_ +
+                              hold_weight * (hold_gain_v_per_deg_ - centering_gain_v_per_deg_)) *
+                            excursion_deg;
   double excitation_v = 0.0;
   if (exciting) {
     if (time_s >= segment_end_s_) {

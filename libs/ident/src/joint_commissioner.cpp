@@ -31,8 +31,9 @@ JointCommissioner::JointCommissioner(int joint_id, const JointCommissioningParam
 }
 
 ExcitationOutput JointCommissioner::step(double time_s, double position_deg,
-                                         std::span<const double> other_positions_deg) noexcept {
-  ExcitationOutput out = generator_.step(time_s, position_deg);
+                                         std::span<const double> other_positions_deg,
+                                         double neighbour_bound_use) noexcept {
+  ExcitationOutput out = generator_.step(time_s, position_deg, neighbour_bound_use);
   out.voltage_v = std::round(out.voltage_v * 1000.0) / 1000.0;  // the wire's resolution
   if (out.status != ExcitationStatus::kExciting ||
       position_deg_.size() >= position_deg_.capacity()) {
@@ -65,6 +66,32 @@ Result<JointModel> JointCommissioner::estimate() const {
                     .model = *model,
                     .excitation = generator_.summary(),
                     .excitation_params = params_.excitation};
+}
+
+JointsCycle step_joints(std::span<JointCommissioner> joints, double time_s,
+                        std::span<const double> position_deg,
+                        std::span<double> voltage_v) noexcept {
+  const std::size_t count = std::min({joints.size(), position_deg.size(), voltage_v.size(),
+                                      static_cast<std::size_t>(kMaxCoupledJoints) + 1});
+  std::array<double, kMaxCoupledJoints> others_deg{};
+  for (std::size_t i = 0; i < count; ++i) {
+    std::size_t k = 0;
+    double neighbour_use = 0.0;
+    for (std::size_t other = 0; other < count; ++other) {
+      if (other != i) {
+        others_deg[k++] = position_deg[other];
+        neighbour_use = std::max(neighbour_use, joints[other].bound_use());
+      }
+    }
+    const ExcitationOutput out =
+        joints[i].step(time_s, position_deg[i], std::span(others_deg.data(), k), neighbour_use);
+    if (is_abort(out.status)) {
+      std::fill(voltage_v.begin(), voltage_v.end(), 0.0);
+      return {static_cast<int>(i), out.status};
+    }
+    voltage_v[i] = out.voltage_v;
+  }
+  return {};
 }
 
 }  // namespace mrac::ident

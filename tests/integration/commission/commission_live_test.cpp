@@ -22,7 +22,7 @@ class LiveCommissioning {
       : out_(scratch_dir(name)), domain_(test_domain_id(salt * 13 + 5)), launcher_([&] {
           const unsigned port =
               40000U + (static_cast<unsigned>(getpid()) * 37U + salt * 2U) % 20000U;
-          extra.insert(extra.end(), {"--no-rt", "--timeout", "120"});
+          extra.insert(extra.end(), {"--timeout", "120"});
           return ChildProcess::start(
               launch_argv(std::string(MRAC_SOURCE_DIR) + "/deploy/launch/commission.yaml", domain_,
                           out_, port, "deploy/robots/arm4.yaml", extra),

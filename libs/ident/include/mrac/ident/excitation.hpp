@@ -82,8 +82,15 @@ class ExcitationGenerator {
   explicit ExcitationGenerator(const ExcitationParams& params) noexcept;
 
   /// One cycle at time_s with the measured position; the first call fixes the start pose.
+  /// `neighbour_bound_use` is the largest bound_use() of the arm's other joints: the amplitude
+  /// also shrinks when this joint's excitation shakes a neighbour towards its bounds.
   /// Real-time: no allocation, locks or I/O.
-  ExcitationOutput step(double time_s, double position_deg) noexcept;
+  ExcitationOutput step(double time_s, double position_deg,
+                        double neighbour_bound_use = 0.0) noexcept;
+  /// How much of its bounds this joint used at the last step while it was only held (0 while
+  /// it is excited itself): max(|θ − θ_start| / window, |θ̇| / max velocity).
+  /// Real-time: no allocation, locks or I/O.
+  double bound_use() const noexcept { return bound_use_; }
   /// Real-time: no allocation, locks or I/O.
   const ExcitationSummary& summary() const noexcept { return summary_; }
   bool finished(double time_s) const noexcept {
@@ -104,6 +111,8 @@ class ExcitationGenerator {
   double segment_end_s_ = 0.0;
   double segment_peak_excursion_deg_ = 0.0;
   double segment_peak_velocity_deg_s_ = 0.0;
+  double segment_peak_neighbour_use_ = 0.0;
+  double bound_use_ = 0.0;
   double previous_position_deg_ = 0.0;
   double previous_time_s_ = 0.0;
   double velocity_deg_s_ = 0.0;

@@ -36,9 +36,13 @@ class JointCommissioner {
   /// One control cycle: the command to apply [V] (whole millivolts, within the budget) and the
   /// status; while exciting, the position, the command and the other joints' positions (at
   /// most kMaxCoupledJoints, the same joints every cycle; for the inertial coupling) are
-  /// recorded. Real-time: no allocation, locks or I/O.
+  /// recorded. `neighbour_bound_use`: the largest bound_use() of the other joints
+  /// (ExcitationGenerator::step()). Real-time: no allocation, locks or I/O.
   ExcitationOutput step(double time_s, double position_deg,
-                        std::span<const double> other_positions_deg = {}) noexcept;
+                        std::span<const double> other_positions_deg = {},
+                        double neighbour_bound_use = 0.0) noexcept;
+  /// ExcitationGenerator::bound_use(). Real-time: no allocation, locks or I/O.
+  double bound_use() const noexcept { return generator_.bound_use(); }
   /// True once the excitation window is over.
   bool finished(double time_s) const noexcept { return generator_.finished(time_s); }
   /// Fits the model to the record (set-up code: allocates). Errors name the joint.
@@ -57,5 +61,20 @@ class JointCommissioner {
   std::array<std::vector<double>, kMaxCoupledJoints> other_positions_deg_;
   std::size_t other_count_ = 0;
 };
+
+/// The outcome of one cycle of step_joints().
+struct JointsCycle {
+  int aborted = -1;  ///< index of the joint that aborted, -1 for none
+  ExcitationStatus status = ExcitationStatus::kHolding;  ///< the aborted joint's status
+};
+
+/// One control cycle of an arm's commissioners (at most kMaxCoupledJoints + 1): each joint
+/// gets the others' positions (its inertial coupling) and the largest bound use among them (so
+/// that its excitation also backs off when it shakes a neighbour). `position_deg[i]` is joint
+/// i's measured position, `voltage_v[i]` receives its command: 0 V for every joint once one
+/// aborts. Shared by the in-process and the live commissioning.
+/// Real-time: no allocation, locks or I/O.
+JointsCycle step_joints(std::span<JointCommissioner> joints, double time_s,
+                        std::span<const double> position_deg, std::span<double> voltage_v) noexcept;
 
 }  // namespace mrac::ident
