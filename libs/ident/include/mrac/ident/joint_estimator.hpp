@@ -26,10 +26,6 @@ struct EstimatorParams {
   double max_dead_time_s = 0.06;  ///< whole-period delays 0 .. max are tried
   /// |θ̇| below this counts as standing still for the Coulomb term.
   double sign_deadband_deg_s = 5.0;
-  /// Zero-phase low-pass [Hz] applied to the equation's every column before the fit, so that
-  /// the model is fitted where a rigid second-order joint describes the arm (below the
-  /// compliance's resonance and the drive's lag); 0 = off.
-  double band_hz = 0.0;
   /// Two-stage least squares with delayed positions as instruments (against the noise bias);
   /// false: ordinary least squares.
   bool instrumental = true;
