@@ -176,22 +176,30 @@ Result<JointModelEstimate> estimate_joint_model(
   Fit best;
   double best_cost = std::numeric_limits<double>::infinity();
   std::ptrdiff_t best_delay = -1;
+  int singular = 0;
   for (std::ptrdiff_t m = 0; m <= delays; ++m) {
     Fit fit = detail::fit_at_delay(position_deg, voltage_v, coupled_deg, m, params);
-    if (!fit.ok || !to_physical(fit.p, params.period_s).ok) {
+    if (!fit.ok) {
+      ++singular;
       continue;
     }
-    double cost = fit.rss;
     if (params.prediction_horizon > 1) {
+      // Refined even from an unphysical start: the multi-step criterion may still land on one.
       const Vector refined = detail::refine_multi_step(fit, position_deg, params.prediction_horizon,
                                                        params.estimate_initial_positions);
       if (to_physical(refined, params.period_s).ok) {
         fit.p = refined;
       }
-      cost = detail::prediction_errors(fit.p, fit, position_deg, params.prediction_horizon,
-                                       params.estimate_initial_positions)
-                 .squaredNorm();
     }
+    if (!to_physical(fit.p, params.period_s).ok) {
+      continue;
+    }
+    const double cost =
+        params.prediction_horizon > 1
+            ? detail::prediction_errors(fit.p, fit, position_deg, params.prediction_horizon,
+                                        params.estimate_initial_positions)
+                  .squaredNorm()
+            : fit.rss;
     if (cost < best_cost) {
       best_cost = cost;
       best = std::move(fit);
@@ -199,8 +207,12 @@ Result<JointModelEstimate> estimate_joint_model(
     }
   }
   if (best_delay < 0) {
-    return fail("no fit: " + std::to_string(position_deg.size()) +
-                " samples, too few, unexcited or without a second-order model");
+    return fail(
+        "no fit in " + std::to_string(position_deg.size()) + " samples: " +
+        (singular == delays + 1
+             ? std::string("too few or unexcited")
+             : "at every dead time the fit has K <= 0, a <= 0 or poles no second-order "
+               "joint has (too little excitation against the noise, or another structure)"));
   }
   const Physical x = to_physical(best.p, params.period_s);
   const double dof = static_cast<double>(best.samples) - kRegressors;
