@@ -277,6 +277,15 @@ int run(int argc, char** argv) {
     std::fprintf(stderr, "mrac-commission: %s\n", paths.error().message.c_str());
     return 2;
   }
+  if (!options.out.empty()) {
+    // The base of --out is checked before anything moves, not after the excitation.
+    auto base = config::load_control_config_file(
+        service::resolve(paths->root, options.control).string());
+    if (!base) {
+      std::fprintf(stderr, "mrac-commission: %s\n", base.error().message.c_str());
+      return 1;
+    }
+  }
   return options.in_process ? run_in_process(options, paths->root)
                             : run_live(options, common, paths->root);
 }

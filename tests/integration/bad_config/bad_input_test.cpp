@@ -250,6 +250,10 @@ INSTANTIATE_TEST_SUITE_P(
         ConfigUser{"experiment_robot", {"mrac-experiment", "--robot", "{file}"}, 1},
         ConfigUser{"experiment_control", {"mrac-experiment", "--control", "{file}"}, 1},
         ConfigUser{"zn_tune_robot", {"mrac-zn-tune", "--robot", "{file}"}, 1},
+        ConfigUser{"commission_robot", {"mrac-commission", "--in-process", "--robot", "{file}"}, 1},
+        ConfigUser{"commission_control",
+                   {"mrac-commission", "--in-process", "--control", "{file}", "--out", "/dev/null"},
+                   1},
         ConfigUser{"launch_file", {"mrac-launch", "{file}", "--dry-run"}, 2}),
     [](const ::testing::TestParamInfo<ConfigUser>& param_info) { return param_info.param.name; });
 
