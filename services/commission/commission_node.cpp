@@ -17,6 +17,8 @@ namespace {
 
 constexpr auto kOperationEnabled = static_cast<std::uint8_t>(wire::DriveStateId::kOperationEnabled);
 constexpr auto kRunning = static_cast<std::uint8_t>(wire::SafetyStateId::kRunning);
+/// A live excitation with no complete cycle for this long stops.
+constexpr double kSilenceLimit_s = 0.5;
 /// ControllerStatus-compatible law id for "none of the four laws": the commissioning.
 constexpr std::uint8_t kCommissioningLawId = 255;
 
@@ -136,6 +138,7 @@ LiveResult CommissionNode::run() {
   std::uint64_t first_seq = 0;
   bool exciting = false;
   const auto start = std::chrono::steady_clock::now();
+  auto last_cycle = start;
   std::array<double, kMaxJoints> position_deg{};
   std::array<double, kMaxJoints> voltage_v{};
   while (true) {
@@ -164,9 +167,24 @@ LiveResult CommissionNode::run() {
             "no RUNNING with every drive enabled within " + std::to_string(start_timeout_s_) + " s";
         return result;
       }
+      if (exciting) {
+        // No complete cycle: the gateway or a joint's samples stopped. The supervisor will
+        // leave RUNNING; do not wait for the next sample to notice.
+        const double silent_s =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - last_cycle).count();
+        if (safety_state_.load(std::memory_order_acquire) != kRunning ||
+            silent_s > kSilenceLimit_s) {
+          hold_zero(5);
+          result.outcome = LiveOutcome::kSupervisorStopped;
+          result.message = "no complete cycle for " + std::to_string(silent_s) +
+                           " s (safety state " + std::to_string(safety_state_.load()) + ")";
+          return result;
+        }
+      }
       wake_.wait_for(seen, static_cast<std::int64_t>(2e9 * period_s_));
       continue;
     }
+    last_cycle = std::chrono::steady_clock::now();
     const bool running = safety_state_.load(std::memory_order_acquire) == kRunning;
     bool enabled = true;
     for (std::size_t i = 0; i < joints_.size(); ++i) {
