@@ -1,8 +1,9 @@
 #pragma once
 /// Commissioning of the simulated arm in one process (issue 13, docs/commissioning.md): each
-/// joint is excited within its bounds by ident::JointCommissioner (the same code that
-/// mrac-commission runs live over DDS) on a sim::Arm sampled and quantised like the wire
-/// (whole encoder counts, whole-millivolt commands), and its model is fitted.
+/// joint is excited within its bounds by ident::JointCommissioner, one cycle of the arm at a
+/// time by ident::step_joints() (the same code that mrac-commission runs live over DDS), on a
+/// sim::Arm sampled and quantised like the wire (whole encoder counts, whole-millivolt
+/// commands), and its model is fitted.
 ///
 /// How to call it (e.g. once per random arm of a Monte-Carlo):
 ///   sim::ArmModel arm = ...;                      // config::load_arm_model_file() or random
@@ -13,8 +14,10 @@
 ///   if (!models) { /* models.error().message says which joint and why */ }
 ///   JointLawParams laws = experiment::with_commissioned_nominal(base_laws, *models);
 ///   // (*models)[j].model.gain_deg_s2_per_v.value / .standard_error, damping_per_s, ...
-/// The arm's own sensor-noise seed is arm.seed. Pure: no files, clocks or logging; a 4-joint
-/// run of 20 s simulated takes well under a second.
+/// The arm's own sensor-noise seed is arm.seed. Pure: no files, clocks or logging; the default
+/// run (82 s simulated) takes about 0.3 s. Accuracy and failure rates, also on random arms
+/// (where a caller should expect errors and fall back to a datasheet model):
+/// docs/commissioning.md.
 #include <array>
 #include <cstdint>
 
