@@ -17,6 +17,8 @@ namespace {
 
 constexpr auto kOperationEnabled = static_cast<std::uint8_t>(wire::DriveStateId::kOperationEnabled);
 constexpr auto kRunning = static_cast<std::uint8_t>(wire::SafetyStateId::kRunning);
+/// A live excitation with no complete cycle for this long stops.
+constexpr double kSilenceLimit_s = 0.5;
 /// ControllerStatus-compatible law id for "none of the four laws": the commissioning.
 constexpr std::uint8_t kCommissioningLawId = 255;
 
@@ -38,9 +40,13 @@ const char* to_string(LiveOutcome outcome) noexcept {
   return "unknown";
 }
 
-CommissionNode::CommissionNode(std::vector<LiveJoint> joints, double rate_hz,
+CommissionNode::CommissionNode(std::vector<LiveJoint> joints,
+                               std::vector<ident::JointCommissioner> commissioners, double rate_hz,
                                double start_timeout_s)
-    : joints_(std::move(joints)), period_s_(1.0 / rate_hz), start_timeout_s_(start_timeout_s) {
+    : joints_(std::move(joints)),
+      commissioners_(std::move(commissioners)),
+      period_s_(1.0 / rate_hz),
+      start_timeout_s_(start_timeout_s) {
   for (std::size_t i = 0; i < joints_.size(); ++i) {
     command_[i].joint_id(static_cast<std::uint32_t>(joints_[i].joint_id));
     command_[i].law_id(kCommissioningLawId);
@@ -48,8 +54,8 @@ CommissionNode::CommissionNode(std::vector<LiveJoint> joints, double rate_hz,
 }
 
 Result<void> CommissionNode::configure() {
-  if (joints_.empty() || joints_.size() > kMaxJoints) {
-    return fail("1 to 4 joints, got " + std::to_string(joints_.size()));
+  if (joints_.empty() || joints_.size() > kMaxJoints || commissioners_.size() != joints_.size()) {
+    return fail("1 to 4 joints, each with its commissioner, got " + std::to_string(joints_.size()));
   }
   const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 * period_s_));
   const auto loop = dds::loop_qos(period);
@@ -80,8 +86,8 @@ Result<void> CommissionNode::configure() {
   };
   dds::TopicQos state_qos;
   state_qos.preset = dds::QosPreset::kState;
-  auto safety = dds::Subscriber<msg::SafetyState>::create(*joints_[0].participant, state_qos,
-                                                          on_safety);
+  auto safety =
+      dds::Subscriber<msg::SafetyState>::create(*joints_[0].participant, state_qos, on_safety);
   if (!safety) {
     return std::unexpected(safety.error());
   }
@@ -111,8 +117,8 @@ void CommissionNode::publish(std::size_t slot, const Parked& state, double volta
 
 void CommissionNode::hold_zero(int cycles) noexcept {
   std::array<std::uint64_t, kMaxJoints> answered{};
-  const auto until = std::chrono::steady_clock::now() +
-                     std::chrono::duration<double>(cycles * period_s_ + 0.05);
+  const auto until =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(cycles * period_s_ + 0.05);
   while (std::chrono::steady_clock::now() < until) {
     const std::uint32_t seen = wake_.count();
     for (std::size_t i = 0; i < joints_.size(); ++i) {
@@ -132,8 +138,9 @@ LiveResult CommissionNode::run() {
   std::uint64_t first_seq = 0;
   bool exciting = false;
   const auto start = std::chrono::steady_clock::now();
+  auto last_cycle = start;
   std::array<double, kMaxJoints> position_deg{};
-  std::array<double, kMaxJoints - 1> others_deg{};
+  std::array<double, kMaxJoints> voltage_v{};
   while (true) {
     if (service::stop_requested()) {
       hold_zero(5);
@@ -152,16 +159,32 @@ LiveResult CommissionNode::run() {
       newest = std::max(newest, cycle[i].seq);
     }
     if (seq == 0 || seq <= answered || seq != newest) {
-      if (!exciting && std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-                               .count() > start_timeout_s_) {
+      if (!exciting &&
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >
+              start_timeout_s_) {
         result.outcome = LiveOutcome::kStartTimeout;
-        result.message = "no RUNNING with every drive enabled within " +
-                         std::to_string(start_timeout_s_) + " s";
+        result.message =
+            "no RUNNING with every drive enabled within " + std::to_string(start_timeout_s_) + " s";
         return result;
+      }
+      if (exciting) {
+        // No complete cycle: the gateway or a joint's samples stopped. The supervisor will
+        // leave RUNNING; do not wait for the next sample to notice.
+        const double silent_s =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - last_cycle).count();
+        if (safety_state_.load(std::memory_order_acquire) != kRunning ||
+            silent_s > kSilenceLimit_s) {
+          hold_zero(5);
+          result.outcome = LiveOutcome::kSupervisorStopped;
+          result.message = "no complete cycle for " + std::to_string(silent_s) +
+                           " s (safety state " + std::to_string(safety_state_.load()) + ")";
+          return result;
+        }
       }
       wake_.wait_for(seen, static_cast<std::int64_t>(2e9 * period_s_));
       continue;
     }
+    last_cycle = std::chrono::steady_clock::now();
     const bool running = safety_state_.load(std::memory_order_acquire) == kRunning;
     bool enabled = true;
     for (std::size_t i = 0; i < joints_.size(); ++i) {
@@ -175,10 +198,10 @@ LiveResult CommissionNode::run() {
     } else if (exciting && !running) {
       hold_zero(5);
       result.outcome = LiveOutcome::kSupervisorStopped;
-      result.message = "the supervisor left RUNNING (state " +
-                       std::to_string(safety_state_.load()) + ", reason " +
-                       std::to_string(safety_reason_.load()) + ") at t = " +
-                       std::to_string(static_cast<double>(seq - first_seq) * period_s_) + " s";
+      result.message =
+          "the supervisor left RUNNING (state " + std::to_string(safety_state_.load()) +
+          ", reason " + std::to_string(safety_reason_.load()) +
+          ") at t = " + std::to_string(static_cast<double>(seq - first_seq) * period_s_) + " s";
       return result;
     }
     if (exciting && answered != 0 && seq > answered + 1) {
@@ -196,29 +219,25 @@ LiveResult CommissionNode::run() {
     for (std::size_t i = 0; i < joints_.size(); ++i) {
       position_deg[i] = deg_from_rad(cycle[i].position_rad);
     }
+    const std::size_t count = joints_.size();
+    const ident::JointsCycle step = ident::step_joints(std::span(commissioners_.data(), count), t_s,
+                                                       std::span(position_deg.data(), count),
+                                                       std::span(voltage_v.data(), count));
+    for (std::size_t i = 0; i < count; ++i) {
+      publish(i, cycle[i], voltage_v[i]);  // all 0 V on an abort
+    }
+    if (step.aborted >= 0) {
+      const auto i = static_cast<std::size_t>(step.aborted);
+      hold_zero(5);
+      result.outcome = LiveOutcome::kBoundAbort;
+      result.message = "joint " + std::to_string(joints_[i].joint_id) + ": " +
+                       ident::to_string(step.status) + " at t = " + std::to_string(t_s) +
+                       " s (position " + std::to_string(position_deg[i]) + " deg)";
+      return result;
+    }
     bool all_finished = true;
-    for (std::size_t i = 0; i < joints_.size(); ++i) {
-      std::size_t k = 0;
-      for (std::size_t other = 0; other < joints_.size(); ++other) {
-        if (other != i) {
-          others_deg[k++] = position_deg[other];
-        }
-      }
-      const ident::ExcitationOutput out = joints_[i].commissioner.step(
-          t_s, position_deg[i], std::span<const double>(others_deg.data(), k));
-      if (ident::is_abort(out.status)) {
-        for (std::size_t z = 0; z < joints_.size(); ++z) {
-          publish(z, cycle[z], 0.0);
-        }
-        hold_zero(5);
-        result.outcome = LiveOutcome::kBoundAbort;
-        result.message = "joint " + std::to_string(joints_[i].joint_id) + ": " +
-                         ident::to_string(out.status) + " at t = " + std::to_string(t_s) +
-                         " s (position " + std::to_string(position_deg[i]) + " deg)";
-        return result;
-      }
-      publish(i, cycle[i], out.voltage_v);
-      all_finished = all_finished && joints_[i].commissioner.finished(t_s);
+    for (std::size_t i = 0; i < count; ++i) {
+      all_finished = all_finished && commissioners_[i].finished(t_s);
     }
     if (all_finished) {
       hold_zero(5);

@@ -6,7 +6,7 @@
 //   mrac-commission [--joints 1,2,3,4]                          live, over DDS, in place of the
 //                                                               mrac-joint controllers
 //   common: [--control BASE.yaml] [--out FILE.yaml] [--json FILE.json] [--voltage-limit-v 2]
-//           [--window-deg 10] [--max-velocity-deg-s 60] [--excitation-s 20] [--sequential]
+//           [--window-deg 10] [--max-velocity-deg-s 60] [--excitation-s 20] [--simultaneous]
 //           [--seed 1]
 // Exit codes: 0 done, 1 an abort or a runtime failure, 2 bad usage.
 #include <spdlog/spdlog.h>
@@ -43,7 +43,7 @@ struct Options {
   std::string joints = "1,2,3,4";
   double rate_hz = 100.0;
   double start_timeout_s = 30.0;
-  bool sequential = false;
+  bool simultaneous = false;
   experiment::CommissioningSpec spec;
 };
 
@@ -186,6 +186,7 @@ int run_live(const Options& options, const service::CommonOptions& common, const
   spec.control_period_s = 1.0 / options.rate_hz;
   std::vector<std::unique_ptr<mrac::dds::Participant>> participants;
   std::vector<commission::LiveJoint> joints;
+  std::vector<ident::JointCommissioner> commissioners;
   for (std::size_t i = 0; i < ids->size(); ++i) {
     const int id = (*ids)[i];
     auto commissioner = ident::JointCommissioner::create(
@@ -199,11 +200,13 @@ int run_live(const Options& options, const service::CommonOptions& common, const
       spdlog::error("{}", participant.error().message);
       return 1;
     }
-    joints.push_back({id, participant->get(), std::move(*commissioner)});
+    joints.push_back({id, participant->get()});
+    commissioners.push_back(std::move(*commissioner));
     participants.push_back(std::move(*participant));
   }
   service::install_stop_handlers();
-  commission::CommissionNode node(std::move(joints), options.rate_hz, options.start_timeout_s);
+  commission::CommissionNode node(std::move(joints), std::move(commissioners), options.rate_hz,
+                                  options.start_timeout_s);
   if (auto ok = node.configure(); !ok) {
     spdlog::error("{}", ok.error().message);
     return 1;
@@ -222,8 +225,8 @@ int run_live(const Options& options, const service::CommonOptions& common, const
                  result.skipped_cycles, result.cycles);
   }
   std::vector<ident::JointModel> models;
-  for (const commission::LiveJoint& joint : node.joints()) {
-    auto model = joint.commissioner.estimate();
+  for (const ident::JointCommissioner& commissioner : node.commissioners()) {
+    auto model = commissioner.estimate();
     if (!model) {
       spdlog::error("{}", model.error().message);
       return 1;
@@ -259,13 +262,13 @@ int run(int argc, char** argv) {
       ->check(service::finite_range(1.0, 1000.0));
   app.add_option("--excitation-s", options.spec.excitation_s, "Excitation time per joint, s")
       ->check(service::finite_range(2.0, 600.0));
-  app.add_flag("--sequential", options.sequential,
-               "Excite one joint after the other, the others held (default: all at once)");
+  app.add_flag("--simultaneous", options.simultaneous,
+               "Excite every joint at once (default: one after the other, the others held)");
   app.add_option("--seed", options.spec.seed, "Seed of the excitation's random sequence");
   if (const int code = service::parse_cli(app, argc, argv); code >= 0) {
     return code;
   }
-  options.spec.sequential = options.sequential;
+  options.spec.sequential = !options.simultaneous;
   if (const int code = service::init_logging("mrac-commission", common); code >= 0) {
     return code;
   }
@@ -273,6 +276,15 @@ int run(int argc, char** argv) {
   if (!paths) {
     std::fprintf(stderr, "mrac-commission: %s\n", paths.error().message.c_str());
     return 2;
+  }
+  if (!options.out.empty()) {
+    // The base of --out is checked before anything moves, not after the excitation.
+    auto base = config::load_control_config_file(
+        service::resolve(paths->root, options.control).string());
+    if (!base) {
+      std::fprintf(stderr, "mrac-commission: %s\n", base.error().message.c_str());
+      return 1;
+    }
   }
   return options.in_process ? run_in_process(options, paths->root)
                             : run_live(options, common, paths->root);

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "commission_step.hpp"
 #include "mrac/config/arm_config.hpp"
 #include "mrac/config/control_config.hpp"
 #include "mrac/experiment/run_format.hpp"
@@ -28,7 +29,6 @@
 #include "adaptation_scenarios.hpp"
 #include "montecarlo.hpp"
 #include "mrac/sim/nominal_joint_model.hpp"
-#include "commission_step.hpp"
 #include "rms_table.hpp"
 #include "scenario.hpp"
 

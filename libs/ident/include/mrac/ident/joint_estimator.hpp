@@ -26,10 +26,6 @@ struct EstimatorParams {
   double max_dead_time_s = 0.06;  ///< whole-period delays 0 .. max are tried
   /// |θ̇| below this counts as standing still for the Coulomb term.
   double sign_deadband_deg_s = 5.0;
-  /// Zero-phase low-pass [Hz] applied to the equation's every column before the fit, so that
-  /// the model is fitted where a rigid second-order joint describes the arm (below the
-  /// compliance's resonance and the drive's lag); 0 = off.
-  double band_hz = 0.0;
   /// Two-stage least squares with delayed positions as instruments (against the noise bias);
   /// false: ordinary least squares.
   bool instrumental = true;
@@ -69,11 +65,10 @@ inline constexpr int kMaxCoupledJoints = 3;
 /// Fits the model to positions θ[n] [deg] and the commands u[n] [V] applied over
 /// [nT, (n+1)T); `coupled_deg` are the other joints' positions at the same samples (may be
 /// empty), whose accelerations enter as inertial coupling (a held neighbour's reaction would
-/// otherwise be taken for this joint's inertia). Errors: too few samples (< 50 after the delay), a singular fit (no
-/// excitation), or discrete poles that no second-order continuous model has.
-Result<JointModelEstimate> estimate_joint_model(std::span<const double> position_deg,
-                                                std::span<const double> voltage_v,
-                                                std::span<const std::span<const double>> coupled_deg,
-                                                const EstimatorParams& params);
+/// otherwise be taken for this joint's inertia). Errors: too few samples (< 50 after the delay), a
+/// singular fit (no excitation), or discrete poles that no second-order continuous model has.
+Result<JointModelEstimate> estimate_joint_model(
+    std::span<const double> position_deg, std::span<const double> voltage_v,
+    std::span<const std::span<const double>> coupled_deg, const EstimatorParams& params);
 
 }  // namespace mrac::ident
