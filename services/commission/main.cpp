@@ -249,7 +249,7 @@ int run(int argc, char** argv) {
   app.add_option("--json", options.json, "Write the identified models as JSON here");
   app.add_option("--joints", options.joints, "Live: comma-separated joint ids to commission");
   app.add_option("--rate", options.rate_hz, "Live: control rate, Hz")
-      ->check(service::finite_range(10.0, 2000.0));
+      ->check(service::control_rate());
   app.add_option("--start-timeout-s", options.start_timeout_s,
                  "Live: give up when RUNNING with every drive enabled does not come in this time")
       ->check(service::finite_range(0.1, 3600.0));

@@ -14,9 +14,10 @@ namespace {
 using namespace std::chrono_literals;
 
 const std::vector<std::string> kPrograms = {
-    "mrac-arm-sim",   "mrac-bench-loop",  "mrac-calibrate",  "mrac-experiment", "mrac-gateway",
-    "mrac-ipc-baseline", "mrac-joint",    "mrac-launch",     "mrac-monitor",    "mrac-move",
-    "mrac-planner",   "mrac-record",      "mrac-report",     "mrac-supervisor", "mrac-zn-tune"};
+    "mrac-arm-sim",    "mrac-bench-loop", "mrac-calibrate",    "mrac-commission",
+    "mrac-experiment", "mrac-gateway",    "mrac-ipc-baseline", "mrac-joint",
+    "mrac-launch",     "mrac-monitor",    "mrac-move",         "mrac-planner",
+    "mrac-record",     "mrac-report",     "mrac-supervisor",   "mrac-zn-tune"};
 
 RunResult run_program(const std::string& program, const std::string& case_name,
                       const std::vector<std::string>& args) {
@@ -70,8 +71,7 @@ std::string test_name(const ::testing::TestParamInfo<std::string>& info) {
   return name;
 }
 
-INSTANTIATE_TEST_SUITE_P(EveryExecutable, CliConvention, ::testing::ValuesIn(kPrograms),
-                         test_name);
+INSTANTIATE_TEST_SUITE_P(EveryExecutable, CliConvention, ::testing::ValuesIn(kPrograms), test_name);
 
 // Every tool's --rate takes the same range (mrac/common/rates.hpp), named in the refusal.
 class SameRateRange : public ::testing::TestWithParam<std::string> {};
@@ -88,19 +88,19 @@ TEST_P(SameRateRange, RefusesRatesOutsideTenToTwoThousandHz) {
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryRateOption, SameRateRange,
-                         ::testing::Values("mrac-arm-sim", "mrac-bench-loop", "mrac-gateway",
-                                           "mrac-ipc-baseline", "mrac-joint", "mrac-launch",
-                                           "mrac-planner", "mrac-report", "mrac-supervisor",
-                                           "mrac-zn-tune"),
+                         ::testing::Values("mrac-arm-sim", "mrac-bench-loop", "mrac-commission",
+                                           "mrac-gateway", "mrac-ipc-baseline", "mrac-joint",
+                                           "mrac-launch", "mrac-planner", "mrac-report",
+                                           "mrac-supervisor", "mrac-zn-tune"),
                          test_name);
 
 // Durations carry their unit (--wait-s, --duration-s, ...); the old spellings still work for
 // one release, hidden from --help.
 TEST(CliConventionAliases, OldDurationSpellingsAreReadAsTheNewOnes) {
-  const auto launch = run_program(
-      "mrac-launch", "alias",
-      {std::string(MRAC_SOURCE_DIR) + "/deploy/launch/sim.yaml", "--dry-run", "--duration", "7",
-       "--timeout", "9", "--stop-grace", "2"});
+  const auto launch =
+      run_program("mrac-launch", "alias",
+                  {std::string(MRAC_SOURCE_DIR) + "/deploy/launch/sim.yaml", "--dry-run",
+                   "--duration", "7", "--timeout", "9", "--stop-grace", "2"});
   EXPECT_EQ(launch.exit_code, 0) << launch.output;
   EXPECT_NE(launch.output.find("--duration-s 7"), std::string::npos) << launch.output;
   const auto move = run_program("mrac-move", "alias", {"--hold", "--wait", "nan"});
