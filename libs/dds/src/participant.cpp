@@ -64,6 +64,7 @@ Result<std::unique_ptr<Participant>> Participant::create(ParticipantConfig confi
   qos.name(config.name);
 
   std::unique_ptr<Participant> self(new Participant(std::move(config)));
+  self->shm_user_data_ = *user_data == UserDataTransport::kShm;
   Participant* raw = self.get();
   self->listener_ = std::make_unique<DiscoveryListener>([raw](const DiscoveredParticipant& p) {
     {
@@ -99,8 +100,8 @@ Result<std::unique_ptr<Participant>> Participant::create(ParticipantConfig confi
           kJointFilterClass, &JointFilterFactory::instance()) != ReturnCode_t::RETCODE_OK) {
     return fail(std::string("cannot register the DDS content filter ") + kJointFilterClass);
   }
-  self->publisher_ = self->participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
-  self->subscriber_ = self->participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  self->publisher_ = self->participant_->create_publisher(self->publisher_qos(""));
+  self->subscriber_ = self->participant_->create_subscriber(self->subscriber_qos(""));
   if (self->publisher_ == nullptr || self->subscriber_ == nullptr) {
     return fail("cannot create the DDS publisher/subscriber entities");
   }
@@ -166,10 +167,7 @@ Result<fdds::Publisher*> Participant::publisher(const std::string& partition) {
   if (auto it = partition_publishers_.find(partition); it != partition_publishers_.end()) {
     return it->second;
   }
-  fdds::PublisherQos qos = fdds::PUBLISHER_QOS_DEFAULT;
-  qos.partition().push_back("");  // the default partition too: see TopicQos::partition
-  qos.partition().push_back(partition.c_str());
-  auto* entity = participant_->create_publisher(qos);
+  auto* entity = participant_->create_publisher(publisher_qos(partition));
   if (entity == nullptr) {
     return fail("cannot create a DDS publisher in partition '" + partition + "'");
   }
@@ -185,14 +183,36 @@ Result<fdds::Subscriber*> Participant::subscriber(const std::string& partition) 
   if (auto it = partition_subscribers_.find(partition); it != partition_subscribers_.end()) {
     return it->second;
   }
-  fdds::SubscriberQos qos = fdds::SUBSCRIBER_QOS_DEFAULT;
-  qos.partition().push_back(partition.c_str());
-  auto* entity = participant_->create_subscriber(qos);
+  auto* entity = participant_->create_subscriber(subscriber_qos(partition));
   if (entity == nullptr) {
     return fail("cannot create a DDS subscriber in partition '" + partition + "'");
   }
   partition_subscribers_.emplace(partition, entity);
   return entity;
+}
+
+fdds::PublisherQos Participant::publisher_qos(const std::string& partition) const {
+  const auto transport = shm_user_data_ ? UserDataTransport::kShm : UserDataTransport::kAll;
+  fdds::PublisherQos qos = fdds::PUBLISHER_QOS_DEFAULT;
+  if (partition.empty() && !shm_user_data_) {
+    return qos;
+  }
+  // The default partition too, see TopicQos::partition; under "shm" the namespaced ones too.
+  for (const auto& name : writer_partitions(transport, partition)) {
+    qos.partition().push_back(name.c_str());
+  }
+  return qos;
+}
+
+fdds::SubscriberQos Participant::subscriber_qos(const std::string& partition) const {
+  const auto transport = shm_user_data_ ? UserDataTransport::kShm : UserDataTransport::kAll;
+  fdds::SubscriberQos qos = fdds::SUBSCRIBER_QOS_DEFAULT;
+  for (const auto& name : reader_partitions(transport, partition)) {
+    if (!name.empty()) {
+      qos.partition().push_back(name.c_str());
+    }
+  }
+  return qos;
 }
 
 Result<fdds::DataWriterQos> Participant::writer_qos(const TopicQos& qos) const {

@@ -39,7 +39,35 @@ bool has_shm_transport(const fdds::DomainParticipantQos& qos) {
   return false;
 }
 
+std::string shm_namespaced(const std::string& partition) {
+  return partition.empty() ? std::string(kShmPartition)
+                           : std::string(kShmPartition) + "." + partition;
+}
+
 }  // namespace
+
+std::vector<std::string> reader_partitions(UserDataTransport transport,
+                                           const std::string& partition) {
+  if (transport == UserDataTransport::kShm) {
+    return {shm_namespaced(partition)};
+  }
+  return {partition};
+}
+
+std::vector<std::string> writer_partitions(UserDataTransport transport,
+                                           const std::string& partition) {
+  std::vector<std::string> out{""};
+  if (!partition.empty()) {
+    out.push_back(partition);
+  }
+  if (transport == UserDataTransport::kShm) {
+    out.push_back(shm_namespaced(""));
+    if (!partition.empty()) {
+      out.push_back(shm_namespaced(partition));
+    }
+  }
+  return out;
+}
 
 Result<UserDataTransport> user_data_transport(const fdds::DomainParticipantQos& qos,
                                               const std::string& profile_file) {

@@ -13,6 +13,7 @@
 ///     locator per transport. The allocation tests use "all" on the profile less its SHM
 ///     transport (Fast DDS's SHM send allocates; tests/integration/perf/udp_profile.hpp).
 #include <string>
+#include <vector>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
@@ -29,6 +30,20 @@ enum class UserDataTransport { kAll, kShm };
 /// the profile's own default unicast locators are errors naming the profile and the problem.
 Result<UserDataTransport> user_data_transport(
     const eprosima::fastdds::dds::DomainParticipantQos& qos, const std::string& profile_file);
+
+/// Partitions of a reader / writer in `partition` ("" = the default one), as announced.
+/// Under kShm our readers announce shared-memory locators only, which no participant but a
+/// Fast DDS one on this host can use: a foreign writer (Cyclone DDS, or a Fast DDS peer with
+/// user data on UDP) would match them, look healthy and lose every sample (issue 16). So under
+/// kShm a reader is only in the namespace kShmPartition ("mrac.shm", "mrac.shm.joint2") and no
+/// foreign writer matches it; a writer is in the plain partitions as well, so foreign readers
+/// still get our samples (our writers reach their UDP locators). Under kAll: unchanged.
+std::vector<std::string> reader_partitions(UserDataTransport transport,
+                                           const std::string& partition);
+std::vector<std::string> writer_partitions(UserDataTransport transport,
+                                           const std::string& partition);
+
+inline constexpr const char* kShmPartition = "mrac.shm";
 
 /// A participant created with `qos`, announcing user-data locators as `transport` says.
 /// For kShm it is created disabled, given one SHM locator of this host (port chosen by

@@ -80,8 +80,13 @@ class Participant {
 
  private:
   explicit Participant(ParticipantConfig config);
+  eprosima::fastdds::dds::PublisherQos publisher_qos(const std::string& partition) const;
+  eprosima::fastdds::dds::SubscriberQos subscriber_qos(const std::string& partition) const;
 
   ParticipantConfig config_;
+  /// The profile's mrac.user_data_transport is "shm": readers in the namespaced partitions
+  /// (src/user_data_locator.hpp reader_partitions).
+  bool shm_user_data_ = false;
   std::unique_ptr<DiscoveryListener> listener_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
