@@ -17,6 +17,7 @@ defaults:
   can_port_gw: 11899              # CAN-ETH UDP port of the gateway (127.0.0.1)
   robot: deploy/robots/arm4.yaml
   control: deploy/control/paper.yaml
+  dds_profile: deploy/dds/loopback.xml  # deploy/dds/interop.xml: samples over UDP, for other DDS implementations
   following_error_deg: 10         # supervisor: |theta - theta_d| limit (the paper-gain laws need room)
 
 # Two cores: the bus side (arm simulator, gateway) on CPU 0 at SCHED_FIFO 60, the controllers on
@@ -29,12 +30,14 @@ processes:
   - name: recorder
     exec: mrac-record
     args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
+           --dds-profile, "${dds_profile}",
            --out, "${out}/recording"]
     priority: 40
 
   - name: supervisor
     exec: mrac-supervisor
     args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
+           --dds-profile, "${dds_profile}",
            --robot, "${robot}", --rate, "${rate_hz}",
            --following-error-deg, "${following_error_deg}"]
     priority: 50
@@ -42,6 +45,7 @@ processes:
   - name: arm_sim
     exec: mrac-arm-sim
     args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
+           --dds-profile, "${dds_profile}",
            --robot, "${robot}", --rate, "${rate_hz}",
            --bus, "caneth:${can_port_sim}@127.0.0.1:${can_port_gw}"]
     cpu: [0]
@@ -50,6 +54,7 @@ processes:
   - name: gateway
     exec: mrac-gateway
     args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
+           --dds-profile, "${dds_profile}",
            --robot, "${robot}", --rate, "${rate_hz}", "${lockstep_flag}",
            --bus, "caneth:${can_port_gw}@127.0.0.1:${can_port_sim}",
            --stats-json, "${out}/gateway_stats.json"]
@@ -59,6 +64,7 @@ processes:
   - name: joint1
     exec: mrac-joint
     args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
+           --dds-profile, "${dds_profile}",
            --joint, 1, --law, "${law}", --rate, "${rate_hz}", "${lockstep_flag}",
            --control, "${control}", --robot, "${robot}"]
     cpu: [1]
@@ -70,6 +76,7 @@ processes:
   - name: joint2
     exec: mrac-joint
     args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
+           --dds-profile, "${dds_profile}",
            --joint, 2, --law, "${law}", --rate, "${rate_hz}", "${lockstep_flag}",
            --control, "${control}", --robot, "${robot}"]
     cpu: [1]
@@ -81,6 +88,7 @@ processes:
   - name: joint3
     exec: mrac-joint
     args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
+           --dds-profile, "${dds_profile}",
            --joint, 3, --law, "${law}", --rate, "${rate_hz}", "${lockstep_flag}",
            --control, "${control}", --robot, "${robot}"]
     cpu: [1]
@@ -92,6 +100,7 @@ processes:
   - name: joint4
     exec: mrac-joint
     args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
+           --dds-profile, "${dds_profile}",
            --joint, 4, --law, "${law}", --rate, "${rate_hz}", "${lockstep_flag}",
            --control, "${control}", --robot, "${robot}"]
     cpu: [1]
@@ -103,6 +112,7 @@ processes:
   - name: planner
     exec: mrac-planner
     args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
+           --dds-profile, "${dds_profile}",
            --trajectory, "${trajectory}", --duration, "${duration_s}", --rate, "${rate_hz}",
            --robot, "${robot}"]
     priority: 50
