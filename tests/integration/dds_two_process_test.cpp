@@ -158,6 +158,37 @@ TEST(DdsTwoProcess, AUdpLocatorListSendsEverySampleOverUdpOnlyOnce) {
       << "an RTPS message went over shared memory: " << read_file(shm_log).substr(0, 2000);
 }
 
+// Issue 16: a writer whose samples cannot reach a reader must not match it. A writer on
+// deploy/dds/interop.xml (samples over UDP only) cannot reach a reader on the default profile
+// (SHM locators only), so they never match: the reader is in the "mrac.shm" partitions
+// (libs/dds/src/user_data_locator.hpp). The other way round they match and every sample
+// arrives, over UDP to the interop reader.
+TEST(DdsTwoProcess, AUdpOnlyWriterNeverMatchesAShmOnlyReaderTheOtherWayRoundDelivers) {
+  const std::string dir = scratch_dir("dds_mixed_profiles");
+  const std::string loopback = std::string(MRAC_SOURCE_DIR) + "/deploy/dds/loopback.xml";
+  const std::string interop = std::string(MRAC_SOURCE_DIR) + "/deploy/dds/interop.xml";
+  const auto exchange = [&](const std::string& sub_profile, const std::string& pub_profile,
+                            const std::string& name, unsigned salt) {
+    const std::string domain = std::to_string(test_domain_id(salt));
+    auto sub = ChildProcess::start({kPeer, "--role", "sub", "--count", "50", "--timeout-s", "23",
+                                    "--domain", domain, "--dds-profile", sub_profile},
+                                   dir + "/" + name + "_sub.log");
+    auto pub = ChildProcess::start({kPeer, "--role", "pub", "--count", "50", "--rate-hz", "100",
+                                    "--domain", domain, "--dds-profile", pub_profile},
+                                   dir + "/" + name + "_pub.log");
+    const auto pub_code = pub.wait_for(40s);
+    const auto sub_code = sub.wait_for(40s);
+    EXPECT_TRUE(pub_code.has_value() && sub_code.has_value());
+    return std::pair{read_file(dir + "/" + name + "_sub.log"),
+                     read_file(dir + "/" + name + "_pub.log")};
+  };
+  const auto [lost_sub, lost_pub] = exchange(loopback, interop, "udp_to_shm", 7);
+  EXPECT_NE(lost_pub.find("no subscriber matched within 20 s"), std::string::npos) << lost_pub;
+  EXPECT_NE(lost_sub.find("received 0 of 50"), std::string::npos) << lost_sub;
+  const auto [got_sub, got_pub] = exchange(interop, loopback, "shm_to_udp", 8);
+  EXPECT_NE(got_sub.find("received 50 of 50, out_of_order 0"), std::string::npos) << got_sub;
+}
+
 TEST(DdsTwoProcess, MissingProfileIsAClearErrorAndNonZeroExit) {
   const std::string dir = scratch_dir("dds_missing_profile");
   const auto result = run({kPeer, "--role", "sub", "--dds-profile", "/nonexistent/profile.xml",
