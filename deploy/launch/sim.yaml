@@ -45,7 +45,6 @@ processes:
   - name: arm_sim
     exec: mrac-arm-sim
     args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
-           --dds-profile, "${dds_profile}",
            --robot, "${robot}", --rate, "${rate_hz}",
            --bus, "caneth:${can_port_sim}@127.0.0.1:${can_port_gw}"]
     cpu: [0]
