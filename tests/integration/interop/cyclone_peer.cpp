@@ -163,10 +163,14 @@ bool wait_for(double timeout_s, auto&& done) {
 
 /// Per-key sample statistics of one topic: count, first/last arrival, order, finiteness.
 struct TopicCheck {
-  TopicCheck(std::string topic, double hz, std::set<std::uint32_t> keys)
-      : name(std::move(topic)), expected_hz(hz), expected_keys(std::move(keys)) {}
+  TopicCheck(std::string topic, double lowest_hz, double highest_hz, std::set<std::uint32_t> keys)
+      : name(std::move(topic)),
+        min_hz(lowest_hz),
+        max_hz(highest_hz),
+        expected_keys(std::move(keys)) {}
   std::string name;
-  double expected_hz = 0;  // per key
+  double min_hz = 0;  // per key
+  double max_hz = 0;
   std::set<std::uint32_t> expected_keys;
   std::map<std::uint32_t, std::uint64_t> count, last_seq;
   std::map<std::uint32_t, Clock::time_point> first, last;
@@ -201,9 +205,9 @@ struct TopicCheck {
       rates << " " << key << "=" << hz;
       if (n < 2) {
         fail(name + " key " + std::to_string(key) + ": " + std::to_string(n) + " samples");
-      } else if (std::abs(hz - expected_hz) > 0.25 * expected_hz) {
-        fail(name + " key " + std::to_string(key) + ": " + std::to_string(hz) +
-             " Hz, configured " + std::to_string(expected_hz));
+      } else if (hz < min_hz || hz > max_hz) {
+        fail(name + " key " + std::to_string(key) + ": " + std::to_string(hz) + " Hz, not in [" +
+             std::to_string(min_hz) + ", " + std::to_string(max_hz) + "]");
       }
     }
     std::printf("%s: rate_hz%s bad_key %llu non_finite %llu not_increasing %llu\n", name.c_str(),
@@ -236,12 +240,14 @@ void observe(dds_entity_t pp, const Args& args) {
   const auto rcs = reader(pp, mrac_msg_ControllerStatus_desc, "ControllerStatus", false, false, 64);
   const auto rss = reader(pp, mrac_msg_SafetyState_desc, "SafetyState", true, true, 64);
   const auto rgs = reader(pp, mrac_msg_GatewayStatus_desc, "GatewayStatus", false, false, 64);
-  TopicCheck state{"JointState", rate_hz, joints};
-  TopicCheck command{"JointCommand", rate_hz, joints};
-  TopicCheck setpoint{"JointSetpoint", rate_hz, joints};
-  TopicCheck controller{"ControllerStatus", args.number("controller-status-hz", 20), joints};
-  TopicCheck safety{"SafetyState", args.number("safety-state-hz", 20), single};
-  TopicCheck gateway{"GatewayStatus", args.number("gateway-status-hz", 10), single};
+  // Configured rates, within 10 % (loop), 20 % (status). SafetyState: 50 Hz on the
+  // supervisor's loop tick (10 ms at 100 Hz), so every 20 or 30 ms, and on every change.
+  TopicCheck state{"JointState", 0.9 * rate_hz, 1.1 * rate_hz, joints};
+  TopicCheck command{"JointCommand", 0.9 * rate_hz, 1.1 * rate_hz, joints};
+  TopicCheck setpoint{"JointSetpoint", 0.9 * rate_hz, 1.1 * rate_hz, joints};
+  TopicCheck controller{"ControllerStatus", 16, 24, joints};
+  TopicCheck safety{"SafetyState", 30, 55, single};
+  TopicCheck gateway{"GatewayStatus", 8, 12, single};
   std::uint64_t bad_drive_ids = 0;
   const auto end = Clock::now() + std::chrono::duration<double>(seconds);
   while (Clock::now() < end) {
@@ -399,20 +405,42 @@ void move(dds_entity_t pp, const Args& args) {
     fail("the planner did not accept and finish the move (last status " + std::to_string(status) +
          ")");
   }
+  // The planner's "done" is the end of its trajectory; the arm settles after it.
   std::array<double, 4> final_rad{NAN, NAN, NAN, NAN};
-  wait_for(2.0, [&] {
+  const auto done_at = Clock::now();
+  const auto on_goal = [&] {
+    for (std::size_t j = 0; j < 4; ++j) {
+      if (!(std::abs(final_rad[j] - goal[j]) <= tolerance_rad)) {
+        return false;
+      }
+    }
+    return true;
+  };
+  // Settled: every joint within the tolerance for 0.5 s without a break.
+  bool was_on_goal = false;
+  Clock::time_point on_goal_since{};
+  const bool settled = wait_for(args.number("settle-s", 8), [&] {
     take_all<mrac_msg_JointState>(states, [&](const auto& s) {
       if (s.joint_id >= 1 && s.joint_id <= 4) {
         final_rad[s.joint_id - 1] = s.position_rad;
       }
     });
-    return false;
+    const bool now_on_goal = on_goal();
+    if (now_on_goal && !was_on_goal) {
+      on_goal_since = Clock::now();
+    }
+    was_on_goal = now_on_goal;
+    return was_on_goal && Clock::now() - on_goal_since >= std::chrono::milliseconds(500);
   });
+  std::printf("settled on the goal within %.3f rad for 0.5 s: %s, %.2f s after done\n",
+              tolerance_rad,
+              settled ? "yes" : "no",
+              std::chrono::duration<double>(Clock::now() - done_at).count());
   for (std::size_t j = 0; j < 4; ++j) {
     std::printf("joint %zu final position_rad %.4f goal %.4f\n", j + 1, final_rad[j], goal[j]);
-    if (!(std::abs(final_rad[j] - goal[j]) <= tolerance_rad)) {
-      fail("joint " + std::to_string(j + 1) + " did not end on the goal");
-    }
+  }
+  if (!settled) {
+    fail("the arm did not end on the goal");
   }
 }
 
