@@ -37,3 +37,5 @@ mrac_add_test(interop_test SOURCES interop_test.cpp DEPS mrac_system_test_suppor
 if(TARGET interop_test)
   add_dependencies(interop_test cyclone_peer mrac_supervisor)
 endif()
+mrac_add_test(wireshark_test SOURCES wireshark_test.cpp DEPS mrac_system_test_support
+  LABELS integration interop TIMEOUT 150 RUN_SERIAL)
