@@ -34,7 +34,7 @@ for spec in slow:20 fast:10; do
     rm -rf "$run"
     if "$bin/mrac-launch" "$root/deploy/launch/sim.yaml" --root "$root" --lockstep --law "$law" \
          --trajectory "sine:T=$period" --duration 40 --domain "$domain" --out "$run" \
-         --set "can_port_sim=$port" --set "can_port_gw=$((port + 1))" --timeout 300 \
+         --set "can_port_sim=$port" --set "can_port_gw=$((port + 1))" --set bus_log=true --timeout 300 \
          > "$run.launch.log" 2>&1 &&
        "$bin/mrac-report" "$run" --law "$law" --speed "$speed" --period-s "$period" \
          --duration 40 --json "$run/report.json"; then
@@ -62,7 +62,7 @@ run="$out/realtime_mrac_100hz"
 rm -rf "$run"
 if "$bin/mrac-launch" "$root/deploy/launch/sim.yaml" --root "$root" --law mrac \
      --trajectory sine:T=10 --duration 10 --rate 100 --domain "$domain" --out "$run" \
-     --set "can_port_sim=$port" --set "can_port_gw=$((port + 1))" --timeout 120 \
+     --set "can_port_sim=$port" --set "can_port_gw=$((port + 1))" --set bus_log=true --timeout 120 \
      > "$run.launch.log" 2>&1; then
   "$py" "$root/tools/rt_summary.py" "$run"
 else

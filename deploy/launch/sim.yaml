@@ -10,6 +10,7 @@ defaults:
   duration_s: 40                  # trajectory seconds; the planner ends the run after them
   rate_hz: 100                    # control rate, 10-2000 Hz; also the arm simulator's period
   lockstep: false                 # true: ${lockstep_flag} is --lockstep (gateway, joints)
+  bus_log: false                  # true: candump -L logs ${out}/bus_gateway.log, bus_arm_sim.log
   domain: 0
   out: out/run
   log_level: info
@@ -46,6 +47,7 @@ processes:
     exec: mrac-arm-sim
     args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
            --robot, "${robot}", --rate, "${rate_hz}",
+           "${bus_log_flag}", "${arm_sim_bus_log}",
            --bus, "caneth:${can_port_sim}@127.0.0.1:${can_port_gw}"]
     cpu: [0]
     priority: 60
@@ -56,7 +58,8 @@ processes:
            --dds-profile, "${dds_profile}",
            --robot, "${robot}", --rate, "${rate_hz}", "${lockstep_flag}",
            --bus, "caneth:${can_port_gw}@127.0.0.1:${can_port_sim}",
-           --stats-json, "${out}/gateway_stats.json"]
+           --stats-json, "${out}/gateway_stats.json",
+           "${bus_log_flag}", "${gateway_bus_log}"]
     cpu: [0]
     priority: 60
 

@@ -7,7 +7,7 @@ MRAC_PACKAGES=(
   libeigen3-dev libspdlog-dev libyaml-cpp-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   tshark python3-matplotlib iproute2 tmux
-  cyclonedds-dev cyclonedds-tools
+  cyclonedds-dev cyclonedds-tools can-utils
 )
 
 mrac_missing_packages() {

@@ -50,6 +50,16 @@ void derive_variables(Variables& variables) {
   if (lockstep != variables.end()) {
     variables["lockstep_flag"] = lockstep->second == "true" ? "--lockstep" : "";
   }
+  // bus_log: true gives the gateway and the arm simulator a candump -L log each in ${out}.
+  const auto bus_log = variables.find("bus_log");
+  if (bus_log != variables.end()) {
+    const bool on = bus_log->second == "true";
+    const auto out = variables.find("out");
+    const std::string dir = out == variables.end() ? std::string(".") : out->second;
+    variables["bus_log_flag"] = on ? "--bus-log" : "";
+    variables["gateway_bus_log"] = on ? dir + "/bus_gateway.log" : "";
+    variables["arm_sim_bus_log"] = on ? dir + "/bus_arm_sim.log" : "";
+  }
 }
 
 }  // namespace mrac::launch

@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "capture.hpp"
 #include "process.hpp"
@@ -57,11 +58,15 @@ TEST(Wireshark, DiscoveryShowsOurTopicAndTypeNamesAndCanEthDecodesAsCanopen) {
       static_cast<std::uint16_t>(first_port + 249), error);
   ASSERT_TRUE(capture.has_value()) << error;
   std::string gateway_log;
+  std::vector<std::string> bus_logs;
   {
-    SystemRun run({"wireshark_system", {"--trajectory", "sine:T=4", "--duration", "4"}, kSalt});
+    SystemRun run({"wireshark_system",
+                   {"--trajectory", "sine:T=4", "--duration", "4", "--set", "bus_log=true"},
+                   kSalt});
     ASSERT_EQ(run.domain(), domain);
     EXPECT_TRUE(run.launcher().wait_for(60s).has_value()) << run.launch_log();
     gateway_log = read_file(run.out() + "/logs/gateway.log");
+    bus_logs = {run.out() + "/bus_gateway.log", run.out() + "/bus_arm_sim.log"};
   }
   capture->stop();
 
@@ -112,6 +117,28 @@ TEST(Wireshark, DiscoveryShowsOurTopicAndTypeNamesAndCanEthDecodesAsCanopen) {
     EXPECT_TRUE(frames.contains(heartbeat)) << "node " << node << ": no heartbeat";
   }
   std::printf("CANopen (can.id function_code) kinds seen: %zu\n", frames.size());
+
+  // The launch key bus_log: a candump -L log per side, "(<s>.<us>) <iface> <id>#<data>".
+  const std::regex candump_line(R"(\([0-9]+\.[0-9]{6}\) (can0|caneth0) [0-9A-F]{3}#[0-9A-F]*)");
+  for (const auto& path : bus_logs) {
+    std::istringstream lines(read_file(path));
+    std::size_t good = 0;
+    std::size_t bad = 0;
+    for (std::string line; std::getline(lines, line);) {
+      (std::regex_match(line, candump_line) ? good : bad) += 1;
+    }
+    std::printf("%s: %zu candump -L lines, %zu others\n", path.c_str(), good, bad);
+    EXPECT_GT(good, 400U) << path << ": a 4 s run at 100 Hz has SYNCs and PDOs";
+    EXPECT_EQ(bad, 0U) << path;
+    if (std::system("command -v log2asc > /dev/null 2>&1") == 0) {
+      const RunResult asc = run({"/usr/bin/env", "log2asc", "-I", path, "-O", path + ".asc",
+                                 "can0", "caneth0"},
+                                30s, path + ".log2asc.txt");
+      EXPECT_EQ(asc.exit_code, 0) << asc.output;
+      EXPECT_GT(occurrences(read_file(path + ".asc"), " Rx "), 400U)
+          << "log2asc (can-utils) read " << path;
+    }
+  }
 }
 
 }  // namespace

@@ -20,7 +20,9 @@ bool is_variable_name(std::string_view name);
 Result<std::string> substitute(std::string_view text, const Variables& variables);
 
 /// Sets `lockstep_flag` to "--lockstep" when `lockstep` is "true", else to "" (only when
-/// `lockstep` is defined), so that an argument `${lockstep_flag}` can vanish.
+/// `lockstep` is defined), so that an argument `${lockstep_flag}` can vanish. Likewise, when
+/// `bus_log` is defined: `bus_log_flag` "--bus-log" and `gateway_bus_log` / `arm_sim_bus_log`
+/// the files `${out}/bus_gateway.log` / `${out}/bus_arm_sim.log` when it is "true", else "".
 void derive_variables(Variables& variables);
 
 }  // namespace mrac::launch
