@@ -2,6 +2,7 @@
 // child, supervises and restarts them, and stops them all by PID. See docs/operations.md.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -69,6 +70,15 @@ std::string collect(const CLI::App& app, const Cli& cli, LauncherOptions& option
   return "";
 }
 
+/// The statistics topics Fast DDS Monitor shows: latency, throughput, RTPS traffic and losses,
+/// heartbeats, acknacks, nackfrags, gaps, data counts, resends, discovery and physical data.
+constexpr const char* kStatisticsTopics =
+    "HISTORY_LATENCY_TOPIC;NETWORK_LATENCY_TOPIC;PUBLICATION_THROUGHPUT_TOPIC;"
+    "SUBSCRIPTION_THROUGHPUT_TOPIC;RTPS_SENT_TOPIC;RTPS_LOST_TOPIC;HEARTBEAT_COUNT_TOPIC;"
+    "ACKNACK_COUNT_TOPIC;NACKFRAG_COUNT_TOPIC;GAP_COUNT_TOPIC;DATA_COUNT_TOPIC;"
+    "RESENT_DATAS_TOPIC;SAMPLE_DATAS_TOPIC;PDP_PACKETS_TOPIC;EDP_PACKETS_TOPIC;DISCOVERY_TOPIC;"
+    "PHYSICAL_DATA_TOPIC";
+
 int run(int argc, char** argv) {
   CLI::App app{"mrac-launch: starts the processes of a launch file as direct children"};
   LauncherOptions options;
@@ -91,6 +101,9 @@ int run(int argc, char** argv) {
   app.add_flag("--no-rt", options.no_rt, "Ignore the CPU affinity and SCHED_FIFO priorities");
   app.add_option("--root", options.root, "Repository root (default: found from the executable)");
   app.add_flag("--dry-run", cli.dry_run, "Print every process's command line and exit");
+  bool statistics = false;
+  app.add_flag("--statistics", statistics,
+               "Fast DDS statistics DataWriters in every child (for Fast DDS Monitor)");
   std::string footer = "Launch variables checked by mrac-launch:";
   for (const auto& line : mrac::launch::known_variables()) {
     footer += "\n  " + line;
@@ -122,6 +135,11 @@ int run(int argc, char** argv) {
   if (auto ok = mrac::setup_logging("mrac-launch", log_file, cli.log_level); !ok) {
     std::fprintf(stderr, "mrac-launch: %s\n", ok.error().message.c_str());
     return mrac::launcher::kExitChildFailed;
+  }
+  if (statistics) {
+    // Fast DDS enables these statistics DataWriters in every participant created with this
+    // variable set; the children inherit it (docs/operations.md, Fast DDS Monitor).
+    setenv("FASTDDS_STATISTICS", kStatisticsTopics, 1);
   }
   mrac::service::install_stop_handlers();
   return (*launcher)->run();

@@ -39,3 +39,8 @@ if(TARGET interop_test)
 endif()
 mrac_add_test(wireshark_test SOURCES wireshark_test.cpp DEPS mrac_system_test_support
   LABELS integration interop TIMEOUT 150 RUN_SERIAL)
+mrac_add_test(statistics_test SOURCES statistics_test.cpp DEPS mrac_test_support mrac_service_dds
+  LABELS integration interop TIMEOUT 60)
+if(TARGET statistics_test)
+  add_dependencies(statistics_test mrac_supervisor)
+endif()
