@@ -34,6 +34,18 @@ RunResult peer(const std::string& dir, unsigned domain, const std::string& log_n
   return result;
 }
 
+// interop.xml differs from loopback.xml in the participant profile only: the QoS presets
+// after it are the same text, so the two profiles cannot drift apart.
+TEST(Interop, TheInteropProfileHasTheDefaultProfilesQosPresets) {
+  const auto presets = [](const std::string& xml) {
+    const auto at = xml.find("</participant>");
+    return at == std::string::npos ? std::string() : xml.substr(at);
+  };
+  const std::string loopback = presets(read_file(kSource + "/" + kLoopback));
+  ASSERT_FALSE(loopback.empty());
+  EXPECT_EQ(presets(read_file(kSource + "/" + kInterop)), loopback);
+}
+
 // A supervisor on its own: it reads SafetyCommand and writes SafetyState at 20 Hz.
 ChildProcess lone_supervisor(const std::string& dir, unsigned domain,
                              const std::string& profile) {
