@@ -5,6 +5,7 @@
 #include <csignal>
 #include <string>
 
+#include "capture.hpp"
 #include "process.hpp"
 #include "tools_support.hpp"
 
@@ -310,6 +311,25 @@ TEST(Launcher, DryRunShowsTheShippedSystemWithOverrides) {
   EXPECT_TRUE(contains(result.output, "--rate 500 --lockstep --bus caneth:11899@127.0.0.1:11898"))
       << result.output;
   EXPECT_TRUE(contains(result.output, "--out " + dir + "/out/recording")) << result.output;
+  EXPECT_FALSE(contains(result.output, "--bus-log")) << "bus_log is off by default";
+  EXPECT_EQ(occurrences(result.output, "--dds-profile deploy/dds/loopback.xml"), 8U)
+      << "every DDS process but the arm simulator: " << result.output;
+}
+
+// Issue 16: the launch keys dds_profile (one profile for the whole system) and bus_log.
+TEST(Launcher, DryRunShowsTheDdsProfileAndBusLogKeys) {
+  const std::string dir = fresh_dir("tools_launch_dry_run_keys");
+  const auto result = mrac::test::run(
+      {kLaunch, std::string(MRAC_SOURCE_DIR) + "/deploy/launch/sim.yaml", "--dry-run", "--set",
+       "dds_profile=deploy/dds/interop.xml", "--set", "bus_log=true", "--out", dir + "/out"},
+      20s, dir + "/launcher.stderr");
+  EXPECT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_EQ(occurrences(result.output, "--dds-profile deploy/dds/interop.xml"), 8U)
+      << result.output;
+  EXPECT_TRUE(contains(result.output, "--bus-log " + dir + "/out/bus_gateway.log"))
+      << result.output;
+  EXPECT_TRUE(contains(result.output, "--bus-log " + dir + "/out/bus_arm_sim.log"))
+      << result.output;
 }
 
 }  // namespace
