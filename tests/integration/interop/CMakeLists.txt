@@ -11,7 +11,8 @@ if(NOT CycloneDDS_FOUND OR NOT MRAC_IDLC)
 endif()
 enable_language(C)
 
-file(GLOB mrac_cyclone_idls CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/idl/*.idl)
+file(GLOB mrac_cyclone_idls CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/idl/*.idl
+  ${PROJECT_SOURCE_DIR}/idl/ros2/*.idl)
 set(out_dir ${CMAKE_CURRENT_BINARY_DIR}/cyclone_types)
 file(MAKE_DIRECTORY ${out_dir})
 set(cyclone_sources "")
@@ -35,7 +36,7 @@ mrac_add_executable(cyclone_peer OUTPUT mrac-cyclone-peer SOURCES cyclone_peer.c
 mrac_add_test(interop_test SOURCES interop_test.cpp DEPS mrac_system_test_support
   LABELS integration interop TIMEOUT 200 RUN_SERIAL)
 if(TARGET interop_test)
-  add_dependencies(interop_test cyclone_peer mrac_supervisor)
+  add_dependencies(interop_test cyclone_peer mrac_supervisor mrac_ros2_bridge)
 endif()
 mrac_add_test(wireshark_test SOURCES wireshark_test.cpp DEPS mrac_system_test_support
   LABELS integration interop TIMEOUT 150 RUN_SERIAL)

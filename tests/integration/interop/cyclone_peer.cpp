@@ -4,12 +4,15 @@
 //   observe --seconds S --rate-hz R   read every loop/status/state topic, check the values
 //   move --goal-rad a,b,c,d           write a point-to-point MotionRequest, wait for it done
 //   safety --command stop|reset --expect STATE[,STATE]   write a SafetyCommand, wait for it
+//   ros2-joint-states --seconds S --rate-hz R   read rt/joint_states (ROS 2 sensor_msgs,
+//                                     from mrac-ros2-bridge) and compare it with JointState
 //   probe --seconds S                 report matches of a SafetyCommand writer / SafetyState
 //                                     reader and whether a written stop is acknowledged
 // Common: --domain D --cyclone-config FILE (CYCLONEDDS_URI), --timeout-s T, and
 // --wait-state STATE[,STATE]: first wait (bounded) until SafetyState is in one of them.
 #include <dds/dds.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -34,6 +37,7 @@ extern "C" {
 #include "MotionResult.h"
 #include "SafetyCommand.h"
 #include "SafetyState.h"
+#include "sensor_msgs_JointState.h"
 }
 
 namespace {
@@ -444,6 +448,62 @@ void move(dds_entity_t pp, const Args& args) {
   }
 }
 
+void ros2_joint_states(dds_entity_t pp, const Args& args) {
+  const double seconds = args.number("seconds", 4);
+  const double rate_hz = args.number("rate-hz", 50);
+  // As rmw_cyclonedds would subscribe to /joint_states: reliable, volatile.
+  const auto ros = reader(pp, sensor_msgs_msg_dds__JointState__desc, "rt/joint_states", true,
+                          false, 64);
+  const auto states = reader(pp, mrac_msg_JointState_desc, "JointState", false, false, 256);
+  std::array<double, 4> mrac_rad{NAN, NAN, NAN, NAN};
+  std::uint64_t messages = 0, bad = 0;
+  double max_difference_rad = 0;
+  Clock::time_point first{}, last{};
+  const auto end = Clock::now() + std::chrono::duration<double>(seconds);
+  while (Clock::now() < end) {
+    take_all<mrac_msg_JointState>(states, [&](const auto& s) {
+      if (s.joint_id >= 1 && s.joint_id <= 4) {
+        mrac_rad[s.joint_id - 1] = s.position_rad;
+      }
+    });
+    take_all<sensor_msgs_msg_dds__JointState_>(ros, [&](const auto& m) {
+      const auto now = Clock::now();
+      if (messages++ == 0) {
+        first = now;
+      }
+      last = now;
+      bool ok = m.name._length == 4 && m.position._length == 4 && m.velocity._length == 4 &&
+                m.header.stamp.sec > 0;
+      for (std::uint32_t j = 0; ok && j < 4; ++j) {
+        ok = std::string(m.name._buffer[j]) == "joint" + std::to_string(j + 1) &&
+             std::isfinite(m.position._buffer[j]) && std::isfinite(m.velocity._buffer[j]);
+        if (ok && std::isfinite(mrac_rad[j])) {
+          max_difference_rad =
+              std::max(max_difference_rad, std::abs(m.position._buffer[j] - mrac_rad[j]));
+        }
+      }
+      bad += ok ? 0 : 1;
+    });
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  const double hz = messages > 1 ? static_cast<double>(messages - 1) /
+                                       std::chrono::duration<double>(last - first).count()
+                                 : 0.0;
+  std::printf("rt/joint_states: %llu messages, %.2f Hz, bad %llu, max |position - JointState| "
+              "%.4f rad\n",
+              static_cast<unsigned long long>(messages), hz, static_cast<unsigned long long>(bad),
+              max_difference_rad);
+  if (messages < 2 || std::abs(hz - rate_hz) > 0.2 * rate_hz) {
+    fail("rt/joint_states rate");
+  }
+  if (bad > 0) {
+    fail("rt/joint_states: bad messages");
+  }
+  if (!(max_difference_rad < 0.05)) {
+    fail("rt/joint_states positions differ from JointState");
+  }
+}
+
 void probe(dds_entity_t pp, const Args& args) {
   const double seconds = args.number("seconds", 3);
   const auto states = reader(pp, mrac_msg_SafetyState_desc, "SafetyState", true, true, 8);
@@ -512,6 +572,8 @@ int main(int argc, char** argv) {
     move(pp, args);
   } else if (args.command == "safety") {
     safety(pp, args);
+  } else if (args.command == "ros2-joint-states") {
+    ros2_joint_states(pp, args);
   } else if (args.command == "probe") {
     probe(pp, args);
   } else {

@@ -123,6 +123,18 @@ TEST(Interop, CycloneReadsEveryTopicMovesTheArmStopsAndResetsIt) {
   EXPECT_EQ(reset.exit_code, 0) << reset.output;
   EXPECT_TRUE(contains(reset.output, "state after reset: RUNNING")) << reset.output;
 
+  // mrac-ros2-bridge: ROS 2's sensor_msgs/JointState on rt/joint_states, read by Cyclone
+  // under the names and type rmw_cyclonedds uses.
+  auto bridge = ChildProcess::start({bin_path("mrac-ros2-bridge"), "--domain",
+                                     std::to_string(domain), "--root", kSource, "--dds-profile",
+                                     kInterop, "--rate-hz", "50"},
+                                    dir + "/ros2_bridge.log");
+  const auto ros2 = peer(dir, domain, "ros2.log",
+                         {"ros2-joint-states", "--seconds", "4", "--rate-hz", "50"});
+  EXPECT_EQ(bridge.stop(), 0) << read_file(dir + "/ros2_bridge.log");
+  EXPECT_EQ(ros2.exit_code, 0) << ros2.output;
+  EXPECT_TRUE(contains(ros2.output, "rt/joint_states: ")) << ros2.output;
+
   run.launcher().signal(SIGTERM);
   EXPECT_TRUE(run.launcher().wait_for(30s).has_value()) << run.launch_log();
 }

@@ -1,0 +1,96 @@
+// mrac-ros2-bridge: republishes our JointState as ROS 2's sensor_msgs/msg/JointState on
+// rt/joint_states (unkeyed, at --rate-hz), so that rviz, PlotJuggler and `ros2 topic echo
+// /joint_states` show the arm with no package of ours (docs/operations.md).
+#include <CLI/CLI.hpp>
+#include <mrac_msgs/sensor_msgs_JointStatePubSubTypes.h>
+#include <chrono>
+#include <cstdio>
+#include <mutex>
+#include <spdlog/spdlog.h>
+#include <thread>
+
+#include "joint_state_bridge.hpp"
+#include "mrac/dds/publisher.hpp"
+#include "mrac/dds/subscriber.hpp"
+#include "mrac/service/cli_checks.hpp"
+#include "mrac/service/dds_setup.hpp"
+#include "mrac/service/guarded_main.hpp"
+#include "mrac/service/options.hpp"
+#include "mrac/service/signals.hpp"
+
+namespace mrac::dds {
+template <>
+struct TopicTraits<sensor_msgs::msg::dds_::JointState_> {
+  using PubSubType = sensor_msgs::msg::dds_::JointState_PubSubType;
+  static constexpr const char* kName = "rt/joint_states";  // ROS 2's /joint_states
+};
+}  // namespace mrac::dds
+
+namespace {
+
+int run(int argc, char** argv) {
+  CLI::App app{"mrac-ros2-bridge: our JointState as ROS 2 sensor_msgs/JointState on /joint_states"};
+  mrac::service::CommonOptions common;
+  mrac::service::add_common_options(app, common);
+  double rate_hz = 50.0;
+  app.add_option("--rate-hz", rate_hz, "Publish rate of rt/joint_states, Hz (50)")
+      ->check(mrac::service::finite_range(1.0, 1000.0));
+  if (const int code = mrac::service::parse_cli(app, argc, argv); code >= 0) {
+    return code;
+  }
+  if (const int code = mrac::service::init_logging("mrac-ros2-bridge", common); code >= 0) {
+    return code;
+  }
+  auto participant = mrac::service::make_participant(common, "mrac-ros2-bridge");
+  if (!participant) {
+    std::fprintf(stderr, "mrac-ros2-bridge: %s\n", participant.error().message.c_str());
+    return 1;
+  }
+  std::mutex mutex;
+  mrac::ros2_bridge::JointStateBridge bridge;
+  mrac::dds::SubscriberCallbacks<mrac::msg::JointState> callbacks;
+  callbacks.on_sample = [&](const mrac::msg::JointState& s, const mrac::dds::SampleMeta&) {
+    std::lock_guard lock(mutex);
+    bridge.update(s);
+  };
+  auto states = mrac::dds::Subscriber<mrac::msg::JointState>::create(
+      **participant, {mrac::dds::QosPreset::kStatus, {}, {}, {}}, callbacks);
+  // Reliable and volatile readers (rviz, robot_state_publisher) and best-effort ones
+  // (PlotJuggler, sensor-data QoS) both match a reliable writer; KEEP_LAST 1 never blocks.
+  auto out = mrac::dds::Publisher<sensor_msgs::msg::dds_::JointState_>::create(
+      **participant, {mrac::dds::QosPreset::kCommand, {}, {}, {}});
+  if (!states || !out) {
+    std::fprintf(stderr, "mrac-ros2-bridge: %s\n",
+                 (!states ? states.error() : out.error()).message.c_str());
+    return 1;
+  }
+  mrac::service::install_stop_handlers();
+  spdlog::info("publishing rt/joint_states (sensor_msgs::msg::dds_::JointState_) at {} Hz",
+               rate_hz);
+  const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(1.0 / rate_hz));
+  auto next = std::chrono::steady_clock::now();
+  std::uint64_t published = 0;
+  while (!mrac::service::stop_requested()) {
+    next += period;
+    std::this_thread::sleep_until(next);
+    std::optional<sensor_msgs::msg::dds_::JointState_> message;
+    {
+      std::lock_guard lock(mutex);
+      message = bridge.message();
+    }
+    if (message && (*out)->write(*message)) {
+      ++published;
+    }
+  }
+  std::lock_guard lock(mutex);
+  spdlog::info("stopped: {} messages published, {} JointState samples ignored", published,
+               bridge.ignored());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return mrac::service::guarded_main("mrac-ros2-bridge", argc, argv, run);
+}
