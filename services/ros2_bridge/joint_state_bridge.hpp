@@ -1,12 +1,12 @@
 #pragma once
 /// mrac-ros2-bridge's core: our four JointState samples (keyed, one per joint) become one ROS 2
 /// sensor_msgs/msg/JointState (unkeyed, joints named joint1..joint4, positions in rad).
+#include <mrac_msgs/JointState.h>
+#include <mrac_msgs/sensor_msgs_JointState.h>
+
 #include <array>
 #include <cstdint>
 #include <optional>
-
-#include <mrac_msgs/JointState.h>
-#include <mrac_msgs/sensor_msgs_JointState.h>
 
 namespace mrac::ros2_bridge {
 

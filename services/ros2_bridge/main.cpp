@@ -1,12 +1,13 @@
 // mrac-ros2-bridge: republishes our JointState as ROS 2's sensor_msgs/msg/JointState on
 // rt/joint_states (unkeyed, at --rate-hz), so that rviz, PlotJuggler and `ros2 topic echo
 // /joint_states` show the arm with no package of ours (docs/operations.md).
-#include <CLI/CLI.hpp>
 #include <mrac_msgs/sensor_msgs_JointStatePubSubTypes.h>
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
 #include <mutex>
-#include <spdlog/spdlog.h>
 #include <thread>
 
 #include "joint_state_bridge.hpp"

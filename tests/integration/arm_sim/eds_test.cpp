@@ -14,10 +14,10 @@
 #include <string>
 
 #include "arm_sim_core.hpp"
-#include "mrac/drive/sdo.hpp"
 #include "mrac/config/arm_config.hpp"
 #include "mrac/config/config_node.hpp"
 #include "mrac/config/drive_config.hpp"
+#include "mrac/drive/sdo.hpp"
 #include "process.hpp"
 
 namespace mrac {
@@ -57,7 +57,7 @@ std::uint32_t number(const std::string& text) {
 std::uint8_t size_of(const std::string& data_type) {
   switch (number(data_type)) {
     case 0x0005:
-      return 1;  // UNSIGNED8
+      return 1;   // UNSIGNED8
     case 0x0003:  // INTEGER16
     case 0x0006:  // UNSIGNED16
       return 2;
@@ -86,9 +86,10 @@ std::vector<Entry> entries(const std::map<std::string, Section>& ini) {
     Entry e;
     e.index = static_cast<std::uint16_t>(std::strtoul(name.substr(0, 4).c_str(), nullptr, 16));
     const auto sub = name.find("sub");
-    e.sub_index = sub == std::string::npos
-                      ? 0
-                      : static_cast<std::uint8_t>(std::strtoul(name.c_str() + sub + 3, nullptr, 10));
+    e.sub_index =
+        sub == std::string::npos
+            ? 0
+            : static_cast<std::uint8_t>(std::strtoul(name.c_str() + sub + 3, nullptr, 10));
     e.fields = fields;
     out.push_back(e);
   }

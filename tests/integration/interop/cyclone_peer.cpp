@@ -80,14 +80,13 @@ dds_qos_t* qos(bool reliable, bool transient_local, int depth) {
   dds_qos_t* q = dds_create_qos();
   dds_qset_reliability(q, reliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT,
                        DDS_MSECS(100));
-  dds_qset_durability(q, transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL
-                                         : DDS_DURABILITY_VOLATILE);
+  dds_qset_durability(q,
+                      transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
   dds_qset_history(q, DDS_HISTORY_KEEP_LAST, depth);
   return q;
 }
 
-dds_entity_t topic(dds_entity_t participant, const dds_topic_descriptor_t& desc,
-                   const char* name) {
+dds_entity_t topic(dds_entity_t participant, const dds_topic_descriptor_t& desc, const char* name) {
   const dds_entity_t t = dds_create_topic(participant, &desc, name, nullptr, nullptr);
   if (t < 0) {
     std::printf("FAIL: dds_create_topic %s: %s\n", name, dds_strretcode(t));
@@ -96,8 +95,8 @@ dds_entity_t topic(dds_entity_t participant, const dds_topic_descriptor_t& desc,
   return t;
 }
 
-dds_entity_t reader(dds_entity_t participant, const dds_topic_descriptor_t& desc,
-                    const char* name, bool reliable, bool transient_local, int depth) {
+dds_entity_t reader(dds_entity_t participant, const dds_topic_descriptor_t& desc, const char* name,
+                    bool reliable, bool transient_local, int depth) {
   dds_qos_t* q = qos(reliable, transient_local, depth);
   const dds_entity_t r = dds_create_reader(participant, topic(participant, desc, name), q, nullptr);
   dds_delete_qos(q);
@@ -271,9 +270,8 @@ void observe(dds_entity_t pp, const Args& args) {
                                  s.reference_position_rad, s.reference_velocity_rad_s,
                                  s.setpoint_position_rad, s.tracking_error_rad, s.voltage_v}));
     });
-    take_all<mrac_msg_SafetyState>(rss, [&](const auto& s) {
-      safety.add(0, s.counter, s.state <= 5);
-    });
+    take_all<mrac_msg_SafetyState>(rss,
+                                   [&](const auto& s) { safety.add(0, s.counter, s.state <= 5); });
     take_all<mrac_msg_GatewayStatus>(rgs, [&](const auto& s) {
       gateway.add(0, s.seq, true);
       for (std::uint32_t j = 0; j < 4; ++j) {
@@ -315,7 +313,8 @@ std::set<int> parse_states(const std::string& list) {
   return out;
 }
 
-bool write_and_wait_for_ack(dds_entity_t w, const void* sample, const char* what, double timeout_s) {
+bool write_and_wait_for_ack(dds_entity_t w, const void* sample, const char* what,
+                            double timeout_s) {
   if (!wait_for(timeout_s, [&] { return publication_matches(w) > 0; })) {
     fail(std::string(what) + " writer matched no reader");
     return false;
@@ -399,8 +398,8 @@ void move(dds_entity_t pp, const Args& args) {
       if (m.request_id == r.request_id) {
         status = m.status;
         accepted |= m.status == 0;
-        std::printf("MotionResult status %d duration_s %.3f reason '%s'\n", m.status,
-                    m.duration_s, m.reason);
+        std::printf("MotionResult status %d duration_s %.3f reason '%s'\n", m.status, m.duration_s,
+                    m.reason);
       }
     });
     return status >= 1;
@@ -437,8 +436,7 @@ void move(dds_entity_t pp, const Args& args) {
     return was_on_goal && Clock::now() - on_goal_since >= std::chrono::milliseconds(500);
   });
   std::printf("settled on the goal within %.3f rad for 0.5 s: %s, %.2f s after done\n",
-              tolerance_rad,
-              settled ? "yes" : "no",
+              tolerance_rad, settled ? "yes" : "no",
               std::chrono::duration<double>(Clock::now() - done_at).count());
   for (std::size_t j = 0; j < 4; ++j) {
     std::printf("joint %zu final position_rad %.4f goal %.4f\n", j + 1, final_rad[j], goal[j]);
@@ -452,8 +450,8 @@ void ros2_joint_states(dds_entity_t pp, const Args& args) {
   const double seconds = args.number("seconds", 4);
   const double rate_hz = args.number("rate-hz", 50);
   // As rmw_cyclonedds would subscribe to /joint_states: reliable, volatile.
-  const auto ros = reader(pp, sensor_msgs_msg_dds__JointState__desc, "rt/joint_states", true,
-                          false, 64);
+  const auto ros =
+      reader(pp, sensor_msgs_msg_dds__JointState__desc, "rt/joint_states", true, false, 64);
   const auto states = reader(pp, mrac_msg_JointState_desc, "JointState", false, false, 256);
   std::array<double, 4> mrac_rad{NAN, NAN, NAN, NAN};
   std::uint64_t messages = 0, bad = 0;
@@ -489,10 +487,11 @@ void ros2_joint_states(dds_entity_t pp, const Args& args) {
   const double hz = messages > 1 ? static_cast<double>(messages - 1) /
                                        std::chrono::duration<double>(last - first).count()
                                  : 0.0;
-  std::printf("rt/joint_states: %llu messages, %.2f Hz, bad %llu, max |position - JointState| "
-              "%.4f rad\n",
-              static_cast<unsigned long long>(messages), hz, static_cast<unsigned long long>(bad),
-              max_difference_rad);
+  std::printf(
+      "rt/joint_states: %llu messages, %.2f Hz, bad %llu, max |position - JointState| "
+      "%.4f rad\n",
+      static_cast<unsigned long long>(messages), hz, static_cast<unsigned long long>(bad),
+      max_difference_rad);
   if (messages < 2 || std::abs(hz - rate_hz) > 0.2 * rate_hz) {
     fail("rt/joint_states rate");
   }

@@ -47,12 +47,11 @@ TEST(Interop, TheInteropProfileHasTheDefaultProfilesQosPresets) {
 }
 
 // A supervisor on its own: it reads SafetyCommand and writes SafetyState at 20 Hz.
-ChildProcess lone_supervisor(const std::string& dir, unsigned domain,
-                             const std::string& profile) {
-  return ChildProcess::start({bin_path("mrac-supervisor"), "--domain", std::to_string(domain),
-                              "--root", kSource, "--dds-profile", profile, "--robot",
-                              "deploy/robots/arm4_ideal.yaml", "--rate", "100"},
-                             dir + "/supervisor.log");
+ChildProcess lone_supervisor(const std::string& dir, unsigned domain, const std::string& profile) {
+  return ChildProcess::start(
+      {bin_path("mrac-supervisor"), "--domain", std::to_string(domain), "--root", kSource,
+       "--dds-profile", profile, "--robot", "deploy/robots/arm4_ideal.yaml", "--rate", "100"},
+      dir + "/supervisor.log");
 }
 
 // The found defect: under the default profile our readers announce shared-memory locators
@@ -125,12 +124,12 @@ TEST(Interop, CycloneReadsEveryTopicMovesTheArmStopsAndResetsIt) {
 
   // mrac-ros2-bridge: ROS 2's sensor_msgs/JointState on rt/joint_states, read by Cyclone
   // under the names and type rmw_cyclonedds uses.
-  auto bridge = ChildProcess::start({bin_path("mrac-ros2-bridge"), "--domain",
-                                     std::to_string(domain), "--root", kSource, "--dds-profile",
-                                     kInterop, "--rate-hz", "50"},
-                                    dir + "/ros2_bridge.log");
-  const auto ros2 = peer(dir, domain, "ros2.log",
-                         {"ros2-joint-states", "--seconds", "4", "--rate-hz", "50"});
+  auto bridge =
+      ChildProcess::start({bin_path("mrac-ros2-bridge"), "--domain", std::to_string(domain),
+                           "--root", kSource, "--dds-profile", kInterop, "--rate-hz", "50"},
+                          dir + "/ros2_bridge.log");
+  const auto ros2 =
+      peer(dir, domain, "ros2.log", {"ros2-joint-states", "--seconds", "4", "--rate-hz", "50"});
   EXPECT_EQ(bridge.stop(), 0) << read_file(dir + "/ros2_bridge.log");
   EXPECT_EQ(ros2.exit_code, 0) << ros2.output;
   EXPECT_TRUE(contains(ros2.output, "rt/joint_states: ")) << ros2.output;

@@ -56,7 +56,8 @@ class EntityCountType : public fdds::TopicDataType {
     std::memcpy(out->guid.data(), payload->data + 4, 16);
     std::uint64_t count = 0;
     for (int i = 0; i < 8; ++i) {
-      const auto byte = static_cast<std::uint64_t>(payload->data[4 + 16 + (little_endian ? i : 7 - i)]);
+      const auto byte =
+          static_cast<std::uint64_t>(payload->data[4 + 16 + (little_endian ? i : 7 - i)]);
       count |= byte << (8 * i);
     }
     out->count = count;

@@ -51,11 +51,11 @@ TEST(Wireshark, DiscoveryShowsOurTopicAndTypeNamesAndCanEthDecodesAsCanopen) {
   const std::string dir = scratch_dir("wireshark_capture");
   std::string error;
   // The domain's RTPS ports, and the CAN-ETH ports SystemRun picks (20000-39999).
-  auto capture = LoopbackCapture::start(
-      dir,
-      "udp portrange " + std::to_string(first_port) + "-" + std::to_string(first_port + 249) +
-          " or udp portrange 20000-39999",
-      static_cast<std::uint16_t>(first_port + 249), error);
+  auto capture =
+      LoopbackCapture::start(dir,
+                             "udp portrange " + std::to_string(first_port) + "-" +
+                                 std::to_string(first_port + 249) + " or udp portrange 20000-39999",
+                             static_cast<std::uint16_t>(first_port + 249), error);
   ASSERT_TRUE(capture.has_value()) << error;
   std::string gateway_log;
   std::vector<std::string> bus_logs;
@@ -73,15 +73,15 @@ TEST(Wireshark, DiscoveryShowsOurTopicAndTypeNamesAndCanEthDecodesAsCanopen) {
   // RTPS discovery (SEDP) of our domain: every topic with its type.
   const std::string domain_ports = "udp.dstport >= " + std::to_string(first_port) +
                                    " && udp.dstport <= " + std::to_string(first_port + 249);
-  const RunResult rtps = capture->read({"-Y", "rtps.param.topicName && " + domain_ports, "-T",
-                                        "fields", "-e", "rtps.param.topicName", "-e",
-                                        "rtps.param.typeName"},
-                                       "rtps.txt");
+  const RunResult rtps =
+      capture->read({"-Y", "rtps.param.topicName && " + domain_ports, "-T", "fields", "-e",
+                     "rtps.param.topicName", "-e", "rtps.param.typeName"},
+                    "rtps.txt");
   ASSERT_EQ(rtps.exit_code, 0) << rtps.output.substr(0, 2000);
   const auto names = field_pairs(rtps.output);
-  for (const char* topic : {"JointState", "JointCommand", "JointSetpoint", "ControllerStatus",
-                            "SafetyState", "MotionRequest", "MotionResult", "SafetyCommand",
-                            "GatewayStatus"}) {
+  for (const char* topic :
+       {"JointState", "JointCommand", "JointSetpoint", "ControllerStatus", "SafetyState",
+        "MotionRequest", "MotionResult", "SafetyCommand", "GatewayStatus"}) {
     EXPECT_TRUE(names.contains({topic, std::string("mrac::msg::") + topic}))
         << topic << " not in discovery: " << rtps.output.substr(0, 2000);
   }
@@ -131,9 +131,9 @@ TEST(Wireshark, DiscoveryShowsOurTopicAndTypeNamesAndCanEthDecodesAsCanopen) {
     EXPECT_GT(good, 400U) << path << ": a 4 s run at 100 Hz has SYNCs and PDOs";
     EXPECT_EQ(bad, 0U) << path;
     if (std::system("command -v log2asc > /dev/null 2>&1") == 0) {
-      const RunResult asc = run({"/usr/bin/env", "log2asc", "-I", path, "-O", path + ".asc",
-                                 "can0", "caneth0"},
-                                30s, path + ".log2asc.txt");
+      const RunResult asc =
+          run({"/usr/bin/env", "log2asc", "-I", path, "-O", path + ".asc", "can0", "caneth0"}, 30s,
+              path + ".log2asc.txt");
       EXPECT_EQ(asc.exit_code, 0) << asc.output;
       EXPECT_GT(occurrences(read_file(path + ".asc"), " Rx "), 400U)
           << "log2asc (can-utils) read " << path;
