@@ -7,4 +7,5 @@ add_library(mrac_wire INTERFACE)
 target_include_directories(mrac_wire INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mrac_msgs PUBLIC mrac_wire)
 # ROS 2 wire types that mrac-ros2-bridge publishes (idl/ros2/, rosidl's DDS names).
-mrac_generate_idl(mrac_ros2_msgs IDLS ${CMAKE_CURRENT_SOURCE_DIR}/ros2/sensor_msgs_JointState.idl)
+mrac_generate_idl(mrac_ros2_msgs IDLS ${CMAKE_CURRENT_SOURCE_DIR}/ros2/sensor_msgs_JointState.idl
+  ${CMAKE_CURRENT_SOURCE_DIR}/ros2/mrac_msgs_dds.idl)

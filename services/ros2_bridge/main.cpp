@@ -1,10 +1,14 @@
-// mrac-ros2-bridge: republishes our JointState as ROS 2's sensor_msgs/msg/JointState on
-// rt/joint_states (unkeyed, at --rate-hz), so that rviz, PlotJuggler and `ros2 topic echo
-// /joint_states` show the arm with no package of ours (docs/operations.md).
+// mrac-ros2-bridge: republishes our JointState under ROS 2's conventions (docs/operations.md),
+// unkeyed, at --rate-hz: as sensor_msgs/msg/JointState on rt/joint_states (rviz, PlotJuggler,
+// `ros2 topic echo /joint_states` with no package of ours) and as mrac_msgs/msg/JointState on
+// rt/mrac/joint_states, one per joint (idl/ros2/mrac_msgs). It forwards mrac_msgs/MotionRequest
+// from rt/mrac/motion_request to MotionRequest.
+#include <mrac_msgs/mrac_msgs_ddsPubSubTypes.h>
 #include <mrac_msgs/sensor_msgs_JointStatePubSubTypes.h>
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <mutex>
@@ -24,6 +28,16 @@ template <>
 struct TopicTraits<sensor_msgs::msg::dds_::JointState_> {
   using PubSubType = sensor_msgs::msg::dds_::JointState_PubSubType;
   static constexpr const char* kName = "rt/joint_states";  // ROS 2's /joint_states
+};
+template <>
+struct TopicTraits<mrac_msgs::msg::dds_::JointState_> {
+  using PubSubType = mrac_msgs::msg::dds_::JointState_PubSubType;
+  static constexpr const char* kName = "rt/mrac/joint_states";
+};
+template <>
+struct TopicTraits<mrac_msgs::msg::dds_::MotionRequest_> {
+  using PubSubType = mrac_msgs::msg::dds_::MotionRequest_PubSubType;
+  static constexpr const char* kName = "rt/mrac/motion_request";
 };
 }  // namespace mrac::dds
 
@@ -60,9 +74,30 @@ int run(int argc, char** argv) {
   // (PlotJuggler, sensor-data QoS) both match a reliable writer; KEEP_LAST 1 never blocks.
   auto out = mrac::dds::Publisher<sensor_msgs::msg::dds_::JointState_>::create(
       **participant, {mrac::dds::QosPreset::kCommand, {}, {}, {}});
-  if (!states || !out) {
+  auto joints = mrac::dds::Publisher<mrac_msgs::msg::dds_::JointState_>::create(
+      **participant, {mrac::dds::QosPreset::kCommand, {}, {}, {}});
+  // A ROS 2-named move request, forwarded to the planner's MotionRequest.
+  auto requests = mrac::dds::Publisher<mrac::msg::MotionRequest>::create(
+      **participant, {mrac::dds::QosPreset::kCommand, {}, {}, {}});
+  if (!states || !out || !joints || !requests) {
     std::fprintf(stderr, "mrac-ros2-bridge: %s\n",
-                 (!states ? states.error() : out.error()).message.c_str());
+                 (!states   ? states.error()
+                  : !out    ? out.error()
+                  : !joints ? joints.error()
+                            : requests.error())
+                     .message.c_str());
+    return 1;
+  }
+  mrac::dds::SubscriberCallbacks<mrac_msgs::msg::dds_::MotionRequest_> on_request;
+  on_request.on_sample = [&requests](const mrac_msgs::msg::dds_::MotionRequest_& r,
+                                     const mrac::dds::SampleMeta&) {
+    spdlog::info("forwarding rt/mrac/motion_request {} to MotionRequest", r.request_id());
+    (*requests)->write(mrac::ros2_bridge::to_motion_request(r));
+  };
+  auto ros_requests = mrac::dds::Subscriber<mrac_msgs::msg::dds_::MotionRequest_>::create(
+      **participant, {mrac::dds::QosPreset::kCommand, {}, {}, {}}, on_request);
+  if (!ros_requests) {
+    std::fprintf(stderr, "mrac-ros2-bridge: %s\n", ros_requests.error().message.c_str());
     return 1;
   }
   mrac::service::install_stop_handlers();
@@ -76,12 +111,21 @@ int run(int argc, char** argv) {
     next += period;
     std::this_thread::sleep_until(next);
     std::optional<sensor_msgs::msg::dds_::JointState_> message;
+    std::array<std::optional<mrac_msgs::msg::dds_::JointState_>, 4> per_joint;
     {
       std::lock_guard lock(mutex);
       message = bridge.message();
+      for (int j = 1; j <= 4; ++j) {
+        per_joint[static_cast<std::size_t>(j - 1)] = bridge.joint(j);
+      }
     }
     if (message && (*out)->write(*message)) {
       ++published;
+    }
+    for (const auto& j : per_joint) {
+      if (j) {
+        (*joints)->write(*j);
+      }
     }
   }
   std::lock_guard lock(mutex);

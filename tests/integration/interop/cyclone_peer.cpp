@@ -37,6 +37,7 @@ extern "C" {
 #include "MotionResult.h"
 #include "SafetyCommand.h"
 #include "SafetyState.h"
+#include "mrac_msgs_dds.h"
 #include "sensor_msgs_JointState.h"
 }
 
@@ -178,6 +179,7 @@ struct TopicCheck {
   std::map<std::uint32_t, std::uint64_t> count, last_seq;
   std::map<std::uint32_t, Clock::time_point> first, last;
   std::uint64_t bad_key = 0, non_finite = 0, not_increasing = 0;
+  bool allow_repeats = false;  // seq may repeat, but never go back
 
   void add(std::uint32_t key, std::uint64_t seq, bool finite) {
     if (!expected_keys.contains(key)) {
@@ -187,7 +189,7 @@ struct TopicCheck {
     const auto now = Clock::now();
     if (count[key]++ == 0) {
       first[key] = now;
-    } else if (seq <= last_seq[key]) {
+    } else if (seq < last_seq[key] || (!allow_repeats && seq == last_seq[key])) {
       ++not_increasing;
     }
     last_seq[key] = seq;
@@ -373,9 +375,15 @@ void move(dds_entity_t pp, const Args& args) {
     std::getline(in, item, ',');
     g = std::strtod(item.c_str(), nullptr);
   }
-  const auto results = reader(pp, mrac_msg_MotionResult_desc, "MotionResult", true, false, 16);
+  // Transient local, like the result preset: our reader may match the planner's writer before
+  // the writer matches it, and an answer written in between reaches it only from the history.
+  const auto results = reader(pp, mrac_msg_MotionResult_desc, "MotionResult", true, true, 16);
   const auto states = reader(pp, mrac_msg_JointState_desc, "JointState", false, false, 64);
-  const auto w = writer(pp, mrac_msg_MotionRequest_desc, "MotionRequest");
+  // --via-ros2 1: as a ROS 2 node would, on rt/mrac/motion_request (mrac-ros2-bridge forwards).
+  const bool via_ros2 = args.get("via-ros2") == "1";
+  const auto w = via_ros2
+                     ? writer(pp, mrac_msgs_msg_dds__MotionRequest__desc, "rt/mrac/motion_request")
+                     : writer(pp, mrac_msg_MotionRequest_desc, "MotionRequest");
   if (!wait_for(timeout_s, [&] { return subscription_matches(results) > 0; })) {
     fail("MotionResult reader matched no writer");
     return;
@@ -388,7 +396,11 @@ void move(dds_entity_t pp, const Args& args) {
   for (std::size_t j = 0; j < 4; ++j) {
     r.goal_position_rad[j] = goal[j];
   }
-  if (!write_and_wait_for_ack(w, &r, "MotionRequest", timeout_s)) {
+  static_assert(sizeof(mrac_msgs_msg_dds__MotionRequest_) == sizeof(mrac_msg_MotionRequest));
+  mrac_msgs_msg_dds__MotionRequest_ ros{};
+  std::memcpy(&ros, &r, sizeof(ros));  // the same fields in the same order (idl/ros2/)
+  if (!write_and_wait_for_ack(w, via_ros2 ? static_cast<const void*>(&ros) : &r,
+                              via_ros2 ? "rt/mrac/motion_request" : "MotionRequest", timeout_s)) {
     return;
   }
   int status = -1;
@@ -453,6 +465,10 @@ void ros2_joint_states(dds_entity_t pp, const Args& args) {
   const auto ros =
       reader(pp, sensor_msgs_msg_dds__JointState__desc, "rt/joint_states", true, false, 64);
   const auto states = reader(pp, mrac_msg_JointState_desc, "JointState", false, false, 256);
+  const auto per_joint =
+      reader(pp, mrac_msgs_msg_dds__JointState__desc, "rt/mrac/joint_states", true, false, 256);
+  TopicCheck mrac_msgs_check{"rt/mrac/joint_states", 0.8 * rate_hz, 1.2 * rate_hz, {1, 2, 3, 4}};
+  mrac_msgs_check.allow_repeats = true;  // the bridge resends a joint's latest if no new one came
   std::array<double, 4> mrac_rad{NAN, NAN, NAN, NAN};
   std::uint64_t messages = 0, bad = 0;
   double max_difference_rad = 0;
@@ -463,6 +479,9 @@ void ros2_joint_states(dds_entity_t pp, const Args& args) {
       if (s.joint_id >= 1 && s.joint_id <= 4) {
         mrac_rad[s.joint_id - 1] = s.position_rad;
       }
+    });
+    take_all<mrac_msgs_msg_dds__JointState_>(per_joint, [&](const auto& m) {
+      mrac_msgs_check.add(m.joint_id, m.seq, all_finite({m.position_rad, m.velocity_rad_s}));
     });
     take_all<sensor_msgs_msg_dds__JointState_>(ros, [&](const auto& m) {
       const auto now = Clock::now();
@@ -495,6 +514,7 @@ void ros2_joint_states(dds_entity_t pp, const Args& args) {
   if (messages < 2 || std::abs(hz - rate_hz) > 0.2 * rate_hz) {
     fail("rt/joint_states rate");
   }
+  mrac_msgs_check.report();
   if (bad > 0) {
     fail("rt/joint_states: bad messages");
   }

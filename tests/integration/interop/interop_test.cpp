@@ -130,6 +130,13 @@ TEST(Interop, CycloneReadsEveryTopicMovesTheArmStopsAndResetsIt) {
                           dir + "/ros2_bridge.log");
   const auto ros2 =
       peer(dir, domain, "ros2.log", {"ros2-joint-states", "--seconds", "4", "--rate-hz", "50"});
+  // A ROS 2-named move request: the bridge forwards it, the planner executes it.
+  const auto ros2_move =
+      peer(dir, domain, "ros2_move.log",
+           {"move", "--via-ros2", "1", "--request-id", "7002", "--goal-rad", "0,0,0,0",
+            "--timeout-s", "20", "--tolerance-rad", "0.02", "--wait-state", "RUNNING"});
+  EXPECT_EQ(ros2_move.exit_code, 0) << ros2_move.output;
+  EXPECT_TRUE(contains(ros2_move.output, "MotionResult status 2")) << ros2_move.output;
   EXPECT_EQ(bridge.stop(), 0) << read_file(dir + "/ros2_bridge.log");
   EXPECT_EQ(ros2.exit_code, 0) << ros2.output;
   EXPECT_TRUE(contains(ros2.output, "rt/joint_states: ")) << ros2.output;
