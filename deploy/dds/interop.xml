@@ -9,8 +9,8 @@
   - Transports: UDPv4 whitelisted to 127.0.0.1 only, so each sample crosses once (with SHM
     and UDPv4 both, Fast DDS 2.9.1 sends every sample over both: docs/topics.md).
   - Discovery: unicast only, metatraffic locator and initial peers on 127.0.0.1, no multicast.
-  - The QoS presets below are loopback.xml's, byte for byte (InteropProfile.QosPresetsAre...
-    checks it).
+  - The QoS presets below are loopback.xml's, byte for byte
+    (Interop.TheInteropProfileHasTheDefaultProfilesQosPresets checks it).
   A Cyclone DDS peer's settings for it: deploy/dds/cyclonedds-loopback.xml.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
