@@ -1,6 +1,8 @@
-# mrac-ros2-bridge: our JointState as ROS 2's sensor_msgs/JointState on rt/joint_states.
+# mrac-ros2-bridge: our JointState under ROS 2's conventions (rt/joint_states, rt/mrac/...).
 if(TARGET mrac_service_dds AND TARGET mrac_ros2_msgs)
+  add_library(mrac_ros2_bridge_core STATIC joint_state_bridge.cpp)
+  target_include_directories(mrac_ros2_bridge_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(mrac_ros2_bridge_core PUBLIC mrac_msgs mrac_ros2_msgs PRIVATE mrac_warnings)
   mrac_add_executable(mrac_ros2_bridge OUTPUT mrac-ros2-bridge
-    SOURCES main.cpp joint_state_bridge.cpp
-    DEPS mrac_service_dds mrac_ros2_msgs)
+    SOURCES main.cpp DEPS mrac_ros2_bridge_core mrac_service_dds)
 endif()

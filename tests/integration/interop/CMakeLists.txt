@@ -45,3 +45,7 @@ mrac_add_test(statistics_test SOURCES statistics_test.cpp DEPS mrac_test_support
 if(TARGET statistics_test)
   add_dependencies(statistics_test mrac_supervisor)
 endif()
+if(TARGET mrac_ros2_bridge_core)
+  mrac_add_test(ros2_bridge_test SOURCES ros2_bridge_test.cpp DEPS mrac_ros2_bridge_core
+    LABELS unit interop)
+endif()
