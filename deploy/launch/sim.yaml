@@ -10,6 +10,7 @@ defaults:
   duration_s: 40                  # trajectory seconds; the planner ends the run after them
   rate_hz: 100                    # control rate, 10-2000 Hz; also the arm simulator's period
   lockstep: false                 # true: ${lockstep_flag} is --lockstep (gateway, joints)
+  bus_log: false                  # true: candump -L logs ${out}/bus_gateway.log, bus_arm_sim.log
   domain: 0
   out: out/run
   log_level: info
@@ -17,6 +18,7 @@ defaults:
   can_port_gw: 11899              # CAN-ETH UDP port of the gateway (127.0.0.1)
   robot: deploy/robots/arm4.yaml
   control: deploy/control/paper.yaml
+  dds_profile: deploy/dds/loopback.xml  # deploy/dds/interop.xml: samples over UDP, for other DDS implementations
   following_error_deg: 10         # supervisor: |theta - theta_d| limit (the paper-gain laws need room)
 
 # Two cores: the bus side (arm simulator, gateway) on CPU 0 at SCHED_FIFO 60, the controllers on
@@ -29,12 +31,14 @@ processes:
   - name: recorder
     exec: mrac-record
     args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
+           --dds-profile, "${dds_profile}",
            --out, "${out}/recording"]
     priority: 40
 
   - name: supervisor
     exec: mrac-supervisor
     args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
+           --dds-profile, "${dds_profile}",
            --robot, "${robot}", --rate, "${rate_hz}",
            --following-error-deg, "${following_error_deg}"]
     priority: 50
@@ -43,6 +47,7 @@ processes:
     exec: mrac-arm-sim
     args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
            --robot, "${robot}", --rate, "${rate_hz}",
+           "${bus_log_flag}", "${arm_sim_bus_log}",
            --bus, "caneth:${can_port_sim}@127.0.0.1:${can_port_gw}"]
     cpu: [0]
     priority: 60
@@ -50,15 +55,18 @@ processes:
   - name: gateway
     exec: mrac-gateway
     args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
+           --dds-profile, "${dds_profile}",
            --robot, "${robot}", --rate, "${rate_hz}", "${lockstep_flag}",
            --bus, "caneth:${can_port_gw}@127.0.0.1:${can_port_sim}",
-           --stats-json, "${out}/gateway_stats.json"]
+           --stats-json, "${out}/gateway_stats.json",
+           "${bus_log_flag}", "${gateway_bus_log}"]
     cpu: [0]
     priority: 60
 
   - name: joint1
     exec: mrac-joint
     args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
+           --dds-profile, "${dds_profile}",
            --joint, 1, --law, "${law}", --rate, "${rate_hz}", "${lockstep_flag}",
            --control, "${control}", --robot, "${robot}"]
     cpu: [1]
@@ -70,6 +78,7 @@ processes:
   - name: joint2
     exec: mrac-joint
     args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
+           --dds-profile, "${dds_profile}",
            --joint, 2, --law, "${law}", --rate, "${rate_hz}", "${lockstep_flag}",
            --control, "${control}", --robot, "${robot}"]
     cpu: [1]
@@ -81,6 +90,7 @@ processes:
   - name: joint3
     exec: mrac-joint
     args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
+           --dds-profile, "${dds_profile}",
            --joint, 3, --law, "${law}", --rate, "${rate_hz}", "${lockstep_flag}",
            --control, "${control}", --robot, "${robot}"]
     cpu: [1]
@@ -92,6 +102,7 @@ processes:
   - name: joint4
     exec: mrac-joint
     args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
+           --dds-profile, "${dds_profile}",
            --joint, 4, --law, "${law}", --rate, "${rate_hz}", "${lockstep_flag}",
            --control, "${control}", --robot, "${robot}"]
     cpu: [1]
@@ -103,6 +114,7 @@ processes:
   - name: planner
     exec: mrac-planner
     args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
+           --dds-profile, "${dds_profile}",
            --trajectory, "${trajectory}", --duration-s, "${duration_s}", --rate, "${rate_hz}",
            --robot, "${robot}"]
     priority: 50

@@ -2,6 +2,7 @@
 // child, supervises and restarts them, and stops them all by PID. See docs/operations.md.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -70,6 +71,15 @@ std::string collect(const CLI::App& app, const Cli& cli, LauncherOptions& option
   return "";
 }
 
+/// The statistics topics Fast DDS Monitor shows: latency, throughput, RTPS traffic and losses,
+/// heartbeats, acknacks, nackfrags, gaps, data counts, resends, discovery and physical data.
+constexpr const char* kStatisticsTopics =
+    "HISTORY_LATENCY_TOPIC;NETWORK_LATENCY_TOPIC;PUBLICATION_THROUGHPUT_TOPIC;"
+    "SUBSCRIPTION_THROUGHPUT_TOPIC;RTPS_SENT_TOPIC;RTPS_LOST_TOPIC;HEARTBEAT_COUNT_TOPIC;"
+    "ACKNACK_COUNT_TOPIC;NACKFRAG_COUNT_TOPIC;GAP_COUNT_TOPIC;DATA_COUNT_TOPIC;"
+    "RESENT_DATAS_TOPIC;SAMPLE_DATAS_TOPIC;PDP_PACKETS_TOPIC;EDP_PACKETS_TOPIC;DISCOVERY_TOPIC;"
+    "PHYSICAL_DATA_TOPIC";
+
 int run(int argc, char** argv) {
   CLI::App app{"mrac-launch: starts the processes of a launch file as direct children"};
   LauncherOptions options;
@@ -108,6 +118,9 @@ int run(int argc, char** argv) {
   app.add_option("--host", options.host,
                  "Run this host's share of a deployment file (its `hosts`); without it, a "
                  "deployment file only prints what to run where");
+  bool statistics = false;
+  app.add_flag("--statistics", statistics,
+               "Fast DDS statistics DataWriters in every child (for Fast DDS Monitor)");
   std::string footer = "Launch variables checked by mrac-launch:";
   for (const auto& line : mrac::launch::known_variables()) {
     footer += "\n  " + line;
@@ -161,6 +174,11 @@ int run(int argc, char** argv) {
   if (auto ok = mrac::setup_logging("mrac-launch", log_file, cli.log_level); !ok) {
     std::fprintf(stderr, "mrac-launch: %s\n", ok.error().message.c_str());
     return mrac::launcher::kExitChildFailed;
+  }
+  if (statistics) {
+    // Fast DDS enables these statistics DataWriters in every participant created with this
+    // variable set; the children inherit it (docs/operations.md, Fast DDS Monitor).
+    setenv("FASTDDS_STATISTICS", kStatisticsTopics, 1);
   }
   mrac::service::install_stop_handlers();
   return (*launcher)->run();
