@@ -155,6 +155,14 @@ Result<std::unique_ptr<Launcher>> Launcher::configure(const LauncherOptions& opt
     self->hosts_plan_ = what_to_run_where(*file, options.argv);
     return self;
   }
+  // One host: the launch file's dds_profile (default or --set) if it has one. Hosts: each
+  // process's generated profile, which no variable may override.
+  const bool profile_from_file = !file->deployment && vars.contains("dds_profile");
+  if (file->deployment && vars.contains("dds_profile")) {
+    return fail(options.launch_file +
+                ": dds_profile: a deployment file's profiles are generated per process in "
+                "<out>/dds/ from its hosts; remove the variable");
+  }
   auto share = host_share(*file, options.host, root->string(), self->out_dir_);
   if (!share) {
     return std::unexpected(share.error());
@@ -174,7 +182,9 @@ Result<std::unique_ptr<Launcher>> Launcher::configure(const LauncherOptions& opt
   profiles.insert(profiles.end(), share->profiles.begin(), share->profiles.end());
   for (std::size_t i = 0; i < specs.size(); ++i) {
     const auto& spec = specs[i];
-    vars["dds_profile"] = profiles[i];
+    if (!profile_from_file) {
+      vars["dds_profile"] = profiles[i];
+    }
     auto command = launch::expand_command(spec, vars);
     if (!command) {
       return std::unexpected(command.error());

@@ -54,6 +54,16 @@ TEST(DeploymentCli, AnUnknownHostOrHostOnASingleHostFileIsAClearError) {
   r = launch({bad, "--out", dir + "/out"}, dir);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("'joint9' is not a process of the file"), std::string::npos) << r.output;
+  // A deployment file's profiles are generated per process: a dds_profile variable is refused.
+  const std::string with_profile = dir + "/with_profile.yaml";
+  text = read_file(kFile);
+  text.replace(text.find("defaults:"), 9, "defaults:\n  dds_profile: deploy/dds/interop.xml");
+  std::ofstream(with_profile) << text;
+  r = launch({with_profile, "--host", "io", "--out", dir + "/out"}, dir);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("dds_profile: a deployment file's profiles are generated"),
+            std::string::npos)
+      << r.output;
 }
 
 TEST(DeploymentCli, ProfilesOnlyWritesOneProfilePerProcessOfTheHost) {

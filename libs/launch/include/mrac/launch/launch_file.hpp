@@ -43,9 +43,10 @@ struct LaunchFile {
   std::optional<Deployment> deployment;
 };
 
-/// Variables the launcher sets itself; a launch file may not define them.
-inline constexpr const char* kReservedVariables[] = {"root",        "bin",  "lockstep_flag",
-                                                     "dds_profile", "host", "host_address"};
+/// Variables the launcher sets itself; a launch file may not define them. (`dds_profile` is
+/// the launch file's on one host; a deployment file's are generated per process.)
+inline constexpr const char* kReservedVariables[] = {"root", "bin", "lockstep_flag", "host",
+                                                     "host_address"};
 
 Result<LaunchFile> load_launch_file(const std::string& path);
 Result<LaunchFile> parse_launch_file(const std::string& text, const std::string& source);
