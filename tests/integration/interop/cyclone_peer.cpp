@@ -321,6 +321,21 @@ bool write_and_wait_for_ack(dds_entity_t w, const void* sample, const char* what
     fail(std::string(what) + " writer matched no reader");
     return false;
   }
+  // The command is volatile: a reader that matches after the write never gets it. Several of
+  // ours read it (supervisor, gateway, recorder) and the first match may be any of them, so
+  // wait until no further reader matched for 500 ms (as mrac-move does).
+  auto count = publication_matches(w);
+  auto quiet_since = std::chrono::steady_clock::now();
+  const auto settle_until =
+      quiet_since + std::chrono::milliseconds(static_cast<int>(timeout_s * 1000.0));
+  while (std::chrono::steady_clock::now() - quiet_since < std::chrono::milliseconds(500) &&
+         std::chrono::steady_clock::now() < settle_until) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    if (const auto now = publication_matches(w); now != count) {
+      count = now;
+      quiet_since = std::chrono::steady_clock::now();
+    }
+  }
   std::printf("%s writer matched readers: %u\n", what, publication_matches(w));
   if (const dds_return_t rc = dds_write(w, sample); rc != DDS_RETCODE_OK) {
     fail(std::string("dds_write ") + what + ": " + dds_strretcode(rc));
