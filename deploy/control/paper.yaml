@@ -75,6 +75,9 @@ joints:
       # and nominal_damping_stderr_per_s, written by mrac-commission) instead of the box above;
       # without them the box above is used.
       projection_confidence_sigmas: 4.0
+      # Observer bandwidth back-off (docs/mrac_dr.md): off on joint 1, whose payload response
+      # is stable and whose 0.01 deg noise alone would lower the observer's bandwidth.
+      observer_backoff_limit_v: 0.0
 
   # ---------------------------------------------------------------- joint 2 (pitch, RE 35)
   - nominal_gain_deg_s2_per_v: 7791.6
@@ -124,6 +127,11 @@ joints:
       gradient_normalisation: 0.0
       dead_zone_sigmas: 0.0
       projection_confidence_sigmas: 4.0
+      # Observer bandwidth back-off (docs/mrac_dr.md): a payload lowers this compliant joint's
+      # resonance into the observer's band; while the compensation oscillates (RMS in 3-60
+      # rad/s above this level) the observer's bandwidth drops towards the floor.
+      observer_backoff_limit_v: 0.05
+      observer_min_bandwidth_rad_s: 10.0
 
   # ---------------------------------------------------------------- joint 3 (pitch, RE 30)
   - nominal_gain_deg_s2_per_v: 13694.0
@@ -173,6 +181,11 @@ joints:
       gradient_normalisation: 0.0
       dead_zone_sigmas: 0.0
       projection_confidence_sigmas: 4.0
+      # Observer bandwidth back-off (docs/mrac_dr.md): a payload lowers this compliant joint's
+      # resonance into the observer's band; while the compensation oscillates (RMS in 3-60
+      # rad/s above this level) the observer's bandwidth drops towards the floor.
+      observer_backoff_limit_v: 0.05
+      observer_min_bandwidth_rad_s: 10.0
 
   # ---------------------------------------------------------------- joint 4 (pitch, RE 25)
   - nominal_gain_deg_s2_per_v: 31875.4
@@ -222,3 +235,8 @@ joints:
       gradient_normalisation: 0.0
       dead_zone_sigmas: 0.0
       projection_confidence_sigmas: 4.0
+      # Observer bandwidth back-off (docs/mrac_dr.md): a payload lowers this compliant joint's
+      # resonance into the observer's band; while the compensation oscillates (RMS in 3-60
+      # rad/s above this level) the observer's bandwidth drops towards the floor.
+      observer_backoff_limit_v: 0.05
+      observer_min_bandwidth_rad_s: 10.0

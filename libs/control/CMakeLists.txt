@@ -7,6 +7,7 @@ mrac_add_library(control
     src/adaptive_gains.cpp
     src/mrac.cpp
     src/disturbance_observer.cpp
+    src/observer_backoff.cpp
     src/noise_dead_zone.cpp
     src/confidence_bounds.cpp
     src/mrac_dr.cpp

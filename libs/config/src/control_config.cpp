@@ -193,7 +193,8 @@ Result<control::MracDrParams> read_mrac_dr(const ConfigNode& node,
                                  "adaptation_filter_time_constant_s", "nominal_gain_deg_s2_per_v",
                                  "nominal_damping_per_s", "nominal_gravity_stiffness_per_s2",
                                  "nominal_gain_stderr_deg_s2_per_v",
-                                 "nominal_damping_stderr_per_s"});
+                                 "nominal_damping_stderr_per_s", "observer_backoff_limit_v",
+                                 "observer_min_bandwidth_rad_s"});
       !ok) {
     return std::unexpected(ok.error());
   }
@@ -237,7 +238,10 @@ Result<control::MracDrParams> read_mrac_dr(const ConfigNode& node,
                  {"dead_zone_sigmas", &params.dead_zone_sigmas, 0.0, 100.0, 0.0},
                  {"projection_confidence_sigmas", &params.confidence_box.sigmas, 0.0, 100.0, 0.0},
                  {"projection_min_relative_width", &params.confidence_box.min_relative_width, 0.0,
-                  10.0, 0.25}});
+                  10.0, 0.25},
+                 {"observer_backoff_limit_v", &params.observer_backoff_limit_v, 0.0, 10.0, 0.0},
+                 {"observer_min_bandwidth_rad_s", &params.observer_min_bandwidth_rad_s, 0.1, 1e4,
+                  10.0}});
       !ok) {
     return std::unexpected(ok.error());
   }

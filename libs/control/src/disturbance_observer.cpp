@@ -29,6 +29,7 @@ Result<DisturbanceObserver> DisturbanceObserver::create(const DisturbanceObserve
   DisturbanceObserver observer;
   observer.params_ = params;
   observer.smoothing_ = 1.0 - std::exp(-params.bandwidth_rad_s * period_s);
+  observer.configured_smoothing_ = observer.smoothing_;
   return observer;
 }
 
@@ -52,7 +53,12 @@ void DisturbanceObserver::record_command(double voltage_v) noexcept {
   commands_ = commands_ < 2 ? commands_ + 1 : 2;
 }
 
+void DisturbanceObserver::set_bandwidth(double bandwidth_rad_s, double dt_s) noexcept {
+  smoothing_ = 1.0 - std::exp(-bandwidth_rad_s * dt_s);
+}
+
 void DisturbanceObserver::reset() noexcept {
+  smoothing_ = configured_smoothing_;
   estimate_deg_s2_ = 0.0;
   previous_velocity_deg_s_ = 0.0;
   command_v_ = {};

@@ -18,6 +18,15 @@ bool confidence_projection_on(const MracDrParams& params) noexcept {
          params.confidence.damping_stderr_per_s;
 }
 
+// With the back-off off, parameters that validate; it is then never stepped.
+ObserverBackoffParams backoff_params(const MracDrParams& params) {
+  const bool on = params.observer_backoff_limit_v > 0.0;
+  const double bandwidth = params.disturbance_bandwidth_rad_s;
+  return {.bandwidth_rad_s = bandwidth,
+          .min_bandwidth_rad_s = on ? params.observer_min_bandwidth_rad_s : bandwidth,
+          .limit_v = on ? params.observer_backoff_limit_v : 1.0};
+}
+
 }  // namespace
 
 MracParams adapted_model(const MracDrParams& params) noexcept {
@@ -40,10 +49,16 @@ Result<void> validate(const MracDrParams& params) {
   if (auto ok = validate(observer_params(params)); !ok) {
     return ok;
   }
+  if (params.observer_backoff_limit_v > 0.0) {
+    if (auto ok = validate(backoff_params(params)); !ok) {
+      return ok;
+    }
+  }
   for (const auto& [name, value] :
        {std::pair{"disturbance_limit_v", params.disturbance_limit_v},
         {"adaptation_filter_time_constant_s", params.adaptation_filter_time_constant_s},
         {"dead_zone_sigmas", params.dead_zone_sigmas},
+        {"observer_backoff_limit_v", params.observer_backoff_limit_v},
         {"projection_confidence_sigmas", params.confidence_box.sigmas},
         {"projection_min_relative_width", params.confidence_box.min_relative_width}}) {
     if (auto ok = detail::check_non_negative(name, value); !ok) {
@@ -103,7 +118,11 @@ Result<MracDr> MracDr::create(const MracDrParams& params, double period_s) {
   if (!dead_zone) {
     return std::unexpected(dead_zone.error());
   }
-  return MracDr(params, *reference, *adaptation, *observer, *dead_zone, smoothing);
+  auto backoff = ObserverBackoff::create(backoff_params(params), period_s);
+  if (!backoff) {
+    return std::unexpected(backoff.error());
+  }
+  return MracDr(params, *reference, *adaptation, *observer, *dead_zone, *backoff, smoothing);
 }
 
 LawOutput MracDr::step(const JointMeasurement& measurement, const JointSetpoint& setpoint,
@@ -128,6 +147,9 @@ LawOutput MracDr::step(const JointMeasurement& measurement, const JointSetpoint&
   const double limit_v = params_.disturbance_limit_v;
   const double rejection_v =
       std::clamp(-disturbance_deg_s2 / params_.mrac.nominal.gain_deg_s2_per_v, -limit_v, limit_v);
+  if (params_.observer_backoff_limit_v > 0.0) {
+    observer_.set_bandwidth(backoff_.update(rejection_v), dt_s);
+  }
   const Eigen::Vector3d regressor{x(0), x(1), r};
   const LawOutput output = clamp_voltage(adaptation_.command_v(regressor) + rejection_v,
                                          params_.mrac.voltage_limit_v);  // eq. (9) + rejection
@@ -156,6 +178,7 @@ void MracDr::reset() noexcept {
   adaptation_.reset();
   observer_.reset();
   dead_zone_.reset();
+  backoff_.reset();
   started_ = false;
   diagnostics_ = {};
 }

@@ -31,7 +31,9 @@ class DisturbanceObserver {
   /// The command actually applied from this sample on (after the clamp).
   /// Real-time: no allocation, locks or I/O.
   void record_command(double voltage_v) noexcept;
-  /// Real-time: no allocation, locks or I/O.
+  /// A new ωf from now on (ObserverBackoff). Real-time: no allocation, locks or I/O.
+  void set_bandwidth(double bandwidth_rad_s, double dt_s) noexcept;
+  /// Back to empty, at the configured ωf. Real-time: no allocation, locks or I/O.
   void reset() noexcept;
 
   double estimate_deg_s2() const noexcept { return estimate_deg_s2_; }
@@ -42,6 +44,7 @@ class DisturbanceObserver {
 
   DisturbanceObserverParams params_{};
   double smoothing_ = 0.0;  // 1 − exp(−ωf·T)
+  double configured_smoothing_ = 0.0;  // the same at the configured ωf, restored by reset()
   double estimate_deg_s2_ = 0.0;
   double previous_velocity_deg_s_ = 0.0;
   std::array<double, 2> command_v_{};  // u(k−1), u(k−2)

@@ -9,6 +9,7 @@
 #include "mrac/control/disturbance_observer.hpp"
 #include "mrac/control/mrac.hpp"
 #include "mrac/control/noise_dead_zone.hpp"
+#include "mrac/control/observer_backoff.hpp"
 #include "mrac/control/types.hpp"
 
 namespace mrac::control {
@@ -35,6 +36,11 @@ struct MracDrParams {
   /// (confidence_bounds()), in place of `mrac.adaptation.projection`, when both standard errors
   /// are known; `confidence_box.sigmas` = 0 = off.
   ConfidenceBoxParams confidence_box{.sigmas = 0.0, .min_relative_width = 0.25};
+  /// Observer bandwidth back-off (ObserverBackoff): the RMS of the compensation's
+  /// oscillation [V] at which ωf is lowered half-way to `observer_min_bandwidth_rad_s`;
+  /// 0 = off (ωf fixed).
+  double observer_backoff_limit_v = 0.0;
+  double observer_min_bandwidth_rad_s = 10.0;  ///< the floor of the back-off [rad/s]
 };
 
 /// The model whose ideal gains mrac_dr starts from (×initial_gain_scale) and leaks towards:
@@ -69,17 +75,21 @@ class MracDr {
   /// disturbance_estimate is the observer's compensation −d̂/K0 [V].
   LawDiagnostics diagnostics() const noexcept { return diagnostics_; }
   AdaptiveGains gains() const noexcept { return adaptation_.gains(); }
+  /// The observer's bandwidth now (ωf unless the back-off lowered it) [rad/s].
+  double observer_bandwidth_rad_s() const noexcept { return backoff_.bandwidth_rad_s(); }
   const MracDrParams& params() const noexcept { return params_; }
 
  private:
   MracDr(const MracDrParams& params, const ReferenceModel& reference,
          const GainAdaptation& adaptation, const DisturbanceObserver& observer,
-         const NoiseDeadZone& dead_zone, double filter_smoothing)
+         const NoiseDeadZone& dead_zone, const ObserverBackoff& backoff,
+         double filter_smoothing)
       : params_(params),
         reference_(reference),
         adaptation_(adaptation),
         observer_(observer),
         dead_zone_(dead_zone),
+        backoff_(backoff),
         filter_smoothing_(filter_smoothing) {}
 
   MracDrParams params_;
@@ -87,6 +97,7 @@ class MracDr {
   GainAdaptation adaptation_;
   DisturbanceObserver observer_;
   NoiseDeadZone dead_zone_;
+  ObserverBackoff backoff_;
   double filter_smoothing_;  // 1 − exp(−T/τ), 1 when unfiltered
   double filtered_velocity_deg_s_ = 0.0;
   double filtered_velocity_error_deg_s_ = 0.0;
