@@ -29,8 +29,10 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr double kDivergedDeg = 10.0;  // |e| above this at any time (issue 13)
-/// mrac_dr's modifications in the Monte-Carlo (docs/experiment.md: the robust variant).
-constexpr AdaptationVariant kMracDrVariant = AdaptationVariant::kRobust;
+/// mrac_dr in the Monte-Carlo: paper.yaml as committed, with the observer back-off. The robust
+/// variant diverged after the payload step (its e-modification leaks the gains back to the
+/// unloaded prior; docs/experiment.md, adapt_payload).
+constexpr AdaptationVariant kMracDrVariant = AdaptationVariant::kConfigured;
 /// Confidence box width when the control YAML leaves it off: a commissioned model has one.
 constexpr double kDefaultConfidenceSigmas = 4.0;
 

@@ -55,9 +55,13 @@ double ObserverBackoff::update(double compensation_v) noexcept {
     smooth_compensation_v_ = compensation_v;
     started_ = true;
   }
+  // Low-pass, then two first-order high-pass stages: the trajectory's gravity swing at
+  // 0.63 rad/s passes at (0.63/3)² ≈ 4%.
   smooth_compensation_v_ += low_pass_smoothing_ * (compensation_v - smooth_compensation_v_);
   slow_compensation_v_ += high_pass_smoothing_ * (smooth_compensation_v_ - slow_compensation_v_);
-  const double fast_v = smooth_compensation_v_ - slow_compensation_v_;
+  const double once_v = smooth_compensation_v_ - slow_compensation_v_;
+  slow_once_v_ += high_pass_smoothing_ * (once_v - slow_once_v_);
+  const double fast_v = once_v - slow_once_v_;
   const double power = fast_v * fast_v;
   power_v2_ += (power > power_v2_ ? attack_smoothing_ : release_smoothing_) * (power - power_v2_);
   const double limit_v = params_.limit_v;
@@ -72,6 +76,7 @@ double ObserverBackoff::oscillation_v() const noexcept { return std::sqrt(power_
 void ObserverBackoff::reset() noexcept {
   slow_compensation_v_ = 0.0;
   smooth_compensation_v_ = 0.0;
+  slow_once_v_ = 0.0;
   power_v2_ = 0.0;
   bandwidth_rad_s_ = params_.bandwidth_rad_s;
   started_ = false;

@@ -95,6 +95,7 @@ LawParams robust_params() {
   p.mrac_dr.dead_zone_sigmas = 3.0;
   p.mrac_dr.confidence = {.gain_stderr_deg_s2_per_v = 200.0, .damping_stderr_per_s = 2.0};
   p.mrac_dr.confidence_box.sigmas = 4.0;
+  p.mrac_dr.observer_backoff_limit_v = 0.05;
   return p;
 }
 

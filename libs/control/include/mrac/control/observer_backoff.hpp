@@ -3,7 +3,7 @@
 /// resonance into the observer's band (on arm4.yaml joint 4 from about 20 Hz to 6 Hz), and the
 /// observer loop then oscillates. This watches the oscillation in the compensation it produces
 /// and lowers the observer's bandwidth while it lasts:
-///   c_bp = LP_60(c) − LP_3(LP_60(c))  (rad/s),  P ← P + α·(c_bp² − P)  (α fast up, slow down),
+///   c_bp = HP_3(HP_3(LP_60(c)))  (first-order stages, corners in rad/s),  P ← P + α·(c_bp² − P)  (α fast up, slow down),
 ///   ωf_eff = ωf_min + (ωf − ωf_min) / (1 + P / c_limit²).
 /// It needs no model of the plant: only the level of oscillation the user tolerates.
 #include "mrac/common/error.hpp"
@@ -44,6 +44,7 @@ class ObserverBackoff {
   double low_pass_smoothing_ = 0.0;
   double smooth_compensation_v_ = 0.0;
   double slow_compensation_v_ = 0.0;
+  double slow_once_v_ = 0.0;
   double power_v2_ = 0.0;
   double bandwidth_rad_s_ = 0.0;
   bool started_ = false;
