@@ -109,6 +109,21 @@ TEST(ControlConfig, MracDrNominalStandardErrorsAreOptional) {
       << negative.error().message;
 }
 
+TEST(ControlConfig, ObserverBackoffIsReadAndItsFloorChecked) {
+  auto paper = load_control_config_file(kPaperYaml);
+  ASSERT_TRUE(paper.has_value()) << paper.error().message;
+  EXPECT_DOUBLE_EQ(paper->joints[0].mrac_dr.observer_backoff_limit_v, 0.0);
+  EXPECT_DOUBLE_EQ(paper->joints[1].mrac_dr.observer_backoff_limit_v, 0.05);
+  EXPECT_DOUBLE_EQ(paper->joints[1].mrac_dr.observer_min_bandwidth_rad_s, 10.0);
+  // A floor above the observer's bandwidth is an error once the back-off is on.
+  auto high_floor = load_edited("      observer_backoff_limit_v: 0.0\n",
+                                "      observer_backoff_limit_v: 0.1\n"
+                                "      observer_min_bandwidth_rad_s: 500.0\n");
+  ASSERT_FALSE(high_floor.has_value());
+  EXPECT_NE(high_floor.error().message.find("observer_min_bandwidth_rad_s"), std::string::npos)
+      << high_floor.error().message;
+}
+
 TEST(ControlConfig, EveryLawOfEveryJointCreatesAtBothRates) {
   auto config = load_control_config_file(kPaperYaml);
   ASSERT_TRUE(config.has_value()) << config.error().message;
