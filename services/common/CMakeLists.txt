@@ -3,7 +3,5 @@ mrac_add_library(service
     src/guarded_main.cpp
   DEPS mrac_common mrac_logging mrac_rt mrac_version CLI11::CLI11)
 target_compile_definitions(mrac_service PRIVATE MRAC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-if(TARGET mrac_dds)
-  add_library(mrac_service_dds STATIC src/dds_setup.cpp)
-  target_link_libraries(mrac_service_dds PUBLIC mrac_service mrac_dds PRIVATE mrac_warnings)
-endif()
+add_library(mrac_service_dds STATIC src/dds_setup.cpp)
+target_link_libraries(mrac_service_dds PUBLIC mrac_service mrac_dds PRIVATE mrac_warnings)

@@ -1,7 +1,5 @@
 # mrac-monitor: a live terminal view of every joint, the safety state and the gateway,
 # discovered purely through DDS; --once prints one snapshot for scripts.
-if(TARGET mrac_service_dds)
-  mrac_add_executable(mrac_monitor OUTPUT mrac-monitor
-    SOURCES main.cpp monitor.cpp view.cpp
-    DEPS mrac_service_dds)
-endif()
+mrac_add_executable(mrac_monitor OUTPUT mrac-monitor
+  SOURCES main.cpp monitor.cpp view.cpp
+  DEPS mrac_service_dds)

@@ -4,8 +4,6 @@
 add_library(mrac_recorder_core STATIC gap_counter.cpp csv_file.cpp summary.cpp)
 target_include_directories(mrac_recorder_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mrac_recorder_core PUBLIC mrac_common PRIVATE mrac_warnings)
-if(TARGET mrac_service_dds)
-  mrac_add_executable(mrac_recorder OUTPUT mrac-record
-    SOURCES main.cpp recorder.cpp
-    DEPS mrac_service_dds mrac_recorder_core)
-endif()
+mrac_add_executable(mrac_recorder OUTPUT mrac-record
+  SOURCES main.cpp recorder.cpp
+  DEPS mrac_service_dds mrac_recorder_core)

@@ -1,6 +1,4 @@
 # mrac-commission live (issue 13): deploy/launch/commission.yaml on loopback, with the real
 # gateway, drives (simulated), supervisor and planner; a clean run, a bound abort, a stop.
-if(TARGET mrac_commission AND TARGET mrac_config_control)
-  mrac_add_test(commission_live_test SOURCES commission_live_test.cpp
-    DEPS mrac_test_support mrac_config_control LABELS integration commission TIMEOUT 150 RUN_SERIAL)
-endif()
+mrac_add_test(commission_live_test SOURCES commission_live_test.cpp
+  DEPS mrac_test_support mrac_config_control LABELS integration commission TIMEOUT 150 RUN_SERIAL)

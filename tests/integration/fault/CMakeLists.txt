@@ -9,29 +9,29 @@ target_link_libraries(mrac_fault_test_support PUBLIC mrac_test_support
   PRIVATE mrac_system_test_support mrac_warnings)
 
 mrac_add_test(process_kill_test SOURCES process_kill_test.cpp
-  DEPS mrac_fault_test_support mrac_common LABELS integration fault fault_system TIMEOUT 300 RUN_SERIAL)
+  DEPS mrac_fault_test_support mrac_common LABELS fault fault_system TIMEOUT 300 RUN_SERIAL)
 mrac_add_test(restart_test SOURCES restart_test.cpp
-  DEPS mrac_fault_test_support mrac_common LABELS integration fault fault_system TIMEOUT 300 RUN_SERIAL)
+  DEPS mrac_fault_test_support mrac_common LABELS fault fault_system TIMEOUT 300 RUN_SERIAL)
 mrac_add_test(bad_bus_test SOURCES bad_bus_test.cpp
-  DEPS mrac_fault_test_support mrac_common LABELS integration fault fault_system TIMEOUT 300 RUN_SERIAL)
+  DEPS mrac_fault_test_support mrac_common LABELS fault fault_system TIMEOUT 300 RUN_SERIAL)
 mrac_add_test(caneth_probe_test SOURCES caneth_probe_test.cpp
   DEPS mrac_fault_test_support mrac_common mrac_can mrac_drive
-  LABELS integration fault fault_system TIMEOUT 300 RUN_SERIAL)
+  LABELS fault fault_system TIMEOUT 300 RUN_SERIAL)
 
 # The bad-data publisher (a copy of tools_topic_pub's approach, one bad case at a time).
 mrac_add_executable(fault_pub SOURCES fault_pub.cpp DEPS mrac_service_dds)
 mrac_add_test(bad_data_test SOURCES bad_data_test.cpp
-  DEPS mrac_fault_test_support mrac_common LABELS integration fault fault_system TIMEOUT 300 RUN_SERIAL)
+  DEPS mrac_fault_test_support mrac_common LABELS fault fault_system TIMEOUT 300 RUN_SERIAL)
 add_dependencies(bad_data_test fault_pub)
 
 # Spoofed SafetyState, strangers' and impostors' commands, restarts that must keep a stop.
 mrac_add_test(safety_probe_test SOURCES safety_probe_test.cpp
-  DEPS mrac_fault_test_support mrac_common LABELS integration fault fault_system TIMEOUT 300 RUN_SERIAL)
+  DEPS mrac_fault_test_support mrac_common LABELS fault fault_system TIMEOUT 300 RUN_SERIAL)
 add_dependencies(safety_probe_test fault_pub)
 
 # The recorder and the planner killed, stopped and restarted (issue 11).
 mrac_add_test(recorder_fault_test SOURCES recorder_fault_test.cpp
   DEPS mrac_fault_test_support mrac_system_test_support mrac_common
-  LABELS integration fault fault_system TIMEOUT 300 RUN_SERIAL)
+  LABELS fault fault_system TIMEOUT 300 RUN_SERIAL)
 mrac_add_test(planner_restart_test SOURCES planner_restart_test.cpp
-  DEPS mrac_fault_test_support mrac_common LABELS integration fault fault_system TIMEOUT 300 RUN_SERIAL)
+  DEPS mrac_fault_test_support mrac_common LABELS fault fault_system TIMEOUT 300 RUN_SERIAL)

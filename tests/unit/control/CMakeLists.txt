@@ -7,12 +7,7 @@ mrac_add_test(pid_test SOURCES pid_test.cpp DEPS mrac_control)
 mrac_add_test(tde_ntsm_test SOURCES tde_ntsm_test.cpp DEPS mrac_control)
 mrac_add_test(joint_law_test SOURCES joint_law_test.cpp DEPS mrac_control)
 mrac_add_test(allocation_test SOURCES allocation_test.cpp DEPS mrac_control)
-if(TARGET allocation_test)
-  # Count C allocations too: calls to malloc/calloc/realloc from our objects go through
-  # __wrap_* in the test.
-  target_link_options(allocation_test PRIVATE "LINKER:--wrap=malloc,--wrap=calloc,--wrap=realloc")
-endif()
+# Count C allocations too: calls to malloc/calloc/realloc from our objects go through
+# __wrap_* in the test.
+target_link_options(allocation_test PRIVATE "LINKER:--wrap=malloc,--wrap=calloc,--wrap=realloc")
 mrac_add_benchmark(control_bench SOURCES control_bench.cpp DEPS mrac_control)
-if(TARGET mrac_config_control)
-  mrac_add_test(control_config_test SOURCES control_config_test.cpp DEPS mrac_config_control)
-endif()

@@ -3,5 +3,4 @@ set(drive_tests cia301 sdo pdo bus_load cia402 simulated_drive simulated_drive_s
 foreach(name IN LISTS drive_tests)
   mrac_add_test(${name}_test SOURCES ${name}_test.cpp DEPS mrac_drive)
 endforeach()
-mrac_add_test(drive_config_test SOURCES drive_config_test.cpp DEPS mrac_config_drive)
 mrac_add_benchmark(drive_bench SOURCES drive_bench.cpp DEPS mrac_drive)

@@ -1,22 +1,15 @@
 # Unit tests of libs/experiment: the loop's quantisation and timing against hand-computed values,
 # the output formats' fields. The whole-run benchmark times one 40 s run per law.
-if(TARGET mrac_experiment_core)
-  mrac_add_test(run_loop_test SOURCES run_loop_test.cpp DEPS mrac_experiment_core mrac_config_arm)
-  mrac_add_test(run_format_test SOURCES run_format_test.cpp DEPS mrac_experiment_core)
-  mrac_add_test(zn_tuning_test SOURCES zn_tuning_test.cpp DEPS mrac_experiment_core mrac_config_arm)
-  mrac_add_benchmark(experiment_bench SOURCES experiment_bench.cpp
-    DEPS mrac_experiment_core mrac_config_arm mrac_config_control)
-  if(TARGET experiment_bench)
-    target_compile_definitions(experiment_bench PRIVATE MRAC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  endif()
-endif()
+mrac_add_test(run_loop_test SOURCES run_loop_test.cpp DEPS mrac_experiment_core mrac_config_arm)
+mrac_add_test(run_format_test SOURCES run_format_test.cpp DEPS mrac_experiment_core)
+mrac_add_test(zn_tuning_test SOURCES zn_tuning_test.cpp DEPS mrac_experiment_core mrac_config_arm)
+mrac_add_benchmark(experiment_bench SOURCES experiment_bench.cpp
+  DEPS mrac_experiment_core mrac_config_arm mrac_config_control)
 
 # The Monte-Carlo's random arms (services/experiment/random_arm.cpp, issue 13).
-if(TARGET mrac_experiment_core AND TARGET mrac_config_arm)
-  mrac_add_test(random_arm_test SOURCES random_arm_test.cpp
-    ${PROJECT_SOURCE_DIR}/services/experiment/random_arm.cpp
-    ${PROJECT_SOURCE_DIR}/services/experiment/adaptation_variants.cpp
-    DEPS mrac_experiment_core mrac_config_arm)
-  target_include_directories(random_arm_test PRIVATE ${PROJECT_SOURCE_DIR}/services/experiment)
-  target_compile_definitions(random_arm_test PRIVATE MRAC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-endif()
+mrac_add_test(random_arm_test SOURCES random_arm_test.cpp
+  ${PROJECT_SOURCE_DIR}/services/experiment/random_arm.cpp
+  ${PROJECT_SOURCE_DIR}/services/experiment/adaptation_variants.cpp
+  DEPS mrac_experiment_core mrac_config_arm)
+target_include_directories(random_arm_test PRIVATE ${PROJECT_SOURCE_DIR}/services/experiment)
+target_compile_definitions(random_arm_test PRIVATE MRAC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

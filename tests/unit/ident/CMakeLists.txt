@@ -2,12 +2,8 @@
 # and (with libs/experiment) the accuracy of the in-process commissioning on the calibrated arm.
 mrac_add_test(excitation_test SOURCES excitation_test.cpp DEPS mrac_ident)
 mrac_add_test(joint_estimator_test SOURCES joint_estimator_test.cpp DEPS mrac_ident)
-if(TARGET mrac_experiment_core AND TARGET mrac_config_arm)
-  mrac_add_test(commissioning_test SOURCES commissioning_test.cpp
-    DEPS mrac_experiment_core mrac_config_arm mrac_sim)
-endif()
-if(TARGET mrac_commission_output AND TARGET mrac_config_control)
-  mrac_add_test(commission_output_test SOURCES commission_output_test.cpp
-    DEPS mrac_commission_output mrac_config_control)
-endif()
+mrac_add_test(commissioning_test SOURCES commissioning_test.cpp
+  DEPS mrac_experiment_core mrac_config_arm mrac_sim)
+mrac_add_test(commission_output_test SOURCES commission_output_test.cpp
+  DEPS mrac_commission_output mrac_config_control)
 mrac_add_test(commissioner_allocation_test SOURCES commissioner_allocation_test.cpp DEPS mrac_ident)

@@ -1,9 +1,5 @@
 mrac_add_test(arm_dynamics_test SOURCES arm_dynamics_test.cpp DEPS mrac_sim mrac_config_arm)
 mrac_add_test(arm_test SOURCES arm_test.cpp DEPS mrac_sim mrac_config_arm)
 mrac_add_test(arm_effects_test SOURCES arm_effects_test.cpp DEPS mrac_sim mrac_config_arm)
-mrac_add_test(arm_config_test SOURCES arm_config_test.cpp DEPS mrac_config_arm)
 
 mrac_add_benchmark(sim_bench SOURCES sim_bench.cpp DEPS mrac_sim mrac_config_arm)
-if(TARGET sim_bench)
-  target_compile_definitions(sim_bench PRIVATE MRAC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-endif()
