@@ -1,4 +1,4 @@
-# Installation to the FHS places (issue 14) and the Debian package:
+# Installation to the FHS places (docs/deployment.md) and the Debian package:
 #   bin/                          the mrac-* tools (mrac_add_executable, one component each)
 #   share/mrac-arm/deploy/        DDS profiles, robots, control gains, launch files: the tools'
 #                                 root, found from bin/../share/mrac-arm without --root

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """mrac_dr's adapted gains k1, k2, phi over time against the ideal gains of the plant before
-and after the payload step (issue 13): one column per joint, one row per gain.
+and after the payload step (docs/mrac_dr.md): one column per joint, one row per gain.
 
     /usr/bin/python3 tools/plot_gains.py adapt_payload_summary.json --out FILE.png
 

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Box plot of the Monte-Carlo's RMS tracking errors: per joint, one box per law, one panel per
-speed (issue 13).
+speed (docs/experiment.md).
 
     /usr/bin/python3 tools/plot_montecarlo.py montecarlo_summary.json --out FILE.png
 

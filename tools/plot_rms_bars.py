@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Grouped bar chart of the RMS tracking errors: per law and joint, our run beside the paper's
-Tables 2 and 3, one panel per speed (issue 12).
+Tables 2 and 3, one panel per speed (docs/experiment.md).
 
     /usr/bin/python3 tools/plot_rms_bars.py SUMMARY.json --out FILE.png
 

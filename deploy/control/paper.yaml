@@ -66,7 +66,7 @@ joints:
       disturbance_bandwidth_rad_s: 100.0
       disturbance_limit_v: 3.0
       adaptation_filter_time_constant_s: 0.02
-      # Robust adaptation (issue 13, docs/mrac_dr.md), 0 = off; measured on and off in
+      # Robust adaptation (docs/mrac_dr.md), 0 = off; measured on and off in
       # docs/experiment.md (mrac-experiment --scenario adapt_start|adapt_noise|adapt_payload).
       e_modification: 0.0             # nu [1/deg]: leakage nu*|s| towards the nominal gains
       gradient_normalisation: 0.0     # kappa [1/deg^2]: eq. (12) divided by 1 + kappa*|w|^2

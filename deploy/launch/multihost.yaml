@@ -1,4 +1,4 @@
-# The distributed simulation over three hosts (issue 14). Each host runs its share:
+# The distributed simulation over three hosts (docs/deployment.md). Each host runs its share:
 #   mrac-launch deploy/launch/multihost.yaml --host io      # on 10.77.14.1
 #   mrac-launch deploy/launch/multihost.yaml --host joints12
 #   mrac-launch deploy/launch/multihost.yaml --host joints34

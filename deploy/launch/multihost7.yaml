@@ -1,5 +1,5 @@
 # The distributed simulation with every joint controller on a host of its own: seven hosts
-# (issue 14). Run `mrac-launch deploy/launch/multihost7.yaml --host NAME` on each; without
+# (docs/deployment.md). Run `mrac-launch deploy/launch/multihost7.yaml --host NAME` on each; without
 # --host it prints the plan. As multihost.yaml otherwise (docs/deployment.md).
 hosts:
   - name: io

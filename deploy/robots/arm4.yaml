@@ -1,9 +1,8 @@
 # The reference 4-DOF lab arm (docs/arm.md): the plant that mrac-arm-sim simulates, calibrated to
-# the paper's lab arm (issue 12): sensor noise, the drives' lag and dead time, compliant joints
+# the paper's lab arm: sensor noise, the drives' lag and dead time, compliant joints
 # with backlash, Stribeck static friction. The motor windings, gear drag, dead times and lags
 # are fitted by `mrac-calibrate --fit` (docs/arm.md records its residuals); the other effects
-# are set from catalogue-level values. deploy/robots/arm4_ideal.yaml is the idealised arm of
-# issue 3.
+# are set from catalogue-level values. deploy/robots/arm4_ideal.yaml is the idealised arm.
 # Every key carries its unit as a suffix. Loaded and validated by libs/config.
 #
 # Sections:

@@ -1,6 +1,6 @@
-# The idealised arm of issue 3 (docs/arm.md): rigid joints, no sensor noise, no drive lag or dead
+# The idealised arm (docs/arm.md): rigid joints, no sensor noise, no drive lag or dead
 # time, no backlash, no stiction. Kept for comparison; deploy/robots/arm4.yaml is the arm
-# calibrated to the paper's lab arm (issue 12) that every tool uses by default.
+# calibrated to the paper's lab arm that every tool uses by default.
 # Every key carries its unit as a suffix. Loaded and validated by libs/config.
 #
 # Sections:

@@ -1,4 +1,4 @@
-# mrac-arm-sim: the reference arm behind four simulated CiA 402 drives (issue 4).
+# mrac-arm-sim: the reference arm behind four simulated CiA 402 drives (docs/can-protocol.md).
 # The pure per-cycle core is its own library so that tests drive it without a bus.
 add_library(mrac_arm_sim_core STATIC arm_sim_core.cpp)
 target_include_directories(mrac_arm_sim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

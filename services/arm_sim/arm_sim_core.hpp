@@ -1,7 +1,7 @@
 #pragma once
 /// The pure per-cycle logic of mrac-arm-sim: the libs/sim arm behind four simulated CiA 402
 /// drives (node n = joint n). No sockets and no clocks: frames and `now_ns` come in, frames go
-/// out. One SYNC is one control period (docs/can-protocol.md, issue 4).
+/// out. One SYNC is one control period (docs/can-protocol.md).
 #include <array>
 #include <cstddef>
 #include <cstdint>

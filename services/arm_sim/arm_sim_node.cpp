@@ -20,7 +20,7 @@ constexpr std::int64_t kNsPerS = 1'000'000'000;
 /// The drives' timers run at least this often (heartbeats, consumer timeout); they also run
 /// on every frame and before every SYNC, and the quick-stop ramp is computed from the elapsed
 /// time, so 5 ms only bounds the heartbeat jitter (5 % of 100 ms). A 1 ms tick cost more CPU
-/// than the physics at 100 Hz (issue 7, docs/performance.md).
+/// than the physics at 100 Hz (docs/performance.md).
 constexpr std::int64_t kTickInterval_ns = 5'000'000;
 /// At most this many frames are taken off the bus before the timers run again.
 constexpr int kMaxFramesPerBurst = 64;

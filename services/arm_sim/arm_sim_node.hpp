@@ -15,7 +15,7 @@
 
 namespace mrac::arm_sim {
 
-/// Faults the simulator injects itself (issue 6: a bad bus, an EMCY from a drive).
+/// Faults the simulator injects itself: a bad bus, an EMCY from a drive (docs/safety.md).
 struct FaultInjection {
   std::uint64_t seed = 1;
   double drop_tpdo_percent = 0.0;   ///< each TPDO is dropped with this probability, in %

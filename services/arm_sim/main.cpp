@@ -1,4 +1,4 @@
-// mrac-arm-sim: the reference arm behind four simulated CiA 402 drives on a CAN bus (issue 4).
+// mrac-arm-sim: the reference arm behind four simulated CiA 402 drives on a CAN bus (docs/can-protocol.md).
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>

@@ -1,4 +1,4 @@
-# mrac-bench-loop: the loop benchmark of issue 7. The measuring is done by bench_loop.py
+# mrac-bench-loop: the loop benchmark (docs/performance.md). The measuring is done by bench_loop.py
 # (standard-library Python); this wrapper runs it with the bin folder it sits in.
 mrac_add_executable(mrac_bench_loop OUTPUT mrac-bench-loop SOURCES main.cpp DEPS mrac_service)
 target_compile_definitions(mrac_bench_loop PRIVATE

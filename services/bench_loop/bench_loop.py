@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """mrac-bench-loop: the distributed loop in real time (sine, MRAC on all joints) at 100, 500
 and 1000 Hz, measured from the samples, next to the raw IPC round trips of the same run
-(issue 7). Standard library only. Normally started through build/bin/mrac-bench-loop.
+(docs/performance.md). Standard library only. Normally started through build/bin/mrac-bench-loop.
 
 usage: mrac-bench-loop [--rate HZ] [--duration-s S] [--json FILE] [--out DIR] [--domain N]
                        [--set NAME=VALUE]... [--no-rt] [--priority P] [--service-args ARGS]

@@ -1,4 +1,4 @@
-// mrac-gateway: the I/O gateway and cycle master (issue 5, docs/can-protocol.md).
+// mrac-gateway: the I/O gateway and cycle master (docs/architecture.md, docs/can-protocol.md).
 #include <spdlog/spdlog.h>
 
 #include "bus_master.hpp"
@@ -33,7 +33,7 @@ Result<std::unique_ptr<can::CanBus>> open_bus(const std::string& uri, const std:
       std::make_unique<can::BusLoggingBus>(std::move(*bus), std::move(*writer)));
 }
 
-// Warns above 70 % and refuses above 100 % of a physical bus (issue 7).
+// Warns above 70 % and refuses above 100 % of a physical bus (docs/performance.md).
 Result<void> check_bus_load(const drive::BusParams& bus, double rate_hz) {
   if (!bus.bitrate_bps) {
     return {};

@@ -1,5 +1,5 @@
 // mrac-ipc-baseline: the raw IPC round trip of this machine, the floor the control loop is
-// compared with (issue 7). Two processes ping-pong one JointState-sized payload per period.
+// compared with (docs/performance.md). Two processes ping-pong one JointState-sized payload per period.
 #include <spdlog/spdlog.h>
 #include <sys/wait.h>
 #include <unistd.h>

@@ -1,4 +1,4 @@
-// mrac-joint: one joint's controller process (issue 5).
+// mrac-joint: one joint's controller process (docs/architecture.md).
 #include <spdlog/spdlog.h>
 
 #include "joint_node.hpp"

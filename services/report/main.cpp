@@ -1,4 +1,4 @@
-// mrac-report: RMS tracking errors of a distributed run, from its recording (issue 5).
+// mrac-report: RMS tracking errors of a distributed run, from its recording (docs/operations.md).
 // Same JSON schema as `mrac-experiment --json`; figures through tools/plot_runs.py.
 #include <cstdio>
 #include <cstdlib>

@@ -1,4 +1,4 @@
-// mrac-supervisor: the safety supervisor (issue 5, docs/safety.md).
+// mrac-supervisor: the safety supervisor (docs/safety.md).
 #include <spdlog/spdlog.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// mrac-planner: publishes each gateway cycle's JointSetpoint (issue 5, docs/planning.md).
+// mrac-planner: publishes each gateway cycle's JointSetpoint (docs/planning.md).
 //   mrac-planner --robot deploy/robots/arm4.yaml --rate 100 --trajectory sine:T=20,A=30
 //                [--duration 40] [--acceleration-limit-deg-s2 360] [--jerk-limit-deg-s3 3600]
 #include <spdlog/spdlog.h>

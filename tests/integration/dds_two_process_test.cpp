@@ -1,4 +1,4 @@
-// Two processes exchange JointState through the loopback profile (issue 2).
+// Two processes exchange JointState through the loopback profile (docs/topics.md).
 #include <gtest/gtest.h>
 
 #include <cstdint>

@@ -80,7 +80,7 @@ Result<void> load_joint(const ConfigNode& node, sim::JointParameters& joint) {
   read.required("max_position_deg", -360.0, 360.0, joint.max_position_deg);
   read.required("velocity_limit_deg_s", 1.0, 1e4, joint.velocity_limit_deg_s);
   read.required("initial_position_deg", -360.0, 360.0, joint.initial_position_deg);
-  // The non-ideal effects of issue 12, each off when absent (docs/arm.md).
+  // The non-ideal effects, each off when absent (docs/arm.md).
   read.optional("position_noise_deg", 0.0, 1.0, joint.position_noise_deg);
   read.optional("drive_time_constant_s", 0.0, 0.1, joint.drive_time_constant_s);
   read.optional("drive_dead_time_s", 0.0, 0.05, joint.drive_dead_time_s);

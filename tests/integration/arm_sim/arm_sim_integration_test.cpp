@@ -1,5 +1,5 @@
 // mrac-arm-sim as a real process on CAN-ETH over loopback, driven by arm_sim_client (a plain
-// CANopen master: libs/can + libs/drive codecs, not the gateway). Issue 4.
+// CANopen master: libs/can + libs/drive codecs, not the gateway). docs/can-protocol.md.
 #include <gtest/gtest.h>
 #include <unistd.h>
 

@@ -1,14 +1,14 @@
-# Bad configuration and arguments (issue 6): each service refuses them before touching the bus.
+# Bad configuration and arguments (docs/operations.md): each service refuses them before touching the bus.
 mrac_add_test(bad_config_test SOURCES bad_config_test.cpp
   DEPS mrac_test_support LABELS fault TIMEOUT 300 RUN_SERIAL)
 
 
-# Input that crashed, hung or lied (issue 11, items 8-10): NaN/inf options, too few joints,
+# Input that crashed, hung or lied : NaN/inf options, too few joints,
 # config files that are directories, FIFOs or hold complex or duplicate keys.
 mrac_add_test(bad_input_test SOURCES bad_input_test.cpp
   DEPS mrac_test_support LABELS fault TIMEOUT 600 RUN_SERIAL)
 
-# One CLI convention (issue 20 item 5): --version, --help, exit 2 for usage errors naming the
+# One CLI convention (docs/operations.md, "Every executable"): --version, --help, exit 2 for usage errors naming the
 # program, exit 1 for runtime failures; every executable.
 mrac_add_test(cli_convention_test SOURCES cli_convention_test.cpp
   DEPS mrac_test_support LABELS integration TIMEOUT 300)

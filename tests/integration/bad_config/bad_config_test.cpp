@@ -1,4 +1,4 @@
-// Bad configuration and arguments (issue 6): every service validates its YAML and CLI before it
+// Bad configuration and arguments (docs/operations.md): every service validates its YAML and CLI before it
 // touches the bus. Each case makes a bad copy of a deployed file (so that the cases follow the
 // real files), runs one service, and asserts a non-zero exit within a few seconds and a message
 // that names the file, the key path, the bad value and the allowed range.

@@ -1,4 +1,4 @@
-// Input that used to crash, hang or lie (issue 11, items 8-10), given to the real binaries:
+// Input that used to crash, hang or lie (docs/safety.md), given to the real binaries:
 // NaN and ±inf for every numeric option (a usage error, exit 2), a gains file with fewer
 // joints than --joint asks for, and config files that are directories, FIFOs or hold complex
 // or duplicate keys. Every case must end in time with its named message and no signal.
@@ -114,7 +114,7 @@ std::vector<NumericOption> all_numeric_options() {
       options_of("mrac-move", {"--speed"}, {"--goal", "0,0,0,0", "--domain", "231"}),
       options_of("mrac-move", {"--duration"}, {"--sine", "T=20", "--domain", "231"}),
       options_of("mrac-bench-loop", {"--duration", "--baseline-s", "--warmup-s"}, {}),
-      // test tools (fault_pub is not listed yet: see issue 11 item 9)
+      // test tools (fault_pub is not listed yet)
       options_of("dds_peer", {"--rate-hz", "--timeout-s"}, {"--role", "pub", "--domain", "231"}),
       options_of("tools_topic_pub", {"--rate-hz", "--position-deg"}),
       options_of("arm_sim_client", {"--volts", "--timeout-s"}, {"--bus", "caneth:1@127.0.0.1:2"}),

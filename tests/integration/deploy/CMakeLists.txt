@@ -1,4 +1,4 @@
-# Deployment artefacts (issue 14): the systemd units verify; skip (77) without systemd-analyze.
+# Deployment artefacts (docs/deployment.md): the systemd units verify; skip (77) without systemd-analyze.
 add_test(NAME deploy.systemd_units_verify
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/systemd_verify.sh ${PROJECT_SOURCE_DIR}
           ${CMAKE_BINARY_DIR}/test-out/systemd_verify)

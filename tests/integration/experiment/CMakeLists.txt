@@ -1,4 +1,4 @@
-# mrac-experiment's Monte-Carlo scenario end to end (issue 13): a small N, the JSON's shape and
+# mrac-experiment's Monte-Carlo scenario end to end (docs/experiment.md): a small N, the JSON's shape and
 # finiteness checked by check_montecarlo_json.py.
 mrac_add_test(montecarlo_test SOURCES montecarlo_test.cpp
   DEPS mrac_test_support LABELS integration TIMEOUT 180)

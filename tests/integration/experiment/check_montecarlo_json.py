@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Checks mrac-experiment --scenario montecarlo's JSON against issue 13's shape:
+"""Checks mrac-experiment --scenario montecarlo's JSON against its documented shape (docs/experiment.md):
 {"scenario": "montecarlo", "plants": N, "seed": S, "summary": {law: {speed: {"median_deg": [4],
 "p90_deg": [4], "max_deg": [4], "diverged": n}}}, "plants_detail": [...]}, every number finite.
 

@@ -1,5 +1,5 @@
 // mrac-experiment --scenario montecarlo with 4 plants: it exits 0, prints the targets, and its
-// JSON has issue 13's shape with finite statistics; a bad --plants is a usage error.
+// JSON has the documented shape (docs/experiment.md) with finite statistics; a bad --plants is a usage error.
 #include <gtest/gtest.h>
 
 #include <chrono>

@@ -1,4 +1,4 @@
-# Faults and bad input (issue 6): real processes on loopback, killed, stopped and fed bad data.
+# Faults and bad input (docs/safety.md): real processes on loopback, killed, stopped and fed bad data.
 # Every test carries the label `fault`; tools/fault_report.sh runs them and tabulates the
 # FAULT_MEASURE lines they print.
 add_library(mrac_fault_test_support STATIC fault_run.cpp)
@@ -29,7 +29,7 @@ mrac_add_test(safety_probe_test SOURCES safety_probe_test.cpp
   DEPS mrac_fault_test_support mrac_common LABELS fault fault_system TIMEOUT 300 RUN_SERIAL)
 add_dependencies(safety_probe_test fault_pub)
 
-# The recorder and the planner killed, stopped and restarted (issue 11).
+# The recorder and the planner killed, stopped and restarted.
 mrac_add_test(recorder_fault_test SOURCES recorder_fault_test.cpp
   DEPS mrac_fault_test_support mrac_system_test_support mrac_common
   LABELS fault fault_system TIMEOUT 300 RUN_SERIAL)

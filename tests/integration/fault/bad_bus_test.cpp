@@ -1,4 +1,4 @@
-// A bad bus (issue 6), injected by mrac-arm-sim options: dropped TPDOs (1 %, 10 %), drives that
+// A bad bus (docs/safety.md), injected by mrac-arm-sim options: dropped TPDOs (1 %, 10 %), drives that
 // fall silent, an EMCY, and corrupted, wrong-DLC, unknown-id and duplicated frames. A gap of up
 // to 3 cycles is held and counted, a longer one stops the arm (bus fault), an EMCY faults it,
 // and nothing crashes or hangs.

@@ -1,4 +1,4 @@
-// Bad data on DDS (issue 6): a test publisher (fault_pub) injects bad setpoints, states and
+// Bad data on DDS (docs/safety.md): a test publisher (fault_pub) injects bad setpoints, states and
 // commands for joint 2 into a running system. Each is rejected and counted (ControllerStatus,
 // GatewayStatus, mrac-monitor), the arm keeps running and the applied voltage stays sane; a
 // non-finite value makes the supervisor fault (by design, docs/safety.md).

@@ -1,4 +1,4 @@
-// Issue 11: a CAN-ETH endpoint accepts datagrams only from its configured peer. While the system
+// docs/can-protocol.md, "Only the peer is heard": a CAN-ETH endpoint accepts datagrams only from its configured peer. While the system
 // is RUNNING, a probe on loopback sends (a) SDO writes 0x6007 = 0 and 0x1016 sub 1 = 0 and
 // (b) RPDOs at +5 V to the drives' (arm simulator's) port, and (c) fake TPDOs (a drive in Fault,
 // far away) and heartbeats (pre-operational) to the gateway's port, for a second, from another

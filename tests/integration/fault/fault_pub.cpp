@@ -1,4 +1,4 @@
-// Test publisher of bad DDS data into a running system (issue 6): it follows the gateway's
+// Test publisher of bad DDS data into a running system (docs/safety.md): it follows the gateway's
 // cycle (JointState) and the planner's setpoints, and writes one kind of bad sample for one joint
 // each cycle for --duration-s seconds.
 //   fault_pub --case setpoint_nan|setpoint_inf|setpoint_huge|setpoint_out_of_limit|

@@ -1,4 +1,4 @@
-// A restarted planner (issue 11, item 5): the launcher restarts a SIGKILLed planner while the
+// A restarted planner (docs/safety.md): the launcher restarts a SIGKILLed planner while the
 // arm is far from the trajectory's start; the new planner holds where the arm is, so after
 // `mrac-move --reset` the supervisor stays RUNNING (before, it faulted on the following error,
 // reason 7, 20-40 ms later: the new planner started the sine from its configured q(0)), and a

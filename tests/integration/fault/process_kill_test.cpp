@@ -1,4 +1,4 @@
-// Processes that die or hang mid-motion (issue 6): SIGKILL and SIGSTOP of a joint controller,
+// Processes that die or hang mid-motion (docs/safety.md): SIGKILL and SIGSTOP of a joint controller,
 // the gateway, the planner, the supervisor and the arm simulator, at 100 Hz and at 1 kHz. Each
 // test measures detection and reaction times from the recording and the arm simulator's log,
 // prints them as FAULT_MEASURE lines and asserts bounds of at least 5x the expected time.
@@ -160,7 +160,7 @@ KilledRun kill_mid_motion(FaultRunOptions options, const std::string& victim,
 // 5-12 consecutive JointState cycles in the first second of motion — for every reader, the
 // controllers too (no command answers them), so the loss is in the best-effort transport, not
 // in the recorder — and the late-command policy counts them. There the gaps are reported, not
-// asserted (issue 6 notes).
+// asserted (docs/safety.md).
 void expect_nothing_lost(const std::string& fault_case, int rate_hz, const std::string& gaps) {
   report(fault_case, "recording_gap_runs",
          static_cast<double>(std::count(gaps.begin(), gaps.end(), ';')), "count");

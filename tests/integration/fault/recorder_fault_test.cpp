@@ -1,4 +1,4 @@
-// The recorder under faults (issue 11, item 7): a SIGSTOP loses samples, and the recorder must
+// The recorder under faults (docs/safety.md): a SIGSTOP loses samples, and the recorder must
 // say how many, per topic and per writer, in its log and in recording/summary.json; a SIGKILL
 // loses at most the last flush interval, and the launcher's restart appends to the recording
 // instead of truncating it, with the samples missed meanwhile counted as a gap.

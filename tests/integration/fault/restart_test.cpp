@@ -1,4 +1,4 @@
-// Restart (issue 6): the launcher restarts a SIGKILLed joint controller (restart: on-failure);
+// Restart (docs/safety.md): the launcher restarts a SIGKILLed joint controller (restart: on-failure);
 // it rejoins without restarting anything else, the FAULT stays latched until `mrac-move
 // --reset`, and its adaptive gains start again from their configured initial values.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-# The system over network namespaces, one per host (issue 14). Needs CAP_NET_ADMIN: without it
+# The system over network namespaces, one per host (docs/deployment.md). Needs CAP_NET_ADMIN: without it
 # every case skips with the reason. Label multihost; run one at a time (RUN_SERIAL).
 add_library(mrac_multihost_test_support STATIC netns_lab.cpp multihost_run.cpp)
 target_include_directories(mrac_multihost_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

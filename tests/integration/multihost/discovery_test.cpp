@@ -1,4 +1,4 @@
-// Discovery over namespace hosts, both ways the deployment file offers (issue 14): static
+// Discovery over namespace hosts, both ways the deployment file offers (docs/deployment.md): static
 // unicast peers and a primary + backup Fast DDS discovery server (fast-discovery-server from
 // Debian's fastdds-tools). Times from start to all matched, and losing the primary mid-run.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// The whole system over namespace hosts (issue 14): the shipped deployments
+// The whole system over namespace hosts (docs/deployment.md): the shipped deployments
 // deploy/launch/multihost.yaml (3 hosts) and multihost7.yaml (7 hosts), one mrac-launch --host
 // per namespace, real DDS over the bridge, CAN-ETH on the io host's loopback.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-# Issue 7: the gateway's CAN bus budget check, and zero allocations on the hot paths.
+# The gateway's CAN bus budget check (docs/performance.md), and zero allocations on the hot paths.
 mrac_add_test(perf_bus_budget_test SOURCES bus_budget_test.cpp
   DEPS mrac_test_support LABELS perf TIMEOUT 120)
 add_dependencies(perf_bus_budget_test mrac_gateway)

@@ -1,4 +1,4 @@
-// The gateway's CAN bus budget check (issue 7): with bus.bitrate_bps set it warns above 70 %
+// The gateway's CAN bus budget check (docs/performance.md): with bus.bitrate_bps set it warns above 70 %
 // load and refuses to start above 100 %; without a bitrate (CAN-ETH on loopback) nothing is
 // checked. Runs the real mrac-gateway; the bring-up then fails fast (no drives answer).
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Zero allocations in whole gateway cycles after warm-up (issue 7): SYNC, the TPDOs from the
+// Zero allocations in whole gateway cycles after warm-up (docs/performance.md): SYNC, the TPDOs from the
 // real mrac-arm-sim over CAN-ETH, four JointState writes, the wait for the four
 // JointCommands, the CiA 402 decisions and the RPDO batch, with the drives in Operation
 // enabled. Lock-step, so that the result does not depend on the load of the machine. The

@@ -1,4 +1,4 @@
-// Zero allocations on one joint controller's whole sample path after warm-up (issue 7): the
+// Zero allocations on one joint controller's whole sample path after warm-up (docs/performance.md): the
 // JointSetpoint and JointState callbacks, the input checks, MRAC's step() and the DDS writes
 // of JointCommand (and of ControllerStatus every status period), with real DDS on UDP
 // loopback (udp_profile.hpp) and a reader in another process (an in-process reader would be served

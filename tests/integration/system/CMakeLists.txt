@@ -1,4 +1,4 @@
-# The whole distributed system on loopback, started by mrac-launch (issue 5).
+# The whole distributed system on loopback, started by mrac-launch (docs/architecture.md).
 add_library(mrac_system_test_support STATIC system_run.cpp)
 target_include_directories(mrac_system_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(mrac_system_test_support PRIVATE

@@ -1,4 +1,4 @@
-// The distributed system end to end (issue 5): real processes, real DDS, real CAN-ETH.
+// The distributed system end to end (docs/architecture.md): real processes, real DDS, real CAN-ETH.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// The simulator's grouping of foreign datagrams into bursts (issue 11): one warning when a burst
+// The simulator's grouping of foreign datagrams into bursts (docs/can-protocol.md): one warning when a burst
 // starts, one line when it ends, on a simulated clock.
 #include "count_bursts.hpp"
 

@@ -205,7 +205,7 @@ TEST_F(CanEthBusTest, MalformedDatagramsAreCountedAndNeverDelivered) {
 }
 
 TEST_F(CanEthBusTest, DatagramsFromAnotherPortOrAddressAreCountedAndNeverDelivered) {
-  // The probe of issue 11: a valid SDO write and an RPDO, from a third party.
+  // The outside probe (docs/can-protocol.md, "Only the peer is heard"): a valid SDO write and an RPDO, from a third party.
   const std::array forged = {make_frame(0x601, 8, 0x2B), make_frame(0x201, 4, 0x88)};
   const std::vector<std::uint8_t> bytes = datagram_of(forged);
   const ForeignSender other_port;                               // 127.0.0.1:<ephemeral>

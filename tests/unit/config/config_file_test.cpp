@@ -1,4 +1,4 @@
-// Input that used to crash, hang or be read wrongly (issue 11, item 10): complex and duplicate
+// Input that used to crash, hang or be read wrongly (docs/safety.md): complex and duplicate
 // keys, files that are not regular files, oversize files, non-finite numbers.
 #include <fcntl.h>
 #include <gtest/gtest.h>

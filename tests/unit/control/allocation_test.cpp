@@ -87,7 +87,7 @@ TEST(AllocationCounter, SeesNewAndMalloc) {
             1);
 }
 
-// mrac_dr with every robust modification on (issue 13).
+// mrac_dr with every robust modification on (docs/mrac_dr.md).
 LawParams robust_params() {
   LawParams p = testing::joint2_params();
   p.mrac_dr.mrac.adaptation.e_modification = 0.5;

@@ -1,4 +1,4 @@
-// The robust modifications of the adaptation (issue 13): e-modification, the normalised
+// The robust modifications of the adaptation (docs/mrac_dr.md): e-modification, the normalised
 // gradient, leakage towards a prior, a scaled start, the noise dead zone and the confidence box.
 #include <gtest/gtest.h>
 

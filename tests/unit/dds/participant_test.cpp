@@ -1,4 +1,4 @@
-// The loopback profile announces only 127.0.0.1 and shared-memory locators (issue 2).
+// The loopback profile announces only 127.0.0.1 and shared-memory locators (docs/topics.md).
 #include "mrac/dds/participant.hpp"
 
 #include <gtest/gtest.h>

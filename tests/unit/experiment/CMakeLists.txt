@@ -6,7 +6,7 @@ mrac_add_test(zn_tuning_test SOURCES zn_tuning_test.cpp DEPS mrac_experiment_cor
 mrac_add_benchmark(experiment_bench SOURCES experiment_bench.cpp
   DEPS mrac_experiment_core mrac_config_arm mrac_config_control)
 
-# The Monte-Carlo's random arms (services/experiment/random_arm.cpp, issue 13).
+# The Monte-Carlo's random arms (services/experiment/random_arm.cpp, docs/experiment.md).
 mrac_add_test(random_arm_test SOURCES random_arm_test.cpp
   ${PROJECT_SOURCE_DIR}/services/experiment/random_arm.cpp
   ${PROJECT_SOURCE_DIR}/services/experiment/adaptation_variants.cpp

@@ -1,4 +1,4 @@
-// The Monte-Carlo's random arms (issue 13): every factor inside the issue's range, the draw a
+// The Monte-Carlo's random arms (docs/experiment.md): every factor inside the documented range, the draw a
 // function of (seed, index) alone, the payload step on every other arm, and apply_draw()
 // scaling the calibrated arm's values by exactly the drawn factors.
 #include "random_arm.hpp"

@@ -1,4 +1,4 @@
-// The plant's non-ideal effects (issue 12): each one off is today's plant bit for bit, each one
+// The plant's non-ideal effects (docs/arm.md): each one off is today's plant bit for bit, each one
 // on checked against its closed form.
 #include <gtest/gtest.h>
 

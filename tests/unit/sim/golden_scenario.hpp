@@ -1,7 +1,7 @@
 #pragma once
 // A driven run of the arm (commands, a brake engaged and released, a payload step, hard
 // stops) hashed bit for bit: the golden values in arm_effects_test.cpp were produced by the
-// plant of issue 3 (commit edcee59) running this same scenario.
+// ideal plant (commit edcee59) running this same scenario.
 #include <bit>
 #include <cmath>
 #include <cstdint>

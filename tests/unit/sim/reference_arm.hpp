@@ -25,7 +25,7 @@ inline ArmModel load_or_abort(const std::string& file) {
 
 inline ArmModel ideal_arm_model() { return load_or_abort(kIdealArmFile); }
 inline ArmModel calibrated_arm_model() { return load_or_abort(kArmFile); }
-/// The arm the maths checks of issue 3 run on: the ideal one.
+/// The arm the maths checks run on: the ideal one (docs/arm.md).
 inline ArmModel reference_arm_model() { return ideal_arm_model(); }
 
 }  // namespace mrac::sim::testing

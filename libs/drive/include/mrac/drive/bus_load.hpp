@@ -1,5 +1,5 @@
 #pragma once
-/// CAN bus budget of one control cycle on a physical classic CAN bus (issue 7). Worst-case
+/// CAN bus budget of one control cycle on a physical classic CAN bus (docs/performance.md). Worst-case
 /// frame lengths include every possible stuff bit and the 3-bit intermission.
 #include <cstdint>
 

@@ -1,5 +1,5 @@
 #pragma once
-/// Commissioning of the simulated arm in one process (issue 13, docs/commissioning.md): each
+/// Commissioning of the simulated arm in one process (docs/commissioning.md): each
 /// joint is excited within its bounds by ident::JointCommissioner, one cycle of the arm at a
 /// time by ident::step_joints() (the same code that mrac-commission runs live over DDS), on a
 /// sim::Arm sampled and quantised like the wire (whole encoder counts, whole-millivolt

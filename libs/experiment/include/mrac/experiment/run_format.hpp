@@ -1,6 +1,6 @@
 #pragma once
 /// The experiment's output formats, shared with the distributed mrac-report: the per-run CSV
-/// and the `--json` summary of issue 3.
+/// and the `--json` summary (docs/experiment.md).
 #include <ostream>
 #include <string>
 #include <vector>
@@ -41,7 +41,7 @@ struct PaperRow {
   JointValues table3_deg{};
 };
 
-/// What mrac-experiment adds to the issue 3 summary (issue 12).
+/// What mrac-experiment adds to that summary for the calibrated arm (docs/experiment.md).
 struct ExperimentContext {
   std::string robot;    ///< path of the robot YAML
   bool has_zn = false;  ///< the ultimate-gain experiment ran (pid_zn)

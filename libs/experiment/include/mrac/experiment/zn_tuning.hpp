@@ -1,7 +1,7 @@
 #pragma once
 /// Ziegler–Nichols' closed-loop ("second") method on the simulated arm: per joint, a
 /// proportional-only loop, quantised like the wire, whose gain is raised until the joint
-/// oscillates steadily; Ku is that gain and Tu the oscillation period (issue 3).
+/// oscillates steadily; Ku is that gain and Tu the oscillation period (docs/experiment.md).
 #include "mrac/common/error.hpp"
 #include "mrac/control/pid.hpp"
 #include "mrac/experiment/run_loop.hpp"
@@ -40,7 +40,7 @@ struct OscillationMeasure {
 OscillationMeasure measure_oscillation(const sim::ArmModel& model, int joint_index,
                                        double kp_v_per_deg, const OscillationTest& test);
 
-/// `pid_zn` (issue 12): Ku and Tu per joint on `model`, then classic Ziegler-Nichols PID gains
+/// `pid_zn` (docs/experiment.md): Ku and Tu per joint on `model`, then classic Ziegler-Nichols PID gains
 /// (Kp = 0.6 Ku, Ti = Tu/2, Td = Tu/8) with a derivative filter Td/10, at least one period.
 struct ZnTuning {
   JointValues ku_v_per_deg{};

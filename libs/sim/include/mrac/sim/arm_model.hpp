@@ -38,8 +38,8 @@ struct JointParameters {
   double velocity_limit_deg_s = 180.0;
   double initial_position_deg = 0.0;
 
-  // Non-ideal effects (issue 12); each is off at its default, which leaves the rigid,
-  // noise-free plant of issue 3 bit for bit.
+  // Non-ideal effects (docs/arm.md); each is off at its default, which leaves the rigid,
+  // noise-free ideal plant bit for bit.
   /// Standard deviation of the Gaussian position-sensor noise, added before quantisation [deg].
   double position_noise_deg = 0.0;
   /// The drive's voltage loop as a first-order lag: motor voltage' = (g u - V) / tau [s].
