@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "mrac/common/text.hpp"
 #include "mrac/common/units.hpp"
 
 namespace mrac::monitor {
@@ -313,25 +314,11 @@ std::string render(const View& view, std::int64_t now_ns, std::size_t columns) {
 
 namespace {
 
-std::string json_string(const std::string& text) {
-  std::string out = "\"";
-  for (const char c : text) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      out += format("\\u%04x", static_cast<unsigned>(c));
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
-
-std::string json_number(double v) { return std::isfinite(v) ? format("%.9g", v) : "null"; }
+// Nine significant digits: enough for every field, short enough to read.
+constexpr int kJsonDigits = 9;
 
 std::string json_age(std::int64_t received_ns, std::int64_t now_ns) {
-  return json_number(static_cast<double>(now_ns - received_ns) / 1e9);
+  return json_number(static_cast<double>(now_ns - received_ns) / 1e9, kJsonDigits);
 }
 
 }  // namespace
@@ -356,8 +343,9 @@ std::string render_json(const View& view, std::int64_t now_ns) {
     const JointView& j = view.joints[i];
     out += format("%s{\"joint\":%zu,\"state\":", i == 0 ? "" : ",", i + 1);
     if (j.has_state) {
-      out += "{\"position_deg\":" + json_number(deg_from_rad(j.state.position_rad())) +
-             ",\"velocity_deg_s\":" + json_number(deg_from_rad(j.state.velocity_rad_s())) +
+      out += "{\"position_deg\":" + json_number(deg_from_rad(j.state.position_rad()), kJsonDigits) +
+             ",\"velocity_deg_s\":" +
+             json_number(deg_from_rad(j.state.velocity_rad_s()), kJsonDigits) +
              ",\"drive\":" + json_string(drive_state_name(j.state.drive_state())) +
              format(",\"seq\":%llu,\"age_s\":", ull(j.state.seq())) +
              json_age(j.state_received_ns, now_ns) + "}";
@@ -365,21 +353,23 @@ std::string render_json(const View& view, std::int64_t now_ns) {
       out += "null";
     }
     out += ",\"setpoint\":";
-    out += j.has_setpoint
-               ? "{\"position_deg\":" + json_number(deg_from_rad(j.setpoint.position_rad())) +
-                     format(",\"mode\":%u}", j.setpoint.mode())
-               : std::string("null");
+    out += j.has_setpoint ? "{\"position_deg\":" +
+                                json_number(deg_from_rad(j.setpoint.position_rad()), kJsonDigits) +
+                                format(",\"mode\":%u}", j.setpoint.mode())
+                          : std::string("null");
     out += ",\"command\":";
-    out += j.has_command ? "{\"voltage_v\":" + json_number(j.command.voltage_v()) +
+    out += j.has_command ? "{\"voltage_v\":" + json_number(j.command.voltage_v(), kJsonDigits) +
                                ",\"law\":" + json_string(law_name(j.command.law_id())) + "}"
                          : std::string("null");
     out += ",\"status\":";
     if (j.has_status) {
       const auto& s = j.status;
-      out += "{\"k1\":" + json_number(s.k1()) + ",\"k2\":" + json_number(s.k2()) +
-             ",\"phi\":" + json_number(s.phi()) +
-             ",\"disturbance_v\":" + json_number(s.disturbance_estimate_v()) +
-             ",\"tracking_error_deg\":" + json_number(deg_from_rad(s.tracking_error_rad())) +
+      out += "{\"k1\":" + json_number(s.k1(), kJsonDigits) +
+             ",\"k2\":" + json_number(s.k2(), kJsonDigits) +
+             ",\"phi\":" + json_number(s.phi(), kJsonDigits) +
+             ",\"disturbance_v\":" + json_number(s.disturbance_estimate_v(), kJsonDigits) +
+             ",\"tracking_error_deg\":" +
+             json_number(deg_from_rad(s.tracking_error_rad()), kJsonDigits) +
              format(
                  ",\"deadline_misses\":%llu,\"rejected_states\":%llu,"
                  "\"rejected_setpoints\":%llu,\"held_setpoints\":%llu}",
@@ -388,12 +378,13 @@ std::string render_json(const View& view, std::int64_t now_ns) {
     } else {
       out += "null";
     }
-    out +=
-        j.latency.count > 0
-            ? ",\"latency_ms\":{\"last\":" + json_number(ms(j.latency.last_ns)) + ",\"mean\":" +
-                  json_number(ms(j.latency.sum_ns / static_cast<std::int64_t>(j.latency.count))) +
-                  ",\"max\":" + json_number(ms(j.latency.max_ns)) + "}"
-            : std::string(",\"latency_ms\":null");
+    out += j.latency.count > 0
+               ? ",\"latency_ms\":{\"last\":" + json_number(ms(j.latency.last_ns), kJsonDigits) +
+                     ",\"mean\":" +
+                     json_number(ms(j.latency.sum_ns / static_cast<std::int64_t>(j.latency.count)),
+                                 kJsonDigits) +
+                     ",\"max\":" + json_number(ms(j.latency.max_ns), kJsonDigits) + "}"
+               : std::string(",\"latency_ms\":null");
     out += format(",\"controller_restarts\":%u}", j.controller.count);
   }
   out += "],\"gateway\":";

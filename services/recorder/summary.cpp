@@ -9,6 +9,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "mrac/common/text.hpp"
+
 namespace mrac::recorder {
 namespace {
 
@@ -53,9 +55,10 @@ std::string writer_json(const WriterReport& r) {
 }
 
 std::string topic_json(const TopicSummary& t) {
-  std::string out = "    {\"topic\": \"" + t.topic + "\", \"sequence_field\": \"" +
-                    t.sequence_field + "\",\n     " + field("recorded", t.recorded) + ", " +
-                    field("missing", t.gaps.missing) + ", " + field("gaps", t.gaps.gaps) + ", " +
+  std::string out = "    {\"topic\": " + json_string(t.topic) +
+                    ", \"sequence_field\": " + json_string(t.sequence_field) + ",\n     " +
+                    field("recorded", t.recorded) + ", " + field("missing", t.gaps.missing) + ", " +
+                    field("gaps", t.gaps.gaps) + ", " +
                     field("missing_across_restart", t.gaps.missing_across_restart) + ", " +
                     largest_json(t.gaps.largest) + ",\n     " +
                     field("sequence_missing", t.gaps.sequence_missing) + ", " +

@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "mrac/common/clock.hpp"
+#include "mrac/common/text.hpp"
 #include "mrac/common/units.hpp"
 #include "mrac/service/signals.hpp"
 
@@ -109,7 +110,7 @@ std::string short_rejection(const planning::GoalCheck& check) {
                      : check.quantity == Quantity::kTime         ? " s"
                                                                  : "";
   const auto value = [&](double v) {
-    return std::isfinite(v) ? fmt::format("{:.4g}", angular ? deg_from_rad(v) : v)
+    return std::isfinite(v) ? number_text(angular ? deg_from_rad(v) : v, 4)
                             : std::string(v > 0   ? "inf"
                                           : v < 0 ? "-inf"
                                                   : "nan");

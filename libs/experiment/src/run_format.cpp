@@ -7,6 +7,8 @@
 #include <system_error>
 #include <utility>
 
+#include "mrac/common/text.hpp"
+
 namespace mrac::experiment {
 namespace {
 
@@ -21,36 +23,6 @@ constexpr std::array<std::pair<const char*, JointValues CycleRecord::*>, 8> kCol
     {"phi", &CycleRecord::phi},
     {"d", &CycleRecord::d},
 }};
-
-// Shortest round-trip text of a number; JSON has no NaN or infinity, so those become null.
-std::string json_number(double value) {
-  if (!std::isfinite(value)) {
-    return "null";
-  }
-  std::array<char, 32> text{};
-  const auto [end, ec] = std::to_chars(text.data(), text.data() + text.size(), value);
-  return ec == std::errc{} ? std::string(text.data(), end) : "null";
-}
-
-std::string json_array(const JointValues& values) {
-  std::string out = "[";
-  for (std::size_t j = 0; j < values.size(); ++j) {
-    out += (j > 0 ? ", " : "") + json_number(values[j]);
-  }
-  return out + "]";
-}
-
-// Law ids, speeds and variants are plain ASCII names; quotes and backslashes are escaped.
-std::string json_string(const std::string& text) {
-  std::string out = "\"";
-  for (char c : text) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-    }
-    out += c;
-  }
-  return out + "\"";
-}
 
 std::string json_run(const RunEntry& run, bool extra) {
   std::string out = "{\"law\": ";

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "mrac/common/text.hpp"
+
 namespace mrac::safety {
 namespace {
 
@@ -21,12 +23,8 @@ std::string joint_text(int joint_id, const std::string& what) {
   return "joint " + std::to_string(joint_id) + ": " + what;
 }
 
-std::string number(double v) {
-  std::ostringstream out;
-  out.precision(4);
-  out << v;
-  return out.str();
-}
+// Limits and values in the verdict's text, to four significant digits.
+std::string number(double v) { return number_text(v, 4); }
 
 }  // namespace
 

@@ -4,6 +4,8 @@
 #include <string_view>
 #include <vector>
 
+#include "mrac/common/text.hpp"
+
 namespace mrac::launch {
 
 /// How one started process ended.
@@ -35,9 +37,6 @@ struct RunSummary {
   double wall_time_s = 0.0;
   std::vector<ProcessRun> processes;
 };
-
-/// `text` as a JSON string literal, quotes included.
-std::string json_string(std::string_view text);
 
 /// The summary as a JSON document (one object; see docs/operations.md).
 std::string to_json(const RunSummary& summary);
