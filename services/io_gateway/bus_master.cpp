@@ -17,6 +17,14 @@ namespace {
 using drive::CobType;
 
 constexpr std::uint32_t kMicroDegPerDeg = 1'000'000;
+// An SDO request is sent this many times before the node counts as not answering; its answer
+// is polled for in slices of kSdoPollSlice (the master heartbeat goes on in between).
+constexpr int kSdoAttempts = 3;
+constexpr auto kSdoPollSlice = std::chrono::milliseconds(5);
+// Bring-up: NMT Reset Communication again this often until every drive's boot-up heartbeat is
+// seen, polling the bus in slices of kBootPollSlice.
+constexpr std::int64_t kNmtResetRetry_ns = 1'000'000'000;
+constexpr auto kBootPollSlice = std::chrono::milliseconds(20);
 
 std::uint8_t node_of(int index) { return static_cast<std::uint8_t>(index + 1); }
 
@@ -237,7 +245,7 @@ Result<std::uint32_t> BusMaster::sdo_transfer(int index, bool write, std::uint16
                                               std::uint8_t size) {
   drive::SdoClient client(node_of(index),
                           static_cast<std::int64_t>(params_.sdo_timeout_ms) * 1'000'000);
-  for (int attempt = 1; attempt <= 3; ++attempt) {
+  for (int attempt = 1; attempt <= kSdoAttempts; ++attempt) {
     const std::int64_t now = monotonic_ns();
     auto request =
         write ? client.write(object, sub, value, size, now) : client.read(object, sub, now);
@@ -248,7 +256,7 @@ Result<std::uint32_t> BusMaster::sdo_transfer(int index, bool write, std::uint16
     while (client.busy()) {
       heartbeat_if_due(monotonic_ns());
       send_batch();
-      if (bus_->receive(received, std::chrono::milliseconds(5)) == can::BusStatus::kOk) {
+      if (bus_->receive(received, kSdoPollSlice) == can::BusStatus::kOk) {
         const drive::CobId cob = drive::classify(received.frame.id);
         if (cob.type == CobType::kSdoResponse && cob.node_id == node_of(index)) {
           client.handle(received.frame);
@@ -271,7 +279,7 @@ Result<std::uint32_t> BusMaster::sdo_transfer(int index, bool write, std::uint16
                     static_cast<unsigned>(client.abort_code()));
       return fail(text);
     }
-    spdlog::warn("SDO to node {} timed out (attempt {} of 3)", index + 1, attempt);
+    spdlog::warn("SDO to node {} timed out (attempt {} of {})", index + 1, attempt, kSdoAttempts);
   }
   return fail("node " + std::to_string(index + 1) + " does not answer SDO requests");
 }
@@ -307,10 +315,10 @@ Result<void> BusMaster::bring_up(std::int64_t timeout_ns) {
     }
     if (now >= next_reset) {
       bus_->send(drive::encode_nmt(drive::NmtCommand::kResetCommunication, 0));
-      next_reset = now + 1'000'000'000;
+      next_reset = now + kNmtResetRetry_ns;
     }
     can::ReceivedFrame received;
-    if (bus_->receive(received, std::chrono::milliseconds(20)) == can::BusStatus::kOk) {
+    if (bus_->receive(received, kBootPollSlice) == can::BusStatus::kOk) {
       dispatch(received.frame, monotonic_ns());
     }
   }

@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <chrono>
 #include <cmath>
 #include <ctime>
 #include <fstream>
@@ -23,6 +24,18 @@ constexpr auto kUnknownState = static_cast<std::uint8_t>(wire::DriveStateId::kUn
 
 constexpr std::int64_t kStatusPeriod_ns = 100'000'000;      // GatewayStatus at 10 Hz
 constexpr std::int64_t kRebringUpRetry_ns = 1'000'000'000;  // a failed re-bring-up, again
+// Before the first cycle: how often the matched peers are counted, and how long the
+// controllers' readers get afterwards to match the gateway's writers too.
+constexpr auto kPeerPollInterval = std::chrono::milliseconds(10);
+constexpr auto kReaderMatchGrace = std::chrono::milliseconds(300);
+// In lock-step: the TPDOs are awaited this long, and the JointStates are sent again this often
+// while the commands are missing.
+constexpr std::int64_t kLockstepRxWindow_ns = 200'000'000;
+constexpr std::int64_t kLockstepResendPeriod_ns = 100'000'000;
+// Otherwise the TPDOs are awaited for this share of the period.
+constexpr double kRxWindowFraction = 0.5;
+// The longest single wait for a command, so that a missed wake-up costs at most this.
+constexpr std::int64_t kCommandWaitSlice_ns = 50'000'000;
 
 std::int64_t thread_cpu_ns() noexcept { return clock_ns(CLOCK_THREAD_CPUTIME_ID); }
 
@@ -207,21 +220,21 @@ void GatewayNode::wait_for_peers() {
       return;
     }
     bus_.poll();
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    std::this_thread::sleep_for(kPeerPollInterval);
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // let the readers match us too
+  std::this_thread::sleep_for(kReaderMatchGrace);
   spdlog::info("{} controllers matched; starting the cycle", command_sub_->stats().matched);
 }
 
 bool GatewayNode::wait_for_commands(std::uint64_t seq, std::int64_t deadline_ns) noexcept {
-  std::int64_t next_resend = monotonic_ns() + 100'000'000;
+  std::int64_t next_resend = monotonic_ns() + kLockstepResendPeriod_ns;
   while (!inbox_.complete(seq)) {
     if (config_.lockstep && monotonic_ns() >= next_resend) {
       // Best effort may lose a sample; the same JointState again is not a substitute command.
       for (std::size_t i = 0; i < states_.size(); ++i) {
         state_pubs_[i]->write(states_[i]);
       }
-      next_resend += 100'000'000;
+      next_resend += kLockstepResendPeriod_ns;
     }
     const std::uint32_t seen = inbox_.signal().count();
     if (inbox_.complete(seq)) {
@@ -231,7 +244,7 @@ bool GatewayNode::wait_for_commands(std::uint64_t seq, std::int64_t deadline_ns)
     if (left <= 0 || service::stop_requested()) {
       return false;
     }
-    inbox_.signal().wait_for(seen, std::min<std::int64_t>(left, 50'000'000));
+    inbox_.signal().wait_for(seen, std::min<std::int64_t>(left, kCommandWaitSlice_ns));
   }
   return true;
 }
@@ -381,8 +394,9 @@ bool GatewayNode::cycle() {
   const std::int64_t sync_stamp = next_sync_stamp_ != 0 ? next_sync_stamp_ : bus_.send_sync();
   const std::int64_t sync_mono = bus_.last_sync_monotonic_ns();
   const std::int64_t rx_window =
-      config_.lockstep ? 200'000'000
-                       : static_cast<std::int64_t>(0.5 * static_cast<double>(period_ns_));
+      config_.lockstep
+          ? kLockstepRxWindow_ns
+          : static_cast<std::int64_t>(kRxWindowFraction * static_cast<double>(period_ns_));
   bus_.collect_tpdos(sync_mono + rx_window);
   const std::int64_t pub0 = thread_cpu_ns();
   publish_states(seq, sync_stamp);
