@@ -16,9 +16,9 @@ const char* to_string(Verdict verdict) noexcept {
       return "non-finite value";
     case Verdict::kOutOfLimits:
       return "outside the joint limits";
-    case Verdict::kStale:
+    case Verdict::kStampTooOld:
       return "stale timestamp";
-    case Verdict::kFuture:
+    case Verdict::kStampAhead:
       return "timestamp in the future";
     case Verdict::kDuplicate:
       return "duplicated seq";

@@ -11,8 +11,8 @@ enum class Verdict : std::uint8_t {
   kWrongJoint,
   kNonFinite,
   kOutOfLimits,
-  kStale,
-  kFuture,
+  kStampTooOld,  ///< the source stamp is older than the allowed age
+  kStampAhead,   ///< the source stamp is further ahead of now than the allowed age
   kDuplicate,
   kBackwards,
 };
@@ -50,10 +50,10 @@ class SequenceGuard {
 constexpr Verdict check_stamp(std::int64_t stamp_ns, std::int64_t now_ns,
                               std::int64_t max_age_ns) noexcept {
   if (stamp_ns < now_ns - max_age_ns) {
-    return Verdict::kStale;
+    return Verdict::kStampTooOld;
   }
   if (stamp_ns > now_ns + max_age_ns) {
-    return Verdict::kFuture;
+    return Verdict::kStampAhead;
   }
   return Verdict::kAccept;
 }

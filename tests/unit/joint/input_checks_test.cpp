@@ -65,12 +65,12 @@ TEST(InputChecks, StaleAndFutureStamps) {
   auto c = checks();
   auto s = state(1);
   s.stamp_ns = kNow - 600 * kMs;
-  EXPECT_EQ(c.check_state(s, 7, kNow), Verdict::kStale);
+  EXPECT_EQ(c.check_state(s, 7, kNow), Verdict::kStampTooOld);
   s.stamp_ns = kNow + 600 * kMs;
-  EXPECT_EQ(c.check_state(s, 7, kNow), Verdict::kFuture);
+  EXPECT_EQ(c.check_state(s, 7, kNow), Verdict::kStampAhead);
   auto p = setpoint(1);
   p.stamp_ns = kNow - 600 * kMs;
-  EXPECT_EQ(c.check_setpoint(p, 7, kNow), Verdict::kStale);
+  EXPECT_EQ(c.check_setpoint(p, 7, kNow), Verdict::kStampTooOld);
 }
 
 TEST(InputChecks, DuplicateAndBackwardsSeqPerWriter) {
