@@ -4,31 +4,14 @@
 
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cstdlib>
-#include <new>
 #include <vector>
 
+#include "count_allocations.hpp"
 #include "mrac/config/arm_config.hpp"
 #include "mrac/config/config_node.hpp"
 #include "mrac/config/drive_config.hpp"
 #include "mrac/drive/pdo.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-// NOLINTBEGIN(cppcoreguidelines-no-malloc): counting hooks must wrap malloc itself.
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) {
-    return p;
-  }
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-// NOLINTEND(cppcoreguidelines-no-malloc)
 
 namespace mrac::arm_sim {
 namespace {
@@ -254,12 +237,12 @@ TEST(ArmSimCore, ResolutionThatIsNotWholeMicroDegreesIsRejectedWithTheJointNamed
 TEST(ArmSimCore, SteadyStateCycleAllocatesNothing) {
   CoreHarness h(arm_model());
   ASSERT_TRUE(h.enable());
-  const long before = g_allocations.load();
+  const long before = counted_allocations();
   for (int k = 0; k < 100; ++k) {
     h.cycle(0x000F, 0.5);
     h.core().free_run(h.now());
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(counted_allocations() - before, 0);
 }
 
 }  // namespace

@@ -1,29 +1,12 @@
 // The drive-side and master-side cycle allocate nothing after set-up.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cstdlib>
-#include <new>
 
+#include "count_allocations.hpp"
 #include "mrac/drive/drive_proxy.hpp"
 #include "mrac/drive/sdo_client.hpp"
 #include "mrac/drive/simulated_drive.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-// NOLINTBEGIN(cppcoreguidelines-no-malloc): counting hooks must wrap malloc itself.
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) {
-    return p;
-  }
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-// NOLINTEND(cppcoreguidelines-no-malloc)
 
 namespace mrac::drive {
 namespace {
@@ -31,9 +14,9 @@ namespace {
 constexpr std::int64_t kMs = 1'000'000;
 
 TEST(DriveAllocations, CounterSeesAnAllocation) {
-  const long before = g_allocations.load();
+  const long before = counted_allocations();
   auto* value = new int(7);
-  const long after = g_allocations.load();
+  const long after = counted_allocations();
   delete value;
   EXPECT_EQ(after - before, 1);
 }
@@ -50,7 +33,7 @@ TEST(DriveAllocations, SteadyStateCycleAllocatesNothing) {
   drive.handle(encode_nmt(NmtCommand::kStart, 0), 0);
   drive.clear_tx_frames();
 
-  const long before = g_allocations.load();
+  const long before = counted_allocations();
   std::int64_t now_ns = 0;
   for (int cycle = 0; cycle < 2000; ++cycle) {
     now_ns += kMs;
@@ -70,7 +53,7 @@ TEST(DriveAllocations, SteadyStateCycleAllocatesNothing) {
     }
     client.tick(now_ns);
   }
-  const long allocations = g_allocations.load() - before;
+  const long allocations = counted_allocations() - before;
 
   EXPECT_EQ(allocations, 0);
   EXPECT_EQ(drive.state(), DriveState::kOperationEnabled);

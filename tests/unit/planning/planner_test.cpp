@@ -2,27 +2,11 @@
 
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
 #include <cstdlib>
-#include <new>
 
+#include "count_allocations.hpp"
 #include "mrac/common/units.hpp"
-
-// Counts heap allocations on this thread, to check that sampling never allocates.
-namespace {
-thread_local std::size_t g_allocations = 0;
-}  // namespace
-
-void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) {
-    return p;
-  }
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace mrac::planning {
 namespace {
@@ -199,7 +183,7 @@ TEST(Planner, BrakeAndHoldComesToRestWithoutAVelocityStep) {
 
 TEST(Planner, SamplingAndPlanningNeverAllocate) {
   Planner planner(arm_limits(), kPeriod_s);
-  const std::size_t before = g_allocations;
+  const long before = counted_allocations();
 
   double sum = 0.0;
   (void)planner.start_sine(paper_sine(20.0), 5.0, 0);
@@ -213,7 +197,7 @@ TEST(Planner, SamplingAndPlanningNeverAllocate) {
   planner.stop(measured_from(planner.sample(400)), 400);
   sum += planner.sample(450).joints[2].position_rad;
 
-  EXPECT_EQ(g_allocations, before);
+  EXPECT_EQ(counted_allocations(), before);
   EXPECT_TRUE(std::isfinite(sum));
 }
 

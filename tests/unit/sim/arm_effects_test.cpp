@@ -5,29 +5,12 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
-#include <new>
 #include <vector>
 
+#include "count_allocations.hpp"
 #include "golden_scenario.hpp"
 #include "mrac/sim/arm.hpp"
 #include "reference_arm.hpp"
-
-namespace {
-bool g_counting = false;
-int g_allocations = 0;
-}  // namespace
-
-void* operator new(std::size_t size) {
-  if (g_counting) {
-    ++g_allocations;
-  }
-  if (void* p = std::malloc(size == 0 ? 1 : size)) {
-    return p;
-  }
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace mrac::sim {
 namespace {
@@ -279,17 +262,15 @@ TEST(ArmEffects, EveryEffectOnStillAllocatesNothing) {
     joint.static_friction_nm = 1.5 * joint.coulomb_friction_nm;
   }
   Arm arm(model);
-  g_allocations = 0;
-  g_counting = true;
+  const long before = counted_allocations();
   for (int cycle = 0; cycle < 200; ++cycle) {
     arm.set_command_v(cycle % kJointCount, cycle % 7 == 0 ? -1.0 : 1.0);
     arm.advance(0.001);
     (void)arm.current_a();
     (void)arm.encoder_counts(cycle % kJointCount);
   }
-  g_counting = false;
 
-  EXPECT_EQ(g_allocations, 0);
+  EXPECT_EQ(counted_allocations() - before, 0);
   EXPECT_TRUE(arm.position_rad().allFinite());
 }
 

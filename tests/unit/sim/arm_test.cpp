@@ -5,29 +5,11 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
-#include <new>
 #include <random>
 
+#include "count_allocations.hpp"
 #include "mrac/sim/nominal_joint_model.hpp"
 #include "reference_arm.hpp"
-
-// Counts heap allocations while `g_counting` is set (Drake's LimitMalloc idea).
-namespace {
-bool g_counting = false;
-int g_allocations = 0;
-}  // namespace
-
-void* operator new(std::size_t size) {
-  if (g_counting) {
-    ++g_allocations;
-  }
-  if (void* p = std::malloc(size == 0 ? 1 : size)) {
-    return p;
-  }
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace mrac::sim {
 namespace {
@@ -228,8 +210,7 @@ TEST(Arm, PayloadStepChangesTheGravityTorque) {
 TEST(Arm, AdvanceKeepsTimeAndAllocatesNothing) {
   Arm arm(testing::reference_arm_model());
   arm.set_brake(2, true);
-  g_allocations = 0;
-  g_counting = true;
+  const long before = counted_allocations();
   for (int cycle = 0; cycle < 100; ++cycle) {
     arm.set_command_v(cycle % kJointCount, 1.0);
     arm.set_payload_kg(cycle < 50 ? 0.0 : 0.5);
@@ -237,9 +218,8 @@ TEST(Arm, AdvanceKeepsTimeAndAllocatesNothing) {
     (void)arm.current_a();
     (void)arm.encoder_counts(cycle % kJointCount);
   }
-  g_counting = false;
 
-  EXPECT_EQ(g_allocations, 0);
+  EXPECT_EQ(counted_allocations() - before, 0);
   EXPECT_NEAR(arm.time_s(), 1.0, 1e-9);
 }
 
