@@ -117,7 +117,7 @@ class CiaFuzz {
     const can::DecodeResult result =
         can::decode_datagram(std::span<const std::uint8_t>(bytes.data(), size), decoded);
     ++tally_.datagrams;
-    if (result.status != can::DecodeStatus::kOk) {
+    if (result.status != can::DatagramStatus::kOk) {
       return;
     }
     ++tally_.datagrams_accepted;

@@ -150,7 +150,7 @@ class CanEthBus final : public CanBus {
     const DecodeResult decoded = decode_datagram(
         std::span<const std::uint8_t>(rx_bytes_.data(), static_cast<std::size_t>(received)),
         decoded_);
-    if (decoded.status != DecodeStatus::kOk) {
+    if (decoded.status != DatagramStatus::kOk) {
       counters_.malformed_datagrams.add();
       return ReadResult::kMalformed;
     }

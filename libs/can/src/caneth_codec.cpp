@@ -25,20 +25,20 @@ void write_u32_le(std::uint32_t value, std::uint8_t* bytes) noexcept {
   }
 }
 
-DecodeStatus check_frame(const std::uint8_t* bytes) noexcept {
+DatagramStatus check_frame(const std::uint8_t* bytes) noexcept {
   const std::uint8_t extended = bytes[kExtendedOffset];
   const std::uint8_t rtr = bytes[kRtrOffset];
   if (bytes[kDlcOffset] > kMaxDlc) {
-    return DecodeStatus::kBadDlc;
+    return DatagramStatus::kBadDlc;
   }
   if (extended > 1 || rtr > 1) {
-    return DecodeStatus::kBadFlag;
+    return DatagramStatus::kBadFlag;
   }
   const std::uint32_t id = read_u32_le(bytes + kIdOffset);
   if (id > (extended == 1 ? kMaxExtendedId : kMaxStandardId)) {
-    return DecodeStatus::kBadId;
+    return DatagramStatus::kBadId;
   }
-  return DecodeStatus::kOk;
+  return DatagramStatus::kOk;
 }
 
 CanFrame read_frame(const std::uint8_t* bytes) noexcept {
@@ -55,27 +55,27 @@ CanFrame read_frame(const std::uint8_t* bytes) noexcept {
 
 }  // namespace
 
-std::string_view to_string(DecodeStatus status) noexcept {
+std::string_view to_string(DatagramStatus status) noexcept {
   switch (status) {
-    case DecodeStatus::kOk:
+    case DatagramStatus::kOk:
       return "ok";
-    case DecodeStatus::kTooShort:
+    case DatagramStatus::kTooShort:
       return "shorter than the CAN-ETH header";
-    case DecodeStatus::kBadMagic:
+    case DatagramStatus::kBadMagic:
       return "magic is not ISO11898";
-    case DecodeStatus::kBadVersion:
+    case DatagramStatus::kBadVersion:
       return "version is not 1";
-    case DecodeStatus::kBadCount:
+    case DatagramStatus::kBadCount:
       return "frame count is not in 1-16";
-    case DecodeStatus::kBadLength:
+    case DatagramStatus::kBadLength:
       return "length does not match the frame count";
-    case DecodeStatus::kBadDlc:
+    case DatagramStatus::kBadDlc:
       return "DLC above 8";
-    case DecodeStatus::kBadFlag:
+    case DatagramStatus::kBadFlag:
       return "flag byte is neither 0 nor 1";
-    case DecodeStatus::kBadId:
+    case DatagramStatus::kBadId:
       return "id does not fit its format";
-    case DecodeStatus::kOutputTooSmall:
+    case DatagramStatus::kOutputTooSmall:
       return "frame buffer too small";
   }
   return "unknown";
@@ -114,35 +114,35 @@ std::size_t encode_datagram(std::span<const CanFrame> frames,
 DecodeResult decode_datagram(std::span<const std::uint8_t> datagram,
                              std::span<CanFrame> out) noexcept {
   if (datagram.size() < kCanEthHeaderBytes) {
-    return {DecodeStatus::kTooShort, 0};
+    return {DatagramStatus::kTooShort, 0};
   }
   if (!std::equal(kCanEthMagic.begin(), kCanEthMagic.end(), datagram.begin())) {
-    return {DecodeStatus::kBadMagic, 0};
+    return {DatagramStatus::kBadMagic, 0};
   }
   if (datagram[kVersionOffset] != kCanEthVersion) {
-    return {DecodeStatus::kBadVersion, 0};
+    return {DatagramStatus::kBadVersion, 0};
   }
   const std::size_t count = datagram[kCountOffset];
   if (count == 0 || count > kCanEthMaxFrames) {
-    return {DecodeStatus::kBadCount, 0};
+    return {DatagramStatus::kBadCount, 0};
   }
   if (datagram.size() != caneth_datagram_bytes(count)) {
-    return {DecodeStatus::kBadLength, 0};
+    return {DatagramStatus::kBadLength, 0};
   }
   const std::uint8_t* first = datagram.data() + kCanEthHeaderBytes;
   for (std::size_t i = 0; i < count; ++i) {
-    const DecodeStatus status = check_frame(first + i * kCanEthFrameBytes);
-    if (status != DecodeStatus::kOk) {
+    const DatagramStatus status = check_frame(first + i * kCanEthFrameBytes);
+    if (status != DatagramStatus::kOk) {
       return {status, 0};
     }
   }
   if (out.size() < count) {
-    return {DecodeStatus::kOutputTooSmall, 0};
+    return {DatagramStatus::kOutputTooSmall, 0};
   }
   for (std::size_t i = 0; i < count; ++i) {
     out[i] = read_frame(first + i * kCanEthFrameBytes);
   }
-  return {DecodeStatus::kOk, count};
+  return {DatagramStatus::kOk, count};
 }
 
 }  // namespace mrac::can

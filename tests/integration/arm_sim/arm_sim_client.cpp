@@ -502,7 +502,7 @@ int run_fuzz(Master& m, std::uint16_t sim_port, std::uint64_t seed, std::uint64_
       probe(static_cast<int>(tally.datagrams / kProbeEvery % kDrives));
     }
     const auto result = can::decode_datagram(bytes, decoded);
-    if (result.status != can::DecodeStatus::kOk) {
+    if (result.status != can::DatagramStatus::kOk) {
       ++tally.malformed;
       return;
     }

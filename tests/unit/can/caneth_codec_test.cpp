@@ -124,7 +124,7 @@ TEST(CanEthCodec, EncodesAndDecodesEveryCountFrom1To16) {
     const DecodeResult result = decode_datagram(expected, decoded);
 
     EXPECT_EQ(bytes, expected) << n << " frames";
-    ASSERT_EQ(result.status, DecodeStatus::kOk) << n << " frames";
+    ASSERT_EQ(result.status, DatagramStatus::kOk) << n << " frames";
     ASSERT_EQ(result.count, n);
     for (std::size_t i = 0; i < n; ++i) {
       EXPECT_TRUE(same_frame(decoded[i], frames[i])) << "frame " << i << " of " << n;
@@ -160,7 +160,7 @@ TEST(CanEthCodec, DecodeZeroesPaddingAndRtrData) {
 
   const DecodeResult result = decode_datagram(bytes, frames);
 
-  ASSERT_EQ(result.status, DecodeStatus::kOk);
+  ASSERT_EQ(result.status, DatagramStatus::kOk);
   EXPECT_EQ(frames[0].data, (std::array<std::uint8_t, 8>{0xAA}));
   EXPECT_TRUE(frames[1].rtr);
   EXPECT_EQ(frames[1].dlc, 2);
@@ -170,7 +170,7 @@ TEST(CanEthCodec, DecodeZeroesPaddingAndRtrData) {
 struct MalformedCase {
   const char* name;
   Bytes datagram;
-  DecodeStatus expected;
+  DatagramStatus expected;
 };
 
 // Frame 1 of 2 is good; frame 2 is damaged, so a partial decode would be visible.
@@ -186,33 +186,33 @@ TEST(CanEthCodec, RejectsEveryMalformedClassWholeWithItsReason) {
   Bytes bad_version = concat(header(1), good);
   bad_version[8] = 2;
   const std::vector<MalformedCase> cases = {
-      {"empty", {}, DecodeStatus::kTooShort},
-      {"9 bytes", without_last(header(1)), DecodeStatus::kTooShort},
-      {"magic", bad_magic, DecodeStatus::kBadMagic},
-      {"version", bad_version, DecodeStatus::kBadVersion},
-      {"count 0", header(0), DecodeStatus::kBadCount},
-      {"count 17", concat(header(17), good), DecodeStatus::kBadCount},
-      {"one byte short", without_last(two_frames_with_second(good)), DecodeStatus::kBadLength},
-      {"one byte long", concat(two_frames_with_second(good), {0}), DecodeStatus::kBadLength},
-      {"count 2, one frame", concat(header(2), good), DecodeStatus::kBadLength},
+      {"empty", {}, DatagramStatus::kTooShort},
+      {"9 bytes", without_last(header(1)), DatagramStatus::kTooShort},
+      {"magic", bad_magic, DatagramStatus::kBadMagic},
+      {"version", bad_version, DatagramStatus::kBadVersion},
+      {"count 0", header(0), DatagramStatus::kBadCount},
+      {"count 17", concat(header(17), good), DatagramStatus::kBadCount},
+      {"one byte short", without_last(two_frames_with_second(good)), DatagramStatus::kBadLength},
+      {"one byte long", concat(two_frames_with_second(good), {0}), DatagramStatus::kBadLength},
+      {"count 2, one frame", concat(header(2), good), DatagramStatus::kBadLength},
       {"dlc 9", two_frames_with_second({0x82, 0x01, 0, 0, 9, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}),
-       DecodeStatus::kBadDlc},
+       DatagramStatus::kBadDlc},
       {"dlc 255", two_frames_with_second({0x82, 0x01, 0, 0, 255, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}),
-       DecodeStatus::kBadDlc},
+       DatagramStatus::kBadDlc},
       {"ext flag 2", two_frames_with_second({0x82, 0x01, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 2, 0}),
-       DecodeStatus::kBadFlag},
+       DatagramStatus::kBadFlag},
       {"rtr flag 0x80",
        two_frames_with_second({0x82, 0x01, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0x80}),
-       DecodeStatus::kBadFlag},
+       DatagramStatus::kBadFlag},
       {"standard id 0x800",
        two_frames_with_second({0x00, 0x08, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}),
-       DecodeStatus::kBadId},
+       DatagramStatus::kBadId},
       {"extended id 0x20000000",
        two_frames_with_second({0x00, 0x00, 0x00, 0x20, 1, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0}),
-       DecodeStatus::kBadId},
+       DatagramStatus::kBadId},
       {"socketcan flag bits in id",
        two_frames_with_second({0x81, 0x01, 0x00, 0x80, 1, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0}),
-       DecodeStatus::kBadId},
+       DatagramStatus::kBadId},
   };
   for (const MalformedCase& c : cases) {
     CanFrame untouched;
@@ -234,13 +234,13 @@ TEST(CanEthCodec, RejectsOutputBufferShorterThanTheCount) {
 
   const DecodeResult result = decode_datagram(bytes, frames);
 
-  EXPECT_EQ(result.status, DecodeStatus::kOutputTooSmall);
+  EXPECT_EQ(result.status, DatagramStatus::kOutputTooSmall);
   EXPECT_EQ(result.count, 0U);
 }
 
 TEST(CanEthCodec, EveryReasonHasAText) {
   for (std::size_t s = 0; s < testing::kDecodeStatusCount; ++s) {
-    EXPECT_NE(to_string(static_cast<DecodeStatus>(s)), "unknown") << s;
+    EXPECT_NE(to_string(static_cast<DatagramStatus>(s)), "unknown") << s;
   }
 }
 
@@ -257,10 +257,10 @@ TEST(CanEthCodec, SeededRandomDatagramsAreAllCountedAndNeverPartiallyTrusted) {
   }
   EXPECT_EQ(counted, kInputs);
   // Every rejection reason the generator can provoke was seen, and so were valid datagrams.
-  for (const DecodeStatus status :
-       {DecodeStatus::kOk, DecodeStatus::kTooShort, DecodeStatus::kBadMagic,
-        DecodeStatus::kBadVersion, DecodeStatus::kBadCount, DecodeStatus::kBadLength,
-        DecodeStatus::kBadDlc, DecodeStatus::kBadFlag, DecodeStatus::kBadId}) {
+  for (const DatagramStatus status :
+       {DatagramStatus::kOk, DatagramStatus::kTooShort, DatagramStatus::kBadMagic,
+        DatagramStatus::kBadVersion, DatagramStatus::kBadCount, DatagramStatus::kBadLength,
+        DatagramStatus::kBadDlc, DatagramStatus::kBadFlag, DatagramStatus::kBadId}) {
     EXPECT_GT(tally.by_status[static_cast<std::size_t>(status)], 100U) << to_string(status);
   }
 }

@@ -19,9 +19,10 @@ int main(int argc, char** argv) {
               static_cast<unsigned long long>(tally.inputs), static_cast<unsigned long long>(seed),
               elapsed.count(), static_cast<unsigned long long>(tally.frames));
   for (std::size_t s = 0; s < tally.by_status.size(); ++s) {
-    std::printf("  %-40s %llu\n",
-                std::string(mrac::can::to_string(static_cast<mrac::can::DecodeStatus>(s))).c_str(),
-                static_cast<unsigned long long>(tally.by_status[s]));
+    std::printf(
+        "  %-40s %llu\n",
+        std::string(mrac::can::to_string(static_cast<mrac::can::DatagramStatus>(s))).c_str(),
+        static_cast<unsigned long long>(tally.by_status[s]));
   }
   if (tally.broken_promises != 0) {
     std::printf("BROKEN PROMISES: %llu, first: %s\n",

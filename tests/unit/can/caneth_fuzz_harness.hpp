@@ -36,7 +36,7 @@ inline void check_datagram(std::span<const std::uint8_t> input, FuzzTally& tally
   ++tally.inputs;
   ++tally.by_status.at(static_cast<std::size_t>(result.status));
   std::string broken;
-  if (result.status != DecodeStatus::kOk) {
+  if (result.status != DatagramStatus::kOk) {
     const bool untouched = std::all_of(frames.begin(), frames.end(), [](const CanFrame& frame) {
       return frame.id == 0xDEAD && frame.dlc == 0xEE;
     });

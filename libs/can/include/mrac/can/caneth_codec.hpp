@@ -37,7 +37,7 @@ constexpr std::size_t caneth_datagram_bytes(std::size_t frame_count) {
 }
 
 /// Why a datagram was rejected. Any reason rejects the whole datagram.
-enum class DecodeStatus : std::uint8_t {
+enum class DatagramStatus : std::uint8_t {
   kOk,
   kTooShort,        ///< shorter than the 10-byte header
   kBadMagic,        ///< does not start with "ISO11898"
@@ -50,10 +50,10 @@ enum class DecodeStatus : std::uint8_t {
   kOutputTooSmall,  ///< the caller's frame buffer is shorter than the frame count
 };
 
-std::string_view to_string(DecodeStatus status) noexcept;
+std::string_view to_string(DatagramStatus status) noexcept;
 
 struct DecodeResult {
-  DecodeStatus status = DecodeStatus::kOk;
+  DatagramStatus status = DatagramStatus::kOk;
   std::size_t count = 0;  ///< frames written to `out`; 0 unless status is kOk
 };
 
