@@ -35,17 +35,11 @@ mrac_add_executable(cyclone_peer OUTPUT mrac-cyclone-peer SOURCES cyclone_peer.c
   DEPS mrac_cyclone_types)
 mrac_add_test(interop_test SOURCES interop_test.cpp DEPS mrac_system_test_support
   LABELS integration interop TIMEOUT 200 RUN_SERIAL)
-if(TARGET interop_test)
-  add_dependencies(interop_test cyclone_peer mrac_supervisor mrac_ros2_bridge)
-endif()
+add_dependencies(interop_test cyclone_peer mrac_supervisor mrac_ros2_bridge)
 mrac_add_test(wireshark_test SOURCES wireshark_test.cpp DEPS mrac_system_test_support
   LABELS integration interop TIMEOUT 150 RUN_SERIAL)
 mrac_add_test(statistics_test SOURCES statistics_test.cpp DEPS mrac_test_support mrac_service_dds
   LABELS integration interop TIMEOUT 60)
-if(TARGET statistics_test)
-  add_dependencies(statistics_test mrac_supervisor)
-endif()
-if(TARGET mrac_ros2_bridge_core)
-  mrac_add_test(ros2_bridge_test SOURCES ros2_bridge_test.cpp DEPS mrac_ros2_bridge_core
-    LABELS unit interop)
-endif()
+add_dependencies(statistics_test mrac_supervisor)
+mrac_add_test(ros2_bridge_test SOURCES ros2_bridge_test.cpp DEPS mrac_ros2_bridge_core
+  LABELS unit interop)
