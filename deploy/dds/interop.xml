@@ -2,7 +2,7 @@
 <!--
   mrac-arm profile for a system that other DDS implementations join (Cyclone DDS, a ROS 2 rmw,
   ddsperf): loopback only, like loopback.xml, but samples go over UDPv4 127.0.0.1 instead of
-  shared memory, so a foreign participant reaches every reader it matches (issue 16).
+  shared memory, so a foreign participant reaches every reader it matches (docs/topics.md).
   Select it for a whole system with the launch variable:
       build/bin/mrac-launch deploy/launch/sim.yaml --set dds_profile=deploy/dds/interop.xml
   and give each tool started by hand the same profile (--dds-profile deploy/dds/interop.xml).

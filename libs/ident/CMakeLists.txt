@@ -1,4 +1,4 @@
-# Joint identification for commissioning (issue 13): the bounded excitation generator and the
+# Joint identification for commissioning (docs/commissioning.md): the bounded excitation generator and the
 # least-squares estimator of each joint's model. Pure: Eigen and mrac_common only, no I/O, no
 # clock (time comes in as an argument), no allocation in the per-cycle calls.
 mrac_add_library(ident

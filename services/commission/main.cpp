@@ -1,7 +1,7 @@
 // mrac-commission: identifies each joint's model (K, a, g_s, gravity offset, Coulomb friction,
 // dead time, each with a standard error) within a voltage budget, a position window and a
 // velocity limit, and writes a control YAML whose nominal models are the identified ones
-// (issue 13, docs/commissioning.md).
+// (docs/commissioning.md).
 //   mrac-commission --in-process [--robot R]                   the simulated arm, in process
 //   mrac-commission [--joints 1,2,3,4]                          live, over DDS, in place of the
 //                                                               mrac-joint controllers

@@ -19,7 +19,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr double kDivergedDeg = 10.0;  // |e| above this at any time: diverged (issue 13)
+constexpr double kDivergedDeg = 10.0;  // |e| above this at any time: diverged (docs/experiment.md)
 
 struct Job {
   AdaptationVariant variant;

@@ -1,5 +1,5 @@
 #pragma once
-// The adaptation scenarios of issue 13, item 2 (docs/experiment.md, "Robust adaptation"):
+// The adaptation scenarios (docs/experiment.md, "Robust adaptation"):
 //   adapt_start    mrac_dr from initial gains ×0.3, ×3 and zero, each modification on and off:
 //                  RMS over 30-40 s against the run started from the nominal gains;
 //   adapt_noise    σ = 0.1° position noise on every joint for 600 s: gains within bounds,

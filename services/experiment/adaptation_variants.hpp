@@ -1,5 +1,5 @@
 #pragma once
-// mrac_dr's robust modifications (issue 13), switched on one at a time or together, and the
+// mrac_dr's robust modifications (docs/experiment.md), switched on one at a time or together, and the
 // measures the adaptation scenarios take of a run.
 #include <array>
 #include <optional>

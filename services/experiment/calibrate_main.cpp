@@ -1,4 +1,4 @@
-// mrac-calibrate: the simulated arm against the paper's lab arm (issue 12, docs/arm.md). With
+// mrac-calibrate: the simulated arm against the paper's lab arm (docs/arm.md). With
 // Table 1's gains it measures, per joint, the Table 1 PID's RMS error at both speeds (Tables 2
 // and 3), the Ziegler-Nichols ultimate gain and period that Table 1's PID implies
 // (Ku = Kp/0.6, Tu = 8 Kd/Kp) and the linearised K at the initial pose against 1/M of the TDE
@@ -267,7 +267,7 @@ sim::ArmModel fit(const sim::ArmModel& base, const JointLawParams& laws, int rou
 }
 
 int run_calibrate(int argc, char** argv) {
-  CLI::App app{"mrac-calibrate: the simulated arm against the paper's lab arm (issue 12)"};
+  CLI::App app{"mrac-calibrate: the simulated arm against the paper's lab arm (docs/arm.md)"};
   std::string robot = "deploy/robots/arm4.yaml";
   std::string control = "deploy/control/paper.yaml";
   std::string root;

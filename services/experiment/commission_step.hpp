@@ -1,5 +1,5 @@
 #pragma once
-// mrac-experiment --commission (issue 13): the arm is commissioned in process before the runs,
+// mrac-experiment --commission (docs/commissioning.md): the arm is commissioned in process before the runs,
 // and mrac_dr (and the paper's MRAC, for its initial gains) use the commissioned nominal
 // models instead of the control YAML's.
 #include <cstdio>

@@ -1,7 +1,7 @@
-// mrac-experiment: the paper's experiment in one process (issue 3, docs/experiment.md). Every
+// mrac-experiment: the paper's experiment in one process (docs/experiment.md). Every
 // law on the simulated arm, RMS beside the paper's Tables 2 and 3, a CSV per run, figures.
 // `pid_zn` is the PID with classic Ziegler-Nichols gains from the ultimate-gain experiment run
-// first on the same plant (issue 12).
+// first on the same plant (docs/arm.md).
 //   mrac-experiment [--scenario paper|payload|rate1k] [--out DIR] [--json FILE] [--laws a,b]
 //                   [--robot deploy/robots/arm4.yaml] [--control deploy/control/paper.yaml]
 //                   [--root R] [--no-figures] [--commission]
@@ -241,7 +241,7 @@ std::optional<int> load_inputs(const Options& options, Inputs& inputs) {
   return std::nullopt;
 }
 
-/// The issue 13 scenarios (adapt_*, montecarlo), which have their own runs and output.
+/// The adaptation and Monte-Carlo scenarios (adapt_*, montecarlo), which have their own runs and output.
 int run_issue13_scenario(const Options& options) {
   Inputs in;
   if (const auto code = load_inputs(options, in)) {

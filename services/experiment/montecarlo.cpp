@@ -28,7 +28,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr double kDivergedDeg = 10.0;  // |e| above this at any time (issue 13)
+constexpr double kDivergedDeg = 10.0;  // |e| above this at any time (docs/experiment.md)
 /// mrac_dr in the Monte-Carlo: paper.yaml as committed, with the observer back-off. The robust
 /// variant diverged after the payload step (its e-modification leaks the gains back to the
 /// unloaded prior; docs/experiment.md, adapt_payload).
@@ -36,7 +36,7 @@ constexpr AdaptationVariant kMracDrVariant = AdaptationVariant::kConfigured;
 /// Confidence box width when the control YAML leaves it off: a commissioned model has one.
 constexpr double kDefaultConfidenceSigmas = 4.0;
 
-/// The nominal model mrac_dr and mrac start from: the arm commissioned in process (issue 13,
+/// The nominal model mrac_dr and mrac start from: the arm commissioned in process (docs/experiment.md,
 /// item 1, branch ident), or the control YAML's datasheet estimate when commissioning fails.
 /// The seam where the model source is chosen.
 JointLawParams nominal_laws(const sim::ArmModel& arm, const JointLawParams& base,

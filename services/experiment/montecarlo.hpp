@@ -1,5 +1,5 @@
 #pragma once
-// mrac-experiment --scenario montecarlo --plants N --seed S (issue 13, items 3 and 4): random
+// mrac-experiment --scenario montecarlo --plants N --seed S (docs/experiment.md): random
 // arms around the calibrated arm; on each, at both speeds, mrac_dr from the arm's commissioned
 // model, pid_zn tuned on that arm, tde_ntsm and mrac with Table 1's gains. Prints the per
 // law/speed/joint median, p90 and max RMS and the diverged count, checks the targets, writes

@@ -57,7 +57,7 @@ Stats stats(const std::vector<PlantResult>& plants, std::size_t law, std::size_t
 
 }  // namespace
 
-/// {law: {speed: {"median_deg", "p90_deg", "max_deg", "diverged", "runs"}}} (issue 13).
+/// {law: {speed: {"median_deg", "p90_deg", "max_deg", "diverged", "runs"}}} (docs/experiment.md).
 std::string summary_json(const std::vector<PlantResult>& plants, bool feasible_only) {
   std::string json = "{";
   for (std::size_t l = 0; l < kLawCount; ++l) {
@@ -215,7 +215,7 @@ void print_report(const std::vector<PlantResult>& plants, bool feasible_only) {
   const std::size_t dr = law_index("mrac_dr");
   const std::size_t zn = law_index("pid_zn");
   const std::size_t tde = law_index("tde_ntsm");
-  std::printf("\nTargets (issue 13, item 4)%s:\n", feasible_only ? ", feasible arms" : "");
+  std::printf("\nTargets (docs/experiment.md)%s:\n", feasible_only ? ", feasible arms" : "");
   int dr_diverged = 0;
   for (std::size_t s = 0; s < kSpeedCount; ++s) {
     dr_diverged += table[dr][s].diverged;

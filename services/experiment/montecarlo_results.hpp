@@ -50,7 +50,7 @@ struct PlantResult {
   std::array<std::array<LawRun, kSpeedCount>, kLawCount> runs{};
 };
 
-/// {law: {speed: {"median_deg", "p90_deg", "max_deg", "diverged", "runs"}}} (issue 13), over
+/// {law: {speed: {"median_deg", "p90_deg", "max_deg", "diverged", "runs"}}} (docs/experiment.md), over
 /// every arm or only over those that can hold their own gravity.
 std::string summary_json(const std::vector<PlantResult>& plants, bool feasible_only);
 /// One entry of "plants_detail".

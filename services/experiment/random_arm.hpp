@@ -1,5 +1,5 @@
 #pragma once
-// The random arms of the Monte-Carlo (issue 13, item 3), drawn around the calibrated arm.
+// The random arms of the Monte-Carlo (docs/experiment.md), drawn around the calibrated arm.
 #include <cstdint>
 #include <string>
 

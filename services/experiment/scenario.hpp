@@ -1,5 +1,5 @@
 #pragma once
-// The experiment's scenarios (issue 3) and the variants it also runs.
+// The experiment's scenarios (docs/experiment.md) and the variants it also runs.
 #include <array>
 #include <optional>
 #include <string>

@@ -1,4 +1,4 @@
-// mrac-zn-tune: Ziegler–Nichols' closed-loop method on the simulated arm (issue 3). For each
+// mrac-zn-tune: Ziegler–Nichols' closed-loop method on the simulated arm (docs/experiment.md). For each
 // joint it finds the ultimate gain Ku and period Tu of a proportional loop, then prints the
 // PID gains Kp = 0.6·Ku, Ti = Tu/2, Td = Tu/8 beside the paper's Table 1.
 #include <cstdio>

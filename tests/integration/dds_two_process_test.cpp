@@ -158,7 +158,7 @@ TEST(DdsTwoProcess, AUdpLocatorListSendsEverySampleOverUdpOnlyOnce) {
       << "an RTPS message went over shared memory: " << read_file(shm_log).substr(0, 2000);
 }
 
-// Issue 16: a writer whose samples cannot reach a reader must not match it. A writer on
+// A writer whose samples cannot reach a reader must not match it. A writer on
 // deploy/dds/interop.xml (samples over UDP only) cannot reach a reader on the default profile
 // (SHM locators only), so they never match: the reader is in the "mrac.shm" partitions
 // (libs/dds/src/user_data_locator.hpp). The other way round they match and every sample

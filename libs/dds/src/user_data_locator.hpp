@@ -34,7 +34,7 @@ Result<UserDataTransport> user_data_transport(
 /// Partitions of a reader / writer in `partition` ("" = the default one), as announced.
 /// Under kShm our readers announce shared-memory locators only, which no participant but a
 /// Fast DDS one on this host can use: a foreign writer (Cyclone DDS, or a Fast DDS peer with
-/// user data on UDP) would match them, look healthy and lose every sample (issue 16). So under
+/// user data on UDP) would match them, look healthy and lose every sample (docs/topics.md). So under
 /// kShm a reader is only in the namespace kShmPartition ("mrac.shm", "mrac.shm.joint2") and no
 /// foreign writer matches it; a writer is in the plain partitions as well, so foreign readers
 /// still get our samples (our writers reach their UDP locators). Under kAll: unchanged.

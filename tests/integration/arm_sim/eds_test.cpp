@@ -1,5 +1,5 @@
 // deploy/canopen/drive<N>.eds (CiA 306) against the simulated drive of joint N, configured from
-// deploy/robots/arm4.yaml as mrac-arm-sim does (issue 16, item 4): every EDS entry the drive
+// deploy/robots/arm4.yaml as mrac-arm-sim does (docs/can-protocol.md): every EDS entry the drive
 // serves has the EDS size, access and power-up value; an entry it does not serve over SDO is
 // one its PDO mapping carries, with the mapped size; every object the drive answers is in the
 // EDS.

@@ -24,7 +24,7 @@ TEST(MonteCarlo, FourPlantsGiveTheIssuesJsonWithFiniteStatistics) {
       run({"/usr/bin/python3", MRAC_CHECKER, json, "4", "7"}, 30s, dir + "/check.log");
 
   ASSERT_EQ(result.exit_code, 0) << result.output;
-  EXPECT_NE(result.output.find("Targets (issue 13, item 4):"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("Targets (docs/experiment.md):"), std::string::npos) << result.output;
   EXPECT_NE(result.output.find("diverged mrac_dr runs:"), std::string::npos);
   EXPECT_EQ(check.exit_code, 0) << check.output;
 }

@@ -1,4 +1,4 @@
-# A Cyclone DDS peer of the running system (issue 16), ctest label `interop`. Its types come
+# A Cyclone DDS peer of the running system (docs/topics.md), ctest label `interop`. Its types come
 # from the same idl/ files as ours, by Cyclone's idlc at build time: no type is written twice.
 # -t: no type information in the descriptors, as fastddsgen runs without -typeobject.
 find_package(CycloneDDS CONFIG QUIET)

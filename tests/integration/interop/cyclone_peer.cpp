@@ -1,5 +1,5 @@
 // mrac-cyclone-peer: a Cyclone DDS participant (types from idl/ by Cyclone's idlc) that joins a
-// running mrac-arm system as a foreign DDS implementation would (issue 16). Each command prints
+// running mrac-arm system as a foreign DDS implementation would (docs/topics.md). Each command prints
 // what it saw, one `key: value` line per finding, and exits 0 only when its checks passed:
 //   observe --seconds S --rate-hz R   read every loop/status/state topic, check the values
 //   move --goal-rad a,b,c,d           write a point-to-point MotionRequest, wait for it done

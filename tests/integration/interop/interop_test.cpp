@@ -1,5 +1,5 @@
 // A Cyclone DDS peer (mrac-cyclone-peer, types by Cyclone's idlc from idl/) joins the system
-// as a foreign DDS implementation would (issue 16). Loopback only: the peer's settings are
+// as a foreign DDS implementation would (docs/topics.md). Loopback only: the peer's settings are
 // deploy/dds/cyclonedds-loopback.xml (127.0.0.1, no multicast, unicast peer 127.0.0.1).
 #include <gtest/gtest.h>
 

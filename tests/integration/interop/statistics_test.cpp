@@ -1,4 +1,4 @@
-// Fast DDS statistics (issue 16, item 2): with FASTDDS_STATISTICS set (what `mrac-launch
+// Fast DDS statistics (docs/operations.md): with FASTDDS_STATISTICS set (what `mrac-launch
 // --statistics` does for every child), a participant of ours publishes the statistics topics,
 // and a Fast DDS statistics reader (as Fast DDS Monitor has) gets values for it. Only the
 // discovery packet counts are checked: DATA_COUNT_TOPIC gave no sample in 15 s here (samples

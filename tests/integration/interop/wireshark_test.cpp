@@ -1,4 +1,4 @@
-// Wireshark sees the system (issue 16, item 4): a tshark capture of lo during a short run, then
+// Wireshark sees the system (docs/operations.md): a tshark capture of lo during a short run, then
 // the RTPS dissector shows our topic and type names in discovery and the CAN-ETH datagrams
 // decode as CANopen (SYNC, PDOs, heartbeats). The command lines are docs/operations.md's.
 #include <gtest/gtest.h>

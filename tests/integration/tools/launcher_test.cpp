@@ -317,7 +317,7 @@ TEST(Launcher, DryRunShowsTheShippedSystemWithOverrides) {
       << "every DDS process but the arm simulator: " << result.output;
 }
 
-// Issue 16: the launch keys dds_profile (one profile for the whole system) and bus_log.
+// The launch keys dds_profile (one profile for the whole system) and bus_log.
 TEST(Launcher, DryRunShowsTheDdsProfileAndBusLogKeys) {
   const std::string dir = fresh_dir("tools_launch_dry_run_keys");
   const auto result = mrac::test::run(

@@ -1,5 +1,5 @@
 #pragma once
-/// Projection bounds from the nominal model's confidence (issue 13): the box of the ideal gains
+/// Projection bounds from the nominal model's confidence (docs/mrac_dr.md): the box of the ideal gains
 /// of every plant that commissioning's standard errors leave plausible, instead of a hand-set box.
 #include "mrac/control/adaptive_gains.hpp"
 #include "mrac/control/reference_model.hpp"
