@@ -2,6 +2,7 @@
 # joint controllers and the planner, each a direct child of mrac-launch.
 #   build/bin/mrac-launch deploy/launch/sim.yaml [--law pid] [--trajectory sine:T=10]
 #       [--duration-s 40] [--lockstep] [--rate 100] [--domain 0] [--out out/run]
+# `standby: true` on a joint also starts its hot standby "<name>-backup" (docs/operations.md).
 # Schema and semantics: docs/operations.md. Relative paths in arguments (robot, control)
 # resolve against --root, which every service gets.
 defaults:
@@ -36,7 +37,7 @@ processes:
     exec: mrac-supervisor
     args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
            --robot, "${robot}", --rate, "${rate_hz}",
-           --following-error-deg, "${following_error_deg}"]
+           --following-error-deg, "${following_error_deg}", "${standby_flag}"]
     priority: 50
 
   - name: arm_sim
@@ -52,7 +53,7 @@ processes:
     args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
            --robot, "${robot}", --rate, "${rate_hz}", "${lockstep_flag}",
            --bus, "caneth:${can_port_gw}@127.0.0.1:${can_port_sim}",
-           --stats-json, "${out}/gateway_stats.json"]
+           --stats-json, "${out}/gateway_stats.json", "${standby_flag}"]
     cpu: [0]
     priority: 60
 

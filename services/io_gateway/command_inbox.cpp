@@ -3,7 +3,7 @@
 namespace mrac::gateway {
 
 CommandVerdict CommandInbox::offer(std::uint32_t joint_id, std::uint64_t seq, double voltage_v,
-                                   std::uint64_t writer_id, bool from_controller,
+                                   std::uint64_t writer_id, CommandSource source,
                                    std::int64_t now_ns) noexcept {
   if (joint_id < 1 || joint_id > kJoints) {
     count(slots_[0], CommandVerdict::kBadJoint);
@@ -14,7 +14,7 @@ CommandVerdict CommandInbox::offer(std::uint32_t joint_id, std::uint64_t seq, do
     count(slot, v);
     return v;
   };
-  if (!from_controller) {
+  if (source == CommandSource::kForeign) {
     return reject(CommandVerdict::kForeign);
   }
   if (!std::isfinite(voltage_v)) {
@@ -28,11 +28,21 @@ CommandVerdict CommandInbox::offer(std::uint32_t joint_id, std::uint64_t seq, do
     const bool owner_gone =
         owner == 0 ||
         now_ns - slot.owner_seen_ns.load(std::memory_order_relaxed) > owner_timeout_ns_;
-    if (!owner_gone) {
+    const auto owner_source =
+        static_cast<CommandSource>(slot.owner_source.load(std::memory_order_relaxed));
+    // DDS hands an instance between the primary and the backup (EXCLUSIVE ownership): the
+    // owner's role changed, so this is the standby taking over (or the primary back).
+    const bool role_switch = owner != 0 && owner_source != source;
+    if (!owner_gone && !role_switch) {
       slot.second_owner.store(true, std::memory_order_release);
       return reject(CommandVerdict::kNotOwner);
     }
+    if (role_switch) {
+      slot.switches.fetch_add(1, std::memory_order_relaxed);
+      slot.last_switch_ns.store(now_ns, std::memory_order_relaxed);
+    }
     slot.owner.store(writer_id, std::memory_order_relaxed);
+    slot.owner_source.store(static_cast<std::uint8_t>(source), std::memory_order_relaxed);
   }
   slot.owner_seen_ns.store(now_ns, std::memory_order_relaxed);
   const std::uint64_t current = current_seq_.load(std::memory_order_acquire);
@@ -67,6 +77,17 @@ bool CommandInbox::complete(std::uint64_t seq) const noexcept {
     }
   }
   return true;
+}
+
+OwnerReport CommandInbox::owner_report(int joint_index) const noexcept {
+  const Slot& slot = slots_[static_cast<std::size_t>(joint_index)];
+  OwnerReport report;
+  report.active = slot.owner.load(std::memory_order_relaxed) == 0
+                      ? 0
+                      : slot.owner_source.load(std::memory_order_relaxed);
+  report.switches = slot.switches.load(std::memory_order_relaxed);
+  report.last_switch_ns = slot.last_switch_ns.load(std::memory_order_relaxed);
+  return report;
 }
 
 InboxCounters CommandInbox::counters(int joint_index) const noexcept {

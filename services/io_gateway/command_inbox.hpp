@@ -4,7 +4,10 @@
 /// joint's controller participant ("mrac-joint-N") may command joint N: any other writer is
 /// rejected and counted, never a fault. The first controller writer owns the joint; a second
 /// one while the owner is alive is a fault (second_controller()); a silent owner may be
-/// replaced (a restarted controller).
+/// replaced (a restarted controller). A joint with a standby controller ("mrac-joint-N-backup")
+/// has two roles: JointCommand's EXCLUSIVE ownership lets DDS deliver only the strongest alive
+/// writer, and a change of owner between the primary and the backup is a switch (counted and
+/// reported), never a fault; two writers of one role still are.
 #include <array>
 #include <atomic>
 #include <cmath>
@@ -26,6 +29,20 @@ enum class CommandVerdict : std::uint8_t {
   kForeign,  ///< not from the joint's controller participant
 };
 
+/// Which controller of a joint a JointCommand came from.
+enum class CommandSource : std::uint8_t {
+  kForeign,  ///< neither the joint's controller nor its configured backup
+  kPrimary,  ///< participant "mrac-joint-N"
+  kBackup,   ///< participant "mrac-joint-N-backup" (standby)
+};
+
+/// The joint's active command writer, as reported in GatewayStatus (DriveStatus).
+struct OwnerReport {
+  std::uint8_t active = 0;  ///< 0 none yet, 1 primary, 2 backup
+  std::uint64_t switches = 0;  ///< changes between primary and backup
+  std::int64_t last_switch_ns = 0;  ///< monotonic time of the last switch, 0 = never
+};
+
 struct InboxCounters {
   std::uint64_t accepted = 0, bad_joint = 0, non_finite = 0, out_of_range = 0, not_owner = 0,
                 stale = 0, future = 0, foreign = 0;
@@ -43,7 +60,13 @@ class CommandInbox {
   /// Listener thread. `from_controller`: the writer's participant is joint `joint_id`'s
   /// controller. Real-time: no allocation or locks.
   CommandVerdict offer(std::uint32_t joint_id, std::uint64_t seq, double voltage_v,
-                       std::uint64_t writer_id, bool from_controller, std::int64_t now_ns) noexcept;
+                       std::uint64_t writer_id, bool from_controller, std::int64_t now_ns) noexcept {
+    return offer(joint_id, seq, voltage_v, writer_id,
+                 from_controller ? CommandSource::kPrimary : CommandSource::kForeign, now_ns);
+  }
+  /// Listener thread, with the writer's role. Real-time: no allocation or locks.
+  CommandVerdict offer(std::uint32_t joint_id, std::uint64_t seq, double voltage_v,
+                       std::uint64_t writer_id, CommandSource source, std::int64_t now_ns) noexcept;
 
   /// The command of `joint_index` for `seq`, in mV, if it arrived. Cycle thread.
   bool take(int joint_index, std::uint64_t seq, std::int16_t& voltage_mv) const noexcept;
@@ -58,6 +81,8 @@ class CommandInbox {
     return slots_[static_cast<std::size_t>(joint_index)].second_owner.exchange(
         false, std::memory_order_acq_rel);
   }
+  /// The joint's active writer and its switches. Any thread.
+  OwnerReport owner_report(int joint_index) const noexcept;
   /// An owner silent this long may be replaced by a new writer (a restarted controller).
   void set_owner_timeout_ns(std::int64_t ns) noexcept { owner_timeout_ns_ = ns; }
 
@@ -67,6 +92,9 @@ class CommandInbox {
     std::atomic<std::uint64_t> owner{0};
     std::atomic<std::int64_t> owner_seen_ns{0};
     std::atomic<bool> second_owner{false};
+    std::atomic<std::uint8_t> owner_source{0};  // CommandSource of `owner`
+    std::atomic<std::uint64_t> switches{0};
+    std::atomic<std::int64_t> last_switch_ns{0};
     std::array<std::atomic<std::uint64_t>, 8> counts{};
   };
   void count(Slot& slot, CommandVerdict verdict) noexcept {

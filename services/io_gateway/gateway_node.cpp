@@ -68,15 +68,25 @@ Result<void> GatewayNode::configure() {
 
   for (std::size_t i = 0; i < controller_peers_.size(); ++i) {
     controller_peers_[i] = &participant_.watch_name(config_.controller_names[i]);
+    if (config_.standby[i]) {
+      backup_peers_[i] = &participant_.watch_name(config_.controller_names[i] + "-backup");
+    }
   }
   supervisor_peers_ = &participant_.watch_name(config_.supervisor_name);
 
   dds::SubscriberCallbacks<msg::JointCommand> on_command;
   on_command.on_sample = [this](const msg::JointCommand& c, const dds::SampleMeta& meta) {
     const std::uint32_t j = c.joint_id();
-    const bool from_controller =
-        j >= 1 && j <= kDriveCount && controller_peers_[j - 1]->contains(meta.writer_participant);
-    inbox_.offer(j, c.seq(), c.voltage_v(), meta.writer_id, from_controller, monotonic_ns());
+    CommandSource source = CommandSource::kForeign;
+    if (j >= 1 && j <= kDriveCount) {
+      const dds::NamedPeers* backup = backup_peers_[j - 1];
+      if (controller_peers_[j - 1]->contains(meta.writer_participant)) {
+        source = CommandSource::kPrimary;
+      } else if (backup != nullptr && backup->contains(meta.writer_participant)) {
+        source = CommandSource::kBackup;
+      }
+    }
+    inbox_.offer(j, c.seq(), c.voltage_v(), meta.writer_id, source, monotonic_ns());
     // Fast DDS calls one reader's listener from one thread at a time.
     command_transit_.add(realtime_ns() - c.stamp_ns());
   };
@@ -323,6 +333,11 @@ void GatewayNode::publish_status(std::uint64_t seq) noexcept {
     d.rejected_commands(c.bad_joint + c.non_finite + c.out_of_range + c.not_owner + c.future +
                         c.foreign);
     d.foreign_commands(c.foreign);
+    const OwnerReport owner = inbox_.owner_report(i);
+    d.active_controller(owner.active);
+    d.controller_switches(owner.switches);
+    d.last_switch_ns(owner.last_switch_ns == 0 ? 0
+                                               : realtime_ns() - (now - owner.last_switch_ns));
   }
   const auto bs = bus_.bus_stats();
   status_.seq(seq);

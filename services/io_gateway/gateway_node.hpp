@@ -42,6 +42,9 @@ struct GatewayConfig {
   /// "mrac-joint-N" and "mrac-supervisor".
   std::array<std::string, kDriveCount> controller_names{};
   std::string supervisor_name;
+  /// Joints with a standby controller: writers of "mrac-joint-N-backup" command joint N too,
+  /// when DDS's EXCLUSIVE ownership delivers them (the primary is not alive).
+  std::array<bool, kDriveCount> standby{};
   /// A reset (SafetyCommand) stamped further than this from the gateway's clock is stale.
   double reset_max_age_s = 5.0;
 };
@@ -105,6 +108,7 @@ class GatewayNode {
   std::atomic<std::int64_t> reset_received_ns_{0};
   const dds::NamedPeers* supervisor_peers_ = nullptr;
   std::array<const dds::NamedPeers*, kDriveCount> controller_peers_{};
+  std::array<const dds::NamedPeers*, kDriveCount> backup_peers_{};  ///< null: no standby
   SafetyGate gate_;
   safety::Reason logged_fault_ = safety::Reason::kNone;
   BusFinding last_finding_;

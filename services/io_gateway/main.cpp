@@ -1,6 +1,8 @@
 // mrac-gateway: the I/O gateway and cycle master (issue 5, docs/can-protocol.md).
 #include <spdlog/spdlog.h>
 
+#include <vector>
+
 #include "bus_master.hpp"
 #include "gateway_node.hpp"
 #include "mrac/can/bus_log.hpp"
@@ -93,8 +95,16 @@ int run(int argc, char** argv) {
   app.add_option("--bus-log", bus_log, "Write a candump -L log of the bus here");
   app.add_option("--bring-up-timeout-s", bring_up_timeout_s)
       ->check(service::finite_range(0.1, 600.0));
+  std::vector<int> standby_joints;
+  app.add_option("--standby", standby_joints,
+                 "Joints with a standby controller (participant mrac-joint-N-backup), e.g. 1,2,3,4")
+      ->delimiter(',')
+      ->check(CLI::Range(1, 4));
   if (const int code = service::parse_cli(app, argc, argv); code >= 0) {
     return code;
+  }
+  for (const int joint : standby_joints) {
+    config.standby[static_cast<std::size_t>(joint - 1)] = true;
   }
   if (const int code = service::init_logging("mrac-gateway", common); code >= 0) {
     return code;

@@ -56,7 +56,8 @@ JointNode::JointNode(dds::Participant& participant, const JointNodeConfig& confi
 Result<void> JointNode::configure() {
   const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 * period_s_));
   const auto loop = dds::loop_qos(period);
-  auto command_pub = dds::Publisher<msg::JointCommand>::create(participant_, loop);
+  auto command_pub = dds::Publisher<msg::JointCommand>::create(
+      participant_, dds::joint_command_qos(period, config_.ownership_strength));
   if (!command_pub) {
     return std::unexpected(command_pub.error());
   }

@@ -24,6 +24,10 @@ struct JointNodeConfig {
   double max_setpoint_velocity_rad_s = 10.0;
   double max_sample_age_s = 0.5;  ///< stale/future stamps are rejected
   double status_rate_hz = 20.0;
+  /// JointCommand ownership strength: dds::kPrimaryStrength, or dds::kBackupStrength for the
+  /// standby controller, which shadows the primary and is applied only when the primary is not
+  /// alive (docs/topics.md).
+  std::uint32_t ownership_strength = dds::kPrimaryStrength;
 };
 
 struct JointNodeCounters {

@@ -34,10 +34,17 @@ int run(int argc, char** argv) {
   app.add_flag("--lockstep", config.lockstep, "Wait for the exact setpoint of every cycle");
   app.add_option("--max-sample-age-s", config.max_sample_age_s, "Reject samples stamped older")
       ->check(service::finite_range(0.001, 60.0));
+  bool backup = false;
+  app.add_flag("--backup", backup,
+               "Run as the joint's standby controller (participant mrac-joint-N-backup, lower "
+               "JointCommand ownership strength): it shadows the primary and takes over when "
+               "the primary dies");
   if (const int code = service::parse_cli(app, argc, argv); code >= 0) {
     return code;
   }
-  const std::string process = service::joint_process_name(config.joint_id);
+  const std::string process = backup ? service::joint_backup_process_name(config.joint_id)
+                                     : service::joint_process_name(config.joint_id);
+  config.ownership_strength = backup ? mrac::dds::kBackupStrength : mrac::dds::kPrimaryStrength;
   if (const int code = service::init_logging(process, common); code >= 0) {
     return code;
   }
@@ -87,8 +94,9 @@ int run(int argc, char** argv) {
     return 1;
   }
   service::apply_and_log_rt_options(rt_options);
-  spdlog::info("joint {} running {} at {} Hz{} on domain {}", config.joint_id, law_name,
-               config.rate_hz, config.lockstep ? " (lock-step)" : "", common.domain_id);
+  spdlog::info("joint {} running {} at {} Hz{}{} on domain {}", config.joint_id, law_name,
+               config.rate_hz, config.lockstep ? " (lock-step)" : "",
+               backup ? " as the standby" : "", common.domain_id);
   return node.run();
 }
 

@@ -142,6 +142,7 @@ void visit_fields(const msg::DriveStatus& s, Visitor& visit) {
   MRAC_FIELD(nmt_state);
   MRAC_FIELD(statusword);
   MRAC_FIELD(last_emcy_code);
+  MRAC_FIELD(active_controller);
   MRAC_FIELD(reserved);
   MRAC_FIELD(heartbeat_age_ns);
   MRAC_FIELD(tpdo_gaps);
@@ -149,6 +150,8 @@ void visit_fields(const msg::DriveStatus& s, Visitor& visit) {
   MRAC_FIELD(substituted_commands);
   MRAC_FIELD(rejected_commands);
   MRAC_FIELD(foreign_commands);
+  MRAC_FIELD(controller_switches);
+  MRAC_FIELD(last_switch_ns);
 }
 
 template <class Visitor>

@@ -2,6 +2,7 @@
 #include <spdlog/spdlog.h>
 
 #include <cmath>
+#include <vector>
 
 #include "mrac/common/units.hpp"
 #include "mrac/config/arm_config.hpp"
@@ -42,6 +43,11 @@ int run(int argc, char** argv) {
   app.add_option("--stop-timeout-s", stop_timeout_s, "STOPPING -> STOPPED at the latest, s")
       ->check(service::finite_range(0.1, 60.0));
   app.add_flag("--no-auto-run", no_auto_run, "Stay READY until a reset command");
+  std::vector<int> standby_joints;
+  app.add_option("--standby", standby_joints,
+                 "Joints with a standby controller (participant mrac-joint-N-backup), e.g. 1,2,3,4")
+      ->delimiter(',')
+      ->check(CLI::Range(1, 4));
   if (const int code = service::parse_cli(app, argc, argv); code >= 0) {
     return code;
   }
@@ -61,6 +67,9 @@ int run(int argc, char** argv) {
   supervisor::NodeConfig config;
   config.rate_hz = rate_hz;
   config.control_rate_hz = rate_hz;
+  for (const int joint : standby_joints) {
+    config.standby[static_cast<std::size_t>(joint - 1)] = true;
+  }
   for (std::size_t i = 0; i < safety::kJointCount; ++i) {
     const auto& j = arm->joints[i];
     config.safety.limits[i] = {rad_from_deg(j.min_position_deg), rad_from_deg(j.max_position_deg),

@@ -45,6 +45,10 @@ Result<void> SupervisorNode::configure() {
   for (int j = 1; j <= safety::kJointCount; ++j) {
     controller_peers_[static_cast<std::size_t>(j - 1)] =
         &participant_.watch_name(service::joint_process_name(j));
+    if (config_.standby[static_cast<std::size_t>(j - 1)]) {
+      backup_peers_[static_cast<std::size_t>(j - 1)] =
+          &participant_.watch_name(service::joint_backup_process_name(j));
+    }
   }
 
   dds::SubscriberCallbacks<msg::JointState> on_state;
@@ -81,8 +85,12 @@ Result<void> SupervisorNode::configure() {
   on_command.on_sample = [this](const msg::JointCommand& c, const dds::SampleMeta& meta) {
     std::lock_guard lock(mutex_);
     const auto j = c.joint_id();
-    if (j < 1 || j > safety::kJointCount ||
-        !controller_peers_[j - 1]->contains(meta.writer_participant)) {
+    const auto from_controller = [&] {
+      const dds::NamedPeers* backup = backup_peers_[j - 1];
+      return controller_peers_[j - 1]->contains(meta.writer_participant) ||
+             (backup != nullptr && backup->contains(meta.writer_participant));
+    };
+    if (j < 1 || j > safety::kJointCount || !from_controller()) {
       ++foreign_samples_;
       return;
     }

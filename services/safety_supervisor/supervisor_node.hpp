@@ -1,6 +1,7 @@
 #pragma once
 /// mrac-supervisor: wires the DDS topics to the pure safety state machine and publishes
 /// SafetyState at >= 20 Hz and on every change.
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <mutex>
@@ -16,6 +17,8 @@ struct NodeConfig {
   double rate_hz = 100.0;          ///< evaluation rate of the timers
   double publish_rate_hz = 50.0;   ///< SafetyState rate (>= 20 Hz)
   double control_rate_hz = 100.0;  ///< the loop topics' rate (for their QoS)
+  /// Joints with a standby controller: "mrac-joint-N-backup" is that joint's controller too.
+  std::array<bool, safety::kJointCount> standby{};
 };
 
 class SupervisorNode {
@@ -43,6 +46,7 @@ class SupervisorNode {
   const dds::NamedPeers* gateway_peers_ = nullptr;
   const dds::NamedPeers* planner_peers_ = nullptr;
   std::array<const dds::NamedPeers*, safety::kJointCount> controller_peers_{};
+  std::array<const dds::NamedPeers*, safety::kJointCount> backup_peers_{};  ///< null: none
   std::uint64_t foreign_samples_ = 0;
   std::int64_t planner_end_ns_ = 0;  ///< monotonic; when the planner announced its end (0: not)
   std::unique_ptr<dds::Publisher<msg::SafetyState>> safety_pub_;

@@ -50,6 +50,23 @@ TopicQos loop_qos(std::chrono::nanoseconds period) {
   return qos;
 }
 
+TopicQos joint_command_qos(std::chrono::nanoseconds period, std::uint32_t ownership_strength) {
+  TopicQos qos = loop_qos(period);
+  qos.liveliness_lease = std::max<std::chrono::nanoseconds>(2 * period, std::chrono::milliseconds(10));
+  qos.ownership_strength = ownership_strength;
+  return qos;
+}
+
+void apply_exclusive_ownership(const TopicQos& qos,
+                               eprosima::fastdds::dds::DataWriterQos& writer) {
+  writer.ownership().kind = eprosima::fastdds::dds::EXCLUSIVE_OWNERSHIP_QOS;
+  writer.ownership_strength().value = qos.ownership_strength;
+}
+
+void apply_exclusive_ownership(eprosima::fastdds::dds::DataReaderQos& reader) {
+  reader.ownership().kind = eprosima::fastdds::dds::EXCLUSIVE_OWNERSHIP_QOS;
+}
+
 void apply(const TopicQos& qos, eprosima::fastdds::dds::DataWriterQos& writer) {
   apply_common(qos, writer);
   if (qos.liveliness_lease.count() > 0) {

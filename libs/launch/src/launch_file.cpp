@@ -138,7 +138,8 @@ Result<ProcessSpec> parse_process(const ConfigNode& node) {
     return std::unexpected(node.error_at("", "must be a mapping with name, exec and args"));
   }
   if (auto ok = node.allow_only({"name", "exec", "args", "cpu", "priority", "restart",
-                                 "max_restarts", "backoff_s", "backoff_max_s", "ends_run"});
+                                 "max_restarts", "backoff_s", "backoff_max_s", "ends_run",
+                                 "standby"});
       !ok) {
     return std::unexpected(ok.error());
   }
@@ -181,12 +182,97 @@ Result<ProcessSpec> parse_process(const ConfigNode& node) {
   if (!ends_run) {
     return std::unexpected(ends_run.error());
   }
+  auto standby = node.boolean_or("standby", false);
+  if (!standby) {
+    return std::unexpected(standby.error());
+  }
+  spec.standby = *standby;
   spec.args = std::move(*args);
   spec.cpus = std::move(*cpus);
   spec.priority = static_cast<int>(*priority);
   spec.restart = *restart;
   spec.ends_run = *ends_run;
   return spec;
+}
+
+bool is_joint_controller(const ProcessSpec& spec) {
+  const auto slash = spec.exec.find_last_of('/');
+  return spec.exec.substr(slash == std::string::npos ? 0 : slash + 1) == "mrac-joint";
+}
+
+/// The value after `--joint` in a joint controller's args, or 0 when absent or not 1-4.
+int joint_of(const ProcessSpec& spec) {
+  const auto it = std::find(spec.args.begin(), spec.args.end(), "--joint");
+  if (it == spec.args.end() || std::next(it) == spec.args.end()) {
+    return 0;
+  }
+  const std::string& value = *std::next(it);
+  return value.size() == 1 && value[0] >= '1' && value[0] <= '4' ? value[0] - '0' : 0;
+}
+
+/// Adds each standby controller's backup process and refuses two controllers of one role for
+/// one joint: their JointCommand writers would have equal ownership strength, and DDS would
+/// pick one of them by GUID (docs/topics.md).
+Result<void> add_standby_controllers(const ConfigNode& root, LaunchFile& file) {
+  std::vector<ProcessSpec> backups;
+  std::set<std::pair<int, bool>> roles;  // (joint, backup)
+  const auto claim = [&](const ProcessSpec& spec, int joint, bool backup) -> Result<void> {
+    if (!roles.insert({joint, backup}).second) {
+      return fail(spec.where + ": joint " + std::to_string(joint) + " already has a " +
+                  (backup ? "backup" : "primary") +
+                  " controller: two JointCommand writers of equal ownership strength (DDS "
+                  "would pick one by GUID); give one of them standby: true instead");
+    }
+    return {};
+  };
+  for (const auto& spec : file.processes) {
+    if (!is_joint_controller(spec)) {
+      if (spec.standby) {
+        return fail(spec.where + ".standby: only a joint controller (mrac-joint) has a standby");
+      }
+      continue;
+    }
+    const int joint = joint_of(spec);
+    if (joint == 0) {
+      if (spec.standby) {
+        return fail(spec.where + ".standby: needs '--joint N' (1-4) in args");
+      }
+      continue;
+    }
+    const bool backup = std::find(spec.args.begin(), spec.args.end(), "--backup") != spec.args.end();
+    if (auto ok = claim(spec, joint, backup); !ok) {
+      return ok;
+    }
+    if (!spec.standby) {
+      continue;
+    }
+    if (backup) {
+      return fail(spec.where + ".standby: the process is already a backup (--backup)");
+    }
+    ProcessSpec copy = spec;
+    copy.name = spec.name + "-backup";
+    copy.args.emplace_back("--backup");
+    copy.standby = false;
+    copy.ends_run = false;
+    copy.where = spec.where + " (its standby)";
+    if (auto ok = claim(copy, joint, true); !ok) {
+      return ok;
+    }
+    backups.push_back(std::move(copy));
+    file.standby_joints.push_back(joint);
+  }
+  for (auto& copy : backups) {
+    const bool taken = std::any_of(file.processes.begin(), file.processes.end(),
+                                   [&](const ProcessSpec& p) { return p.name == copy.name; });
+    if (taken) {
+      return std::unexpected(root.error_at("processes", "'" + copy.name +
+                                                            "' is the name of a standby and "
+                                                            "already used by another process"));
+    }
+    file.processes.push_back(std::move(copy));
+  }
+  std::sort(file.standby_joints.begin(), file.standby_joints.end());
+  return {};
 }
 
 Result<LaunchFile> parse_root(const ConfigNode& root) {
@@ -219,6 +305,9 @@ Result<LaunchFile> parse_root(const ConfigNode& root) {
     }
     file.processes.push_back(std::move(*spec));
   }
+  if (auto ok = add_standby_controllers(root, file); !ok) {
+    return std::unexpected(ok.error());
+  }
   auto deployment = parse_deployment(root, file.processes);
   if (!deployment) {
     return std::unexpected(deployment.error());
@@ -228,6 +317,14 @@ Result<LaunchFile> parse_root(const ConfigNode& root) {
 }
 
 }  // namespace
+
+std::string standby_flag(const std::vector<int>& joints) {
+  std::string flag;
+  for (const int joint : joints) {
+    flag += (flag.empty() ? "--standby=" : ",") + std::to_string(joint);
+  }
+  return flag;
+}
 
 std::optional<double> restart_delay_s(const RestartPolicy& policy, int restarts_done) {
   if (policy.mode == RestartMode::kNever || restarts_done >= policy.max_restarts) {

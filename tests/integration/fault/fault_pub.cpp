@@ -107,7 +107,11 @@ int main(int argc, char** argv) {
   auto joint_loop = loop;
   joint_loop.partition = mdds::joint_partition(joint);
   auto setpoint_pub = mdds::Publisher<msg::JointSetpoint>::create(**participant, joint_loop);
-  auto command_pub = mdds::Publisher<msg::JointCommand>::create(**participant, loop);
+  // JointCommand has EXCLUSIVE ownership: the worst stranger outranks the joint's controller,
+  // or DDS would never deliver its samples at all.
+  auto command_qos = loop;
+  command_qos.ownership_strength = mdds::kPrimaryStrength + 1;
+  auto command_pub = mdds::Publisher<msg::JointCommand>::create(**participant, command_qos);
   auto state_pub = mdds::Publisher<msg::JointState>::create(**participant, joint_loop);
   auto safety_pub = mdds::Publisher<msg::SafetyState>::create(
       **participant, {mdds::QosPreset::kState, {}, {}, {}});

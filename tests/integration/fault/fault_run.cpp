@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <ctime>
@@ -20,7 +21,8 @@ namespace {
 // kill the planner and watch the others react) and with extra arm simulator options.
 std::string launch_file(const FaultRunOptions& options, const std::string& out) {
   const std::string original = std::string(MRAC_SOURCE_DIR) + "/deploy/launch/sim.yaml";
-  if (options.planner_ends_run && options.arm_sim_args.empty() && options.restart.empty()) {
+  if (options.planner_ends_run && options.arm_sim_args.empty() && options.restart.empty() &&
+      options.standby.empty()) {
     return original;
   }
   std::string extra;
@@ -31,7 +33,18 @@ std::string launch_file(const FaultRunOptions& options, const std::string& out) 
   std::ifstream in(original);
   const std::string path = out + "/sim_fault.yaml";
   std::ofstream copy(path);
+  bool in_standby = false;
   for (std::string line; std::getline(in, line);) {
+    if (line.starts_with("  - name: ")) {
+      in_standby = std::find(options.standby.begin(), options.standby.end(), line.substr(10)) !=
+                   options.standby.end();
+    }
+    // A restarted primary would take its joint back from the standby at once, with a cold
+    // state: the standby cases keep the killed primary down.
+    if (in_standby && (line.starts_with("    restart:") || line.starts_with("    max_restarts:") ||
+                       line.starts_with("    backoff_s:"))) {
+      continue;
+    }
     if (!options.planner_ends_run && line.find("ends_run: true") != std::string::npos) {
       continue;
     }
@@ -43,6 +56,11 @@ std::string launch_file(const FaultRunOptions& options, const std::string& out) 
     for (const auto& name : options.restart) {
       if (line == "  - name: " + name) {
         copy << "    restart: on-failure\n    backoff_s: 0.5\n";
+      }
+    }
+    for (const auto& name : options.standby) {
+      if (line == "  - name: " + name) {
+        copy << "    standby: true\n";
       }
     }
   }

@@ -31,6 +31,7 @@ struct FaultRunOptions {
   bool planner_ends_run = true;           ///< false: a dead planner does not end the run
   std::vector<std::string> arm_sim_args;  ///< extra mrac-arm-sim options (fault injection)
   std::vector<std::string> restart;       ///< processes given `restart: on-failure`
+  std::vector<std::string> standby;       ///< joint processes given `standby: true`
   /// The arm these mechanics tests run on: the ideal arm, on which their bounds were set. The
   /// calibrated arm (deploy/robots/arm4.yaml, the default of every tool) is the experiment's;
   /// on it the paper's MRAC moves joint 4 by 8.6 deg during a controller kill (bound 8) and

@@ -43,6 +43,9 @@ class Publisher {
     if (!writer_qos) {
       return std::unexpected(writer_qos.error());
     }
+    if constexpr (TopicTraits<T>::kExclusiveOwnership) {
+      apply_exclusive_ownership(qos, *writer_qos);
+    }
     auto entity = participant.publisher(qos.partition);
     if (!entity) {
       return std::unexpected(entity.error());

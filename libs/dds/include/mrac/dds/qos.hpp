@@ -2,6 +2,7 @@
 /// Named QoS presets. Each preset is a data_writer/data_reader profile pair in the DDS XML
 /// profile (deploy/dds/loopback.xml); code adds the per-rate deadline and liveliness lease.
 #include <chrono>
+#include <cstdint>
 #include <string>
 
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
@@ -33,6 +34,10 @@ struct TopicQos {
   /// partition, still get every sample), and a reader reads this partition only: a joint
   /// controller in "joint2" is not even sent the other joints' samples.
   std::string partition;
+  /// Writers of an EXCLUSIVE-ownership topic (TopicTraits::kExclusiveOwnership): the strength
+  /// that arbitrates between writers of one instance; the highest alive one wins. Ignored
+  /// elsewhere.
+  std::uint32_t ownership_strength = 0;
 };
 
 /// The partition of one joint's loop samples: "joint1" ... "joint4".
@@ -41,6 +46,21 @@ std::string joint_partition(int joint_id);
 /// Loop-topic QoS for a control period: deadline = max(3 periods, 3 ms) (the 2.9 deadline
 /// timer rounds down to whole ms) and a MANUAL_BY_TOPIC lease of max(5 periods, 20 ms).
 TopicQos loop_qos(std::chrono::nanoseconds period);
+
+/// JointCommand QoS for a control period: loop_qos() with a shorter MANUAL_BY_TOPIC lease of
+/// max(2 periods, 10 ms), so that a dead or stopped owner loses its joint's instance within
+/// 2 periods and the standby writer's next command is delivered in the 3rd cycle at the latest,
+/// while one late write of the owner does not yet hand the joint over (docs/topics.md).
+/// `ownership_strength`: kPrimaryStrength or kBackupStrength.
+TopicQos joint_command_qos(std::chrono::nanoseconds period, std::uint32_t ownership_strength);
+
+/// JointCommand ownership strengths of a joint's primary and backup (standby) controller.
+inline constexpr std::uint32_t kPrimaryStrength = 20;
+inline constexpr std::uint32_t kBackupStrength = 10;
+
+/// Sets EXCLUSIVE ownership (and, on a writer, the strength of `qos`).
+void apply_exclusive_ownership(const TopicQos& qos, eprosima::fastdds::dds::DataWriterQos& writer);
+void apply_exclusive_ownership(eprosima::fastdds::dds::DataReaderQos& reader);
 
 /// Applies the deadline and lease of `qos` on top of a profile's QoS.
 void apply(const TopicQos& qos, eprosima::fastdds::dds::DataWriterQos& writer);

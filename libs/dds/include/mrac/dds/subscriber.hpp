@@ -86,6 +86,9 @@ class Subscriber {
     if (!reader_qos) {
       return std::unexpected(reader_qos.error());
     }
+    if constexpr (TopicTraits<T>::kExclusiveOwnership) {
+      apply_exclusive_ownership(*reader_qos);
+    }
     auto entity = participant.subscriber(qos.partition);
     if (!entity) {
       return std::unexpected(entity.error());

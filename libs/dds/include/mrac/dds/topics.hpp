@@ -15,15 +15,21 @@ namespace mrac::dds {
 template <class T>
 struct TopicTraits;
 
-#define MRAC_DDS_TOPIC(Type)                                  \
+/// `kExclusiveOwnership`: every writer and reader of the topic uses EXCLUSIVE ownership (DDS
+/// makes ownership a topic property: a SHARED reader would not match an EXCLUSIVE writer), so a
+/// reader gets each instance (joint_id) from its strongest alive writer only (hot standby,
+/// docs/topics.md).
+#define MRAC_DDS_TOPIC_OWNED(Type, exclusive)                 \
   template <>                                                 \
   struct TopicTraits<mrac::msg::Type> {                       \
     using PubSubType = mrac::msg::Type##PubSubType;           \
     static constexpr const char* kName = #Type;               \
+    static constexpr bool kExclusiveOwnership = exclusive;    \
   }
+#define MRAC_DDS_TOPIC(Type) MRAC_DDS_TOPIC_OWNED(Type, false)
 
 MRAC_DDS_TOPIC(JointState);
-MRAC_DDS_TOPIC(JointCommand);
+MRAC_DDS_TOPIC_OWNED(JointCommand, true);
 MRAC_DDS_TOPIC(JointSetpoint);
 MRAC_DDS_TOPIC(ControllerStatus);
 MRAC_DDS_TOPIC(SafetyState);
@@ -33,5 +39,6 @@ MRAC_DDS_TOPIC(SafetyCommand);
 MRAC_DDS_TOPIC(GatewayStatus);
 
 #undef MRAC_DDS_TOPIC
+#undef MRAC_DDS_TOPIC_OWNED
 
 }  // namespace mrac::dds

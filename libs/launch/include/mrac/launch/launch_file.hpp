@@ -32,6 +32,9 @@ struct ProcessSpec {
   int priority = 0;               ///< SCHED_FIFO priority 1-99; 0: normal scheduling
   RestartPolicy restart;
   bool ends_run = false;  ///< when it exits 0, the run is complete
+  /// `standby: true` on a joint controller (mrac-joint with --joint N): the launcher also
+  /// starts "<name>-backup", the same command with --backup (docs/operations.md, standby).
+  bool standby = false;
   std::string where;      ///< "<file>: processes[i]", for messages
 };
 
@@ -41,11 +44,17 @@ struct LaunchFile {
   std::vector<ProcessSpec> processes;
   /// The hosts and their processes (deployment.hpp); nullopt: every process on this host.
   std::optional<Deployment> deployment;
+  /// Joints (1-4) whose controller has a standby; the launcher passes them to the gateway and
+  /// the supervisor as ${standby_flag} ("--standby=2,3", or "" when none).
+  std::vector<int> standby_joints;
 };
 
+/// "--standby=2,3" for these joints, or "" when there are none.
+std::string standby_flag(const std::vector<int>& joints);
+
 /// Variables the launcher sets itself; a launch file may not define them.
-inline constexpr const char* kReservedVariables[] = {"root",        "bin",  "lockstep_flag",
-                                                     "dds_profile", "host", "host_address"};
+inline constexpr const char* kReservedVariables[] = {
+    "root", "bin", "lockstep_flag", "dds_profile", "host", "host_address", "standby_flag"};
 
 Result<LaunchFile> load_launch_file(const std::string& path);
 Result<LaunchFile> parse_launch_file(const std::string& text, const std::string& source);

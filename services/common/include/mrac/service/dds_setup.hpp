@@ -13,6 +13,11 @@ inline std::string joint_process_name(int joint_id) {
   return "mrac-joint-" + std::to_string(joint_id);
 }
 
+/// The participant name of joint `joint_id`'s standby controller: "mrac-joint-2-backup".
+inline std::string joint_backup_process_name(int joint_id) {
+  return joint_process_name(joint_id) + "-backup";
+}
+
 Result<std::unique_ptr<dds::Participant>> make_participant(const CommonOptions& options,
                                                            const std::string& participant_name);
 
