@@ -133,8 +133,7 @@ Result<std::unique_ptr<Launcher>> Launcher::configure(const LauncherOptions& opt
   vars["out"] = fs::absolute(vars["out"]).lexically_normal().string();
   vars["root"] = root->string();
   vars["bin"] = service::executable_dir().string();
-  launch::derive_variables(vars);
-  vars["standby_flag"] = launch::standby_flag(file->standby_joints);
+  launch::derive_variables(vars, file->standby_joints);
   self->lockstep_ = vars.contains("lockstep") && vars["lockstep"] == "true";
   self->out_dir_ = vars["out"];
   self->logs_dir_ = self->out_dir_ + "/logs";

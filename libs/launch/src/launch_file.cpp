@@ -318,14 +318,6 @@ Result<LaunchFile> parse_root(const ConfigNode& root) {
 
 }  // namespace
 
-std::string standby_flag(const std::vector<int>& joints) {
-  std::string flag;
-  for (const int joint : joints) {
-    flag += (flag.empty() ? "--standby=" : ",") + std::to_string(joint);
-  }
-  return flag;
-}
-
 std::optional<double> restart_delay_s(const RestartPolicy& policy, int restarts_done) {
   if (policy.mode == RestartMode::kNever || restarts_done >= policy.max_restarts) {
     return std::nullopt;

@@ -45,7 +45,12 @@ Result<std::string> substitute(std::string_view text, const Variables& variables
   return out;
 }
 
-void derive_variables(Variables& variables) {
+void derive_variables(Variables& variables, const std::vector<int>& standby_joints) {
+  std::string standby;
+  for (const int joint : standby_joints) {
+    standby += (standby.empty() ? "--standby=" : ",") + std::to_string(joint);
+  }
+  variables["standby_flag"] = standby;
   const auto lockstep = variables.find("lockstep");
   if (lockstep != variables.end()) {
     variables["lockstep_flag"] = lockstep->second == "true" ? "--lockstep" : "";

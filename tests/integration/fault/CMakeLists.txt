@@ -35,3 +35,8 @@ mrac_add_test(recorder_fault_test SOURCES recorder_fault_test.cpp
   LABELS integration fault fault_system TIMEOUT 300 RUN_SERIAL)
 mrac_add_test(planner_restart_test SOURCES planner_restart_test.cpp
   DEPS mrac_fault_test_support mrac_common LABELS integration fault fault_system TIMEOUT 300 RUN_SERIAL)
+
+# Hot standby (issue 18): a joint's primary controller killed or stopped, its backup takes over.
+mrac_add_test(standby_test SOURCES standby_test.cpp
+  DEPS mrac_fault_test_support mrac_common
+  LABELS integration fault fault_system standby TIMEOUT 300 RUN_SERIAL)

@@ -174,5 +174,48 @@ TEST(SimLaunchFile, ListsTheSystemWithTheAgreedArguments) {
   }
 }
 
+TEST(LaunchFile, AStandbyJointGetsABackupProcessAndTheGatewayFlag) {
+  const auto file = parse_ok(
+      "processes:\n"
+      "  - {name: joint1, exec: mrac-joint, args: [--joint, 1]}\n"
+      "  - {name: joint3, exec: mrac-joint, args: [--joint, 3, --law, mrac_dr], standby: true}\n"
+      "  - {name: gateway, exec: mrac-gateway, args: ['${standby_flag}']}\n");
+  ASSERT_EQ(file.processes.size(), 4u);
+  const auto& backup = file.processes[3];
+  EXPECT_EQ(backup.name, "joint3-backup");
+  EXPECT_EQ(backup.args,
+            (std::vector<std::string>{"--joint", "3", "--law", "mrac_dr", "--backup"}));
+  EXPECT_EQ(file.standby_joints, (std::vector<int>{3}));
+  Variables vars;
+  derive_variables(vars, file.standby_joints);
+  EXPECT_EQ(vars.at("standby_flag"), "--standby=3");
+  derive_variables(vars, {1, 2, 3, 4});
+  EXPECT_EQ(vars.at("standby_flag"), "--standby=1,2,3,4");
+  derive_variables(vars);
+  EXPECT_EQ(vars.at("standby_flag"), "");
+}
+
+TEST(LaunchFile, TwoControllersOfOneRoleForAJointAreRefused) {
+  // Equal ownership strengths: DDS would pick one writer by GUID.
+  EXPECT_NE(parse_error("processes:\n"
+                        "  - {name: a, exec: mrac-joint, args: [--joint, 2]}\n"
+                        "  - {name: b, exec: mrac-joint, args: [--joint, 2]}\n")
+                .find("joint 2 already has a primary controller"),
+            std::string::npos);
+  EXPECT_NE(parse_error("processes:\n"
+                        "  - {name: a, exec: mrac-joint, args: [--joint, 2], standby: true}\n"
+                        "  - {name: b, exec: mrac-joint, args: [--joint, 2, --backup]}\n")
+                .find("joint 2 already has a backup controller"),
+            std::string::npos);
+  EXPECT_NE(parse_error("processes:\n"
+                        "  - {name: p, exec: mrac-planner, standby: true}\n")
+                .find("only a joint controller"),
+            std::string::npos);
+  EXPECT_NE(parse_error("processes:\n"
+                        "  - {name: j, exec: mrac-joint, args: [--law, pid], standby: true}\n")
+                .find("needs '--joint N'"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace mrac::launch

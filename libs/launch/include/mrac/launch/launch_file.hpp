@@ -44,13 +44,10 @@ struct LaunchFile {
   std::vector<ProcessSpec> processes;
   /// The hosts and their processes (deployment.hpp); nullopt: every process on this host.
   std::optional<Deployment> deployment;
-  /// Joints (1-4) whose controller has a standby; the launcher passes them to the gateway and
-  /// the supervisor as ${standby_flag} ("--standby=2,3", or "" when none).
+  /// Joints (1-4) whose controller has a standby, ascending; the launcher passes them to the
+  /// gateway and the supervisor as ${standby_flag} (derive_variables()).
   std::vector<int> standby_joints;
 };
-
-/// "--standby=2,3" for these joints, or "" when there are none.
-std::string standby_flag(const std::vector<int>& joints);
 
 /// Variables the launcher sets itself; a launch file may not define them.
 inline constexpr const char* kReservedVariables[] = {

@@ -4,6 +4,7 @@
 #include <map>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "mrac/common/error.hpp"
 
@@ -20,7 +21,8 @@ bool is_variable_name(std::string_view name);
 Result<std::string> substitute(std::string_view text, const Variables& variables);
 
 /// Sets `lockstep_flag` to "--lockstep" when `lockstep` is "true", else to "" (only when
-/// `lockstep` is defined), so that an argument `${lockstep_flag}` can vanish.
-void derive_variables(Variables& variables);
+/// `lockstep` is defined), so that an argument `${lockstep_flag}` can vanish; and
+/// `standby_flag` to "--standby=2,3" for the joints with a standby controller, or "".
+void derive_variables(Variables& variables, const std::vector<int>& standby_joints = {});
 
 }  // namespace mrac::launch

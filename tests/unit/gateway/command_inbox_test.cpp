@@ -1,0 +1,88 @@
+// CommandInbox ownership (issue 18): a joint's primary and its configured backup may hand the
+// joint over to each other (DDS EXCLUSIVE ownership decides who is delivered); a second writer
+// of one role while its owner is alive is still a second controller (FAULT 17).
+#include "command_inbox.hpp"
+
+#include <gtest/gtest.h>
+
+namespace mrac::gateway {
+namespace {
+
+constexpr std::uint64_t kPrimaryWriter = 11;
+constexpr std::uint64_t kBackupWriter = 22;
+constexpr std::uint64_t kImpostorWriter = 33;
+constexpr std::int64_t kMs = 1'000'000;
+
+TEST(CommandInbox, TheBackupTakesOverFromALivePrimaryWithoutAFault) {
+  CommandInbox inbox;
+  inbox.open_cycle(1);
+  ASSERT_EQ(inbox.offer(2, 1, 0.5, kPrimaryWriter, CommandSource::kPrimary, 10 * kMs),
+            CommandVerdict::kAccepted);
+  inbox.open_cycle(2);
+
+  const auto verdict = inbox.offer(2, 2, 0.6, kBackupWriter, CommandSource::kBackup, 20 * kMs);
+
+  EXPECT_EQ(verdict, CommandVerdict::kAccepted);
+  EXPECT_FALSE(inbox.take_second_controller(1));
+  const OwnerReport report = inbox.owner_report(1);
+  EXPECT_EQ(report.active, 2);
+  EXPECT_EQ(report.switches, 1U);
+  EXPECT_EQ(report.last_switch_ns, 20 * kMs);
+  std::int16_t mv = 0;
+  ASSERT_TRUE(inbox.take(1, 2, mv));
+  EXPECT_EQ(mv, 600);
+}
+
+TEST(CommandInbox, ThePrimaryTakesItsJointBackAndEachHandOverIsCounted) {
+  CommandInbox inbox;
+  inbox.open_cycle(1);
+  inbox.offer(1, 1, 0.1, kPrimaryWriter, CommandSource::kPrimary, 10 * kMs);
+  inbox.offer(1, 1, 0.1, kBackupWriter, CommandSource::kBackup, 11 * kMs);
+
+  const auto verdict = inbox.offer(1, 1, 0.1, kPrimaryWriter, CommandSource::kPrimary, 12 * kMs);
+
+  EXPECT_EQ(verdict, CommandVerdict::kAccepted);
+  EXPECT_EQ(inbox.owner_report(0).active, 1);
+  EXPECT_EQ(inbox.owner_report(0).switches, 2U);
+  EXPECT_FALSE(inbox.take_second_controller(0));
+}
+
+TEST(CommandInbox, ASecondWriterOfTheBackupRoleIsASecondController) {
+  CommandInbox inbox;
+  inbox.open_cycle(1);
+  inbox.offer(3, 1, 0.1, kPrimaryWriter, CommandSource::kPrimary, 10 * kMs);
+  inbox.offer(3, 1, 0.1, kBackupWriter, CommandSource::kBackup, 11 * kMs);
+
+  const auto verdict = inbox.offer(3, 1, 0.1, kImpostorWriter, CommandSource::kBackup, 12 * kMs);
+
+  EXPECT_EQ(verdict, CommandVerdict::kNotOwner);
+  EXPECT_TRUE(inbox.take_second_controller(2));
+  EXPECT_EQ(inbox.owner_report(2).switches, 1U);
+}
+
+TEST(CommandInbox, ASecondPrimaryWriterIsStillASecondController) {
+  CommandInbox inbox;
+  inbox.open_cycle(1);
+  inbox.offer(4, 1, 0.1, kPrimaryWriter, true, 10 * kMs);
+
+  const auto verdict = inbox.offer(4, 1, 0.1, kImpostorWriter, true, 11 * kMs);
+
+  EXPECT_EQ(verdict, CommandVerdict::kNotOwner);
+  EXPECT_TRUE(inbox.take_second_controller(3));
+  EXPECT_EQ(inbox.owner_report(3).active, 1);
+  EXPECT_EQ(inbox.owner_report(3).switches, 0U);
+}
+
+TEST(CommandInbox, AStrangerNeitherCommandsNorSwitches) {
+  CommandInbox inbox;
+  inbox.open_cycle(1);
+
+  const auto verdict = inbox.offer(2, 1, 4.9, kImpostorWriter, CommandSource::kForeign, kMs);
+
+  EXPECT_EQ(verdict, CommandVerdict::kForeign);
+  EXPECT_EQ(inbox.owner_report(1).active, 0);
+  EXPECT_EQ(inbox.counters(1).foreign, 1U);
+}
+
+}  // namespace
+}  // namespace mrac::gateway
