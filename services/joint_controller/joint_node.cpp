@@ -241,6 +241,9 @@ void JointNode::answer_parked() noexcept {
   command_.state_received_ns(st.received_ns);
   command_.writer_seq(++writer_seq_);
   command_.voltage_v(voltage_v);
+  if (config_.ownership_strength < dds::kPrimaryStrength) {
+    bits |= wire::kBitStandby;
+  }
   command_.status_bits(bits);
   command_.stamp_ns(realtime_ns());
   command_pub_->write(command_);

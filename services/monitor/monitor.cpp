@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "mrac/common/clock.hpp"
+#include "mrac/msg/wire.hpp"
 #include "mrac/service/signals.hpp"
 
 namespace mrac::monitor {
@@ -140,6 +141,11 @@ void Monitor::on_command(const msg::JointCommand& s, const dds::SampleMeta& /*me
 void Monitor::on_status(const msg::ControllerStatus& s, const dds::SampleMeta& meta) {
   std::lock_guard lock(mutex_);
   if (auto* j = joint(s.joint_id())) {
+    if ((s.status_bits() & wire::kBitStandby) != 0) {
+      // A standby's status is not the primary's restart; its commands show in GatewayStatus.
+      j->standby_seen_ns = monotonic_ns();
+      return;
+    }
     j->status = s;
     j->has_status = true;
     j->controller.saw(meta.writer_participant, monotonic_ns());

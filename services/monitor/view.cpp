@@ -148,6 +148,8 @@ void render_joint(std::string& out, std::size_t columns, std::size_t index, cons
       line.column(age(j.state_received_ns, now_ns), 0);
     }
     line.column(restarts("controller", j.controller, now_ns), 0);
+    const bool standby_alive = j.standby_seen_ns != 0 && now_ns - j.standby_seen_ns < 1'000'000'000;
+    line.column(standby_alive ? "  standby ready" : "", 1);
   }
   if (j.has_status) {
     const auto& s = j.status;

@@ -38,6 +38,7 @@ struct Restarts {
 };
 
 struct JointView {
+  std::int64_t standby_seen_ns = 0;  ///< last ControllerStatus of the joint's standby, 0 = none
   bool has_state = false;
   bool has_setpoint = false;
   bool has_command = false;

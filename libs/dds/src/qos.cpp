@@ -52,7 +52,7 @@ TopicQos loop_qos(std::chrono::nanoseconds period) {
 
 TopicQos joint_command_qos(std::chrono::nanoseconds period, std::uint32_t ownership_strength) {
   TopicQos qos = loop_qos(period);
-  qos.liveliness_lease = std::max<std::chrono::nanoseconds>(2 * period, std::chrono::milliseconds(10));
+  qos.liveliness_lease = std::max<std::chrono::nanoseconds>(period, std::chrono::milliseconds(5));
   qos.ownership_strength = ownership_strength;
   return qos;
 }

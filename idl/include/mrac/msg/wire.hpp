@@ -36,6 +36,10 @@ inline constexpr std::uint8_t kFlagAllEnabled = 1U << 1;  ///< every drive is Op
 /// The gateway stopped this drive: its controller missed more than the allowed commands.
 inline constexpr std::uint8_t kFlagControllerLost = 1U << 2;
 
+/// JointCommand.status_bits / ControllerStatus.status_bits: the writer is a joint's standby
+/// controller (mrac-joint-N-backup); bits 0-4 are the controller's own (docs/topics.md).
+inline constexpr std::uint16_t kBitStandby = 1U << 5;
+
 /// SafetyState.state.
 enum class SafetyStateId : std::uint8_t {
   kInit = 0,

@@ -47,11 +47,12 @@ std::string joint_partition(int joint_id);
 /// timer rounds down to whole ms) and a MANUAL_BY_TOPIC lease of max(5 periods, 20 ms).
 TopicQos loop_qos(std::chrono::nanoseconds period);
 
-/// JointCommand QoS for a control period: loop_qos() with a shorter MANUAL_BY_TOPIC lease of
-/// max(2 periods, 10 ms), so that a dead or stopped owner loses its joint's instance within
-/// 2 periods and the standby writer's next command is delivered in the 3rd cycle at the latest,
-/// while one late write of the owner does not yet hand the joint over (docs/topics.md).
-/// `ownership_strength`: kPrimaryStrength or kBackupStrength.
+/// JointCommand QoS for a control period: loop_qos() with a MANUAL_BY_TOPIC lease of
+/// max(1 period, 5 ms). Every command asserts the writer's liveliness; a dead or stopped owner
+/// loses its joint's instance when the lease runs out, and the standby writer's next command is
+/// delivered. Fast DDS 2.9.1 notices the expiry about 10-17 ms late on this host, so at 100 Hz
+/// the switch lands 27-30 ms after a SIGKILL (2-3 late cycles); a 20 ms lease took 37-38 ms
+/// (3 late cycles, the limit of the late-command policy). docs/topics.md.
 TopicQos joint_command_qos(std::chrono::nanoseconds period, std::uint32_t ownership_strength);
 
 /// JointCommand ownership strengths of a joint's primary and backup (standby) controller.
