@@ -29,6 +29,26 @@ TEST(Qos, ApplySetsDeadlineAndLease) {
   EXPECT_EQ(reader.liveliness().lease_duration.nanosec, 50'000'000u);
 }
 
+TEST(Qos, JointCommandLeaseIsOnePeriodWithAFiveMsFloor) {
+  const auto at_100_hz = joint_command_qos(10ms, kBackupStrength);
+  EXPECT_EQ(at_100_hz.preset, QosPreset::kLoop);
+  EXPECT_EQ(at_100_hz.deadline, 30ms);
+  EXPECT_EQ(at_100_hz.liveliness_lease, 10ms);
+  EXPECT_EQ(at_100_hz.ownership_strength, kBackupStrength);
+  EXPECT_EQ(joint_command_qos(1ms, kPrimaryStrength).liveliness_lease, 5ms);
+  EXPECT_GT(kPrimaryStrength, kBackupStrength);
+}
+
+TEST(Qos, ExclusiveOwnershipSetsKindAndTheWritersStrength) {
+  eprosima::fastdds::dds::DataWriterQos writer;
+  eprosima::fastdds::dds::DataReaderQos reader;
+  apply_exclusive_ownership(joint_command_qos(10ms, kPrimaryStrength), writer);
+  apply_exclusive_ownership(reader);
+  EXPECT_EQ(writer.ownership().kind, eprosima::fastdds::dds::EXCLUSIVE_OWNERSHIP_QOS);
+  EXPECT_EQ(writer.ownership_strength().value, kPrimaryStrength);
+  EXPECT_EQ(reader.ownership().kind, eprosima::fastdds::dds::EXCLUSIVE_OWNERSHIP_QOS);
+}
+
 TEST(Qos, PresetNamesMatchProfileNames) {
   EXPECT_STREQ(preset_name(QosPreset::kLoop), "loop");
   EXPECT_STREQ(preset_name(QosPreset::kState), "state");
