@@ -38,8 +38,8 @@ enum class CommandSource : std::uint8_t {
 
 /// The joint's active command writer, as reported in GatewayStatus (DriveStatus).
 struct OwnerReport {
-  std::uint8_t active = 0;  ///< 0 none yet, 1 primary, 2 backup
-  std::uint64_t switches = 0;  ///< changes between primary and backup
+  std::uint8_t active = 0;          ///< 0 none yet, 1 primary, 2 backup
+  std::uint64_t switches = 0;       ///< changes between primary and backup
   std::int64_t last_switch_ns = 0;  ///< monotonic time of the last switch, 0 = never
 };
 
@@ -60,7 +60,8 @@ class CommandInbox {
   /// Listener thread. `from_controller`: the writer's participant is joint `joint_id`'s
   /// controller. Real-time: no allocation or locks.
   CommandVerdict offer(std::uint32_t joint_id, std::uint64_t seq, double voltage_v,
-                       std::uint64_t writer_id, bool from_controller, std::int64_t now_ns) noexcept {
+                       std::uint64_t writer_id, bool from_controller,
+                       std::int64_t now_ns) noexcept {
     return offer(joint_id, seq, voltage_v, writer_id,
                  from_controller ? CommandSource::kPrimary : CommandSource::kForeign, now_ns);
   }

@@ -336,8 +336,7 @@ void GatewayNode::publish_status(std::uint64_t seq) noexcept {
     const OwnerReport owner = inbox_.owner_report(i);
     d.active_controller(owner.active);
     d.controller_switches(owner.switches);
-    d.last_switch_ns(owner.last_switch_ns == 0 ? 0
-                                               : realtime_ns() - (now - owner.last_switch_ns));
+    d.last_switch_ns(owner.last_switch_ns == 0 ? 0 : realtime_ns() - (now - owner.last_switch_ns));
   }
   const auto bs = bus_.bus_stats();
   status_.seq(seq);

@@ -207,10 +207,10 @@ void render_gateway(std::string& out, std::size_t columns, const View& view, std
     line.column(format("  substituted %llu", ull(d.substituted_commands())), 4);
     line.column(format("  rejected commands %llu", ull(d.rejected_commands())), 4);
     if (d.controller_switches() > 0 || d.active_controller() == 2) {
-      line.column(format("  commands from %s, %llu switches",
-                         d.active_controller() == 2 ? "BACKUP" : "primary",
-                         ull(d.controller_switches())),
-                  1);
+      line.column(
+          format("  commands from %s, %llu switches",
+                 d.active_controller() == 2 ? "BACKUP" : "primary", ull(d.controller_switches())),
+          1);
     }
   }
 }

@@ -57,8 +57,7 @@ TopicQos joint_command_qos(std::chrono::nanoseconds period, std::uint32_t owners
   return qos;
 }
 
-void apply_exclusive_ownership(const TopicQos& qos,
-                               eprosima::fastdds::dds::DataWriterQos& writer) {
+void apply_exclusive_ownership(const TopicQos& qos, eprosima::fastdds::dds::DataWriterQos& writer) {
   writer.ownership().kind = eprosima::fastdds::dds::EXCLUSIVE_OWNERSHIP_QOS;
   writer.ownership_strength().value = qos.ownership_strength;
 }

@@ -137,9 +137,9 @@ Result<ProcessSpec> parse_process(const ConfigNode& node) {
   if (!node.is_map()) {
     return std::unexpected(node.error_at("", "must be a mapping with name, exec and args"));
   }
-  if (auto ok = node.allow_only({"name", "exec", "args", "cpu", "priority", "restart",
-                                 "max_restarts", "backoff_s", "backoff_max_s", "ends_run",
-                                 "standby"});
+  if (auto ok =
+          node.allow_only({"name", "exec", "args", "cpu", "priority", "restart", "max_restarts",
+                           "backoff_s", "backoff_max_s", "ends_run", "standby"});
       !ok) {
     return std::unexpected(ok.error());
   }
@@ -239,7 +239,8 @@ Result<void> add_standby_controllers(const ConfigNode& root, LaunchFile& file) {
       }
       continue;
     }
-    const bool backup = std::find(spec.args.begin(), spec.args.end(), "--backup") != spec.args.end();
+    const bool backup =
+        std::find(spec.args.begin(), spec.args.end(), "--backup") != spec.args.end();
     if (auto ok = claim(spec, joint, backup); !ok) {
       return ok;
     }

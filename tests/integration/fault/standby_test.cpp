@@ -28,9 +28,8 @@ const std::string kDrive = "drives_" + std::to_string(kJoint - 1) + "_";
 
 FaultRunOptions standby_options(const std::string& name, unsigned salt) {
   // The paper's slow trajectory (docs/experiment.md): sine, T = 20 s.
-  FaultRunOptions options(name,
-                          {"--law", "mrac_dr", "--trajectory", "sine:T=20", "--duration", "14"},
-                          salt);
+  FaultRunOptions options(
+      name, {"--law", "mrac_dr", "--trajectory", "sine:T=20", "--duration", "14"}, salt);
   options.standby = {"joint" + std::to_string(kJoint)};
   return options;
 }
@@ -226,8 +225,7 @@ TEST(StandbyFault, BothControllersOfAJointDeadIsTheUsualSafeStop) {
   ASSERT_TRUE(run.finish().has_value());
 
   const auto fault = first_after(
-      run.rows("SafetyState"), kill, [](const Row& r) { return r.at("state") == 5.0; },
-      "stamp_ns");
+      run.rows("SafetyState"), kill, [](const Row& r) { return r.at("state") == 5.0; }, "stamp_ns");
   ASSERT_TRUE(fault) << "no FAULT with both controllers of joint 2 dead";
   report_ms("standby_both_dead", "fault", (fault->at("stamp_ns") - kill) * 1e-6);
   EXPECT_EQ(static_cast<int>(fault->at("reason_code")), 3);

@@ -19,12 +19,12 @@ struct TopicTraits;
 /// makes ownership a topic property: a SHARED reader would not match an EXCLUSIVE writer), so a
 /// reader gets each instance (joint_id) from its strongest alive writer only (hot standby,
 /// docs/topics.md).
-#define MRAC_DDS_TOPIC_OWNED(Type, exclusive)                 \
-  template <>                                                 \
-  struct TopicTraits<mrac::msg::Type> {                       \
-    using PubSubType = mrac::msg::Type##PubSubType;           \
-    static constexpr const char* kName = #Type;               \
-    static constexpr bool kExclusiveOwnership = exclusive;    \
+#define MRAC_DDS_TOPIC_OWNED(Type, exclusive)              \
+  template <>                                              \
+  struct TopicTraits<mrac::msg::Type> {                    \
+    using PubSubType = mrac::msg::Type##PubSubType;        \
+    static constexpr const char* kName = #Type;            \
+    static constexpr bool kExclusiveOwnership = exclusive; \
   }
 #define MRAC_DDS_TOPIC(Type) MRAC_DDS_TOPIC_OWNED(Type, false)
 
