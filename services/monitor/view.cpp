@@ -149,6 +149,8 @@ void render_joint(std::string& out, std::size_t columns, std::size_t index, cons
       line.column(age(j.state_received_ns, now_ns), 0);
     }
     line.column(restarts("controller", j.controller, now_ns), 0);
+    const bool standby_alive = j.standby_seen_ns != 0 && now_ns - j.standby_seen_ns < 1'000'000'000;
+    line.column(standby_alive ? "  standby ready" : "", 1);
   }
   if (j.has_status) {
     const auto& s = j.status;
@@ -205,6 +207,12 @@ void render_gateway(std::string& out, std::size_t columns, const View& view, std
     line.column(format("  late commands %llu", ull(d.late_commands())), 3);
     line.column(format("  substituted %llu", ull(d.substituted_commands())), 4);
     line.column(format("  rejected commands %llu", ull(d.rejected_commands())), 4);
+    if (d.controller_switches() > 0 || d.active_controller() == 2) {
+      line.column(
+          format("  commands from %s, %llu switches",
+                 d.active_controller() == 2 ? "BACKUP" : "primary", ull(d.controller_switches())),
+          1);
+    }
   }
 }
 

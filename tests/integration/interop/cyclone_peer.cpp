@@ -240,7 +240,17 @@ void observe(dds_entity_t pp, const Args& args) {
   const std::set<std::uint32_t> joints{1, 2, 3, 4};
   const std::set<std::uint32_t> single{0};
   const auto rs = reader(pp, mrac_msg_JointState_desc, "JointState", false, false, 256);
-  const auto rc = reader(pp, mrac_msg_JointCommand_desc, "JointCommand", false, false, 256);
+  // JointCommand is EXCLUSIVE ownership (hot standby, docs/topics.md): a SHARED reader would
+  // match none of our writers.
+  dds_qos_t* command_qos = qos(false, false, 256);
+  dds_qset_ownership(command_qos, DDS_OWNERSHIP_EXCLUSIVE);
+  const auto rc = dds_create_reader(
+      pp, topic(pp, mrac_msg_JointCommand_desc, "JointCommand"), command_qos, nullptr);
+  dds_delete_qos(command_qos);
+  if (rc < 0) {
+    std::printf("FAIL: dds_create_reader JointCommand: %s\n", dds_strretcode(rc));
+    std::exit(2);
+  }
   const auto rp = reader(pp, mrac_msg_JointSetpoint_desc, "JointSetpoint", false, false, 256);
   const auto rcs = reader(pp, mrac_msg_ControllerStatus_desc, "ControllerStatus", false, false, 64);
   const auto rss = reader(pp, mrac_msg_SafetyState_desc, "SafetyState", true, true, 64);

@@ -2,6 +2,7 @@
 /// Named QoS presets. Each preset is a data_writer/data_reader profile pair in the DDS XML
 /// profile (deploy/dds/loopback.xml); code adds the per-rate deadline and liveliness lease.
 #include <chrono>
+#include <cstdint>
 #include <string>
 
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
@@ -33,6 +34,10 @@ struct TopicQos {
   /// partition, still get every sample), and a reader reads this partition only: a joint
   /// controller in "joint2" is not even sent the other joints' samples.
   std::string partition;
+  /// Writers of an EXCLUSIVE-ownership topic (TopicTraits::kExclusiveOwnership): the strength
+  /// that arbitrates between writers of one instance; the highest alive one wins. Ignored
+  /// elsewhere.
+  std::uint32_t ownership_strength = 0;
 };
 
 /// The partition of one joint's loop samples: "joint1" ... "joint4".
@@ -41,6 +46,22 @@ std::string joint_partition(int joint_id);
 /// Loop-topic QoS for a control period: deadline = max(3 periods, 3 ms) (the 2.9 deadline
 /// timer rounds down to whole ms) and a MANUAL_BY_TOPIC lease of max(5 periods, 20 ms).
 TopicQos loop_qos(std::chrono::nanoseconds period);
+
+/// JointCommand QoS for a control period: loop_qos() with a MANUAL_BY_TOPIC lease of
+/// max(1 period, 5 ms). Every command asserts the writer's liveliness; a dead or stopped owner
+/// loses its joint's instance when the lease runs out, and the standby writer's next command is
+/// delivered. Fast DDS 2.9.1 notices the expiry about 10-17 ms late on this host, so at 100 Hz
+/// the switch lands 27-30 ms after a SIGKILL (2-3 late cycles); a 20 ms lease took 37-38 ms
+/// (3 late cycles, the limit of the late-command policy). docs/topics.md.
+TopicQos joint_command_qos(std::chrono::nanoseconds period, std::uint32_t ownership_strength);
+
+/// JointCommand ownership strengths of a joint's primary and backup (standby) controller.
+inline constexpr std::uint32_t kPrimaryStrength = 20;
+inline constexpr std::uint32_t kBackupStrength = 10;
+
+/// Sets EXCLUSIVE ownership (and, on a writer, the strength of `qos`).
+void apply_exclusive_ownership(const TopicQos& qos, eprosima::fastdds::dds::DataWriterQos& writer);
+void apply_exclusive_ownership(eprosima::fastdds::dds::DataReaderQos& reader);
 
 /// Applies the deadline and lease of `qos` on top of a profile's QoS.
 void apply(const TopicQos& qos, eprosima::fastdds::dds::DataWriterQos& writer);

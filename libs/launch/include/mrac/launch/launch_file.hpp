@@ -32,6 +32,9 @@ struct ProcessSpec {
   int priority = 0;               ///< SCHED_FIFO priority 1-99; 0: normal scheduling
   RestartPolicy restart;
   bool ends_run = false;  ///< when it exits 0, the run is complete
+  /// `standby: true` on a joint controller (mrac-joint with --joint N): the launcher also
+  /// starts "<name>-backup", the same command with --backup (docs/operations.md, standby).
+  bool standby = false;
   std::string where;      ///< "<file>: processes[i]", for messages
 };
 
@@ -41,12 +44,16 @@ struct LaunchFile {
   std::vector<ProcessSpec> processes;
   /// The hosts and their processes (deployment.hpp); nullopt: every process on this host.
   std::optional<Deployment> deployment;
+  /// Joints (1-4) whose controller has a standby, ascending; the launcher passes them to the
+  /// gateway and the supervisor as ${standby_flag} (derive_variables()).
+  std::vector<int> standby_joints;
 };
 
 /// Variables the launcher sets itself; a launch file may not define them. (`dds_profile` is
 /// the launch file's on one host; a deployment file's are generated per process.)
-inline constexpr const char* kReservedVariables[] = {"root", "bin", "lockstep_flag", "host",
-                                                     "host_address"};
+inline constexpr const char* kReservedVariables[] = {"root",         "bin",  "lockstep_flag",
+                                                     "host",         "host_address",
+                                                     "standby_flag"};
 
 Result<LaunchFile> load_launch_file(const std::string& path);
 Result<LaunchFile> parse_launch_file(const std::string& text, const std::string& source);

@@ -4,6 +4,7 @@
 #include <map>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "mrac/common/error.hpp"
 
@@ -23,6 +24,7 @@ Result<std::string> substitute(std::string_view text, const Variables& variables
 /// `lockstep` is defined), so that an argument `${lockstep_flag}` can vanish. Likewise, when
 /// `bus_log` is defined: `bus_log_flag` "--bus-log" and `gateway_bus_log` / `arm_sim_bus_log`
 /// the files `${out}/bus_gateway.log` / `${out}/bus_arm_sim.log` when it is "true", else "".
-void derive_variables(Variables& variables);
+/// And `standby_flag` to "--standby=2,3" for the joints with a standby controller, or "".
+void derive_variables(Variables& variables, const std::vector<int>& standby_joints = {});
 
 }  // namespace mrac::launch
