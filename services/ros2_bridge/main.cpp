@@ -28,16 +28,19 @@ template <>
 struct TopicTraits<sensor_msgs::msg::dds_::JointState_> {
   using PubSubType = sensor_msgs::msg::dds_::JointState_PubSubType;
   static constexpr const char* kName = "rt/joint_states";  // ROS 2's /joint_states
+  static constexpr bool kExclusiveOwnership = false;
 };
 template <>
 struct TopicTraits<mrac_msgs::msg::dds_::JointState_> {
   using PubSubType = mrac_msgs::msg::dds_::JointState_PubSubType;
   static constexpr const char* kName = "rt/mrac/joint_states";
+  static constexpr bool kExclusiveOwnership = false;
 };
 template <>
 struct TopicTraits<mrac_msgs::msg::dds_::MotionRequest_> {
   using PubSubType = mrac_msgs::msg::dds_::MotionRequest_PubSubType;
   static constexpr const char* kName = "rt/mrac/motion_request";
+  static constexpr bool kExclusiveOwnership = false;
 };
 }  // namespace mrac::dds
 
