@@ -8,9 +8,9 @@ The JSON is mrac-experiment --scenario adapt_payload's: "ideal_before", "ideal_a
 joint {"k1", "k2", "phi"}), "payload_time_s" and "runs" (each with its "csv" in the format of
 tools/plot_runs.py). Only the fast runs are drawn. Needs Debian's python3-matplotlib.
 """
-import argparse
 import csv
-import json
+
+from plot_summary import open_summary
 
 JOINTS = 4
 GAINS = (("k1", "k1 [V/deg]"), ("k2", "k2 [V s/deg]"), ("phi", "phi [V/deg]"))
@@ -23,16 +23,7 @@ def load(path):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("summary")
-    parser.add_argument("--out", required=True)
-    args = parser.parse_args()
-    with open(args.summary) as f:
-        summary = json.load(f)
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    args, summary, plt = open_summary(__doc__.splitlines()[0])
 
     step = summary["payload_time_s"]
     fig, axes = plt.subplots(3, JOINTS, figsize=(15, 8), sharex=True)

@@ -8,24 +8,14 @@ The JSON is mrac-experiment --scenario montecarlo's ("plants_detail"[i]["runs"][
 ["rms_deg"]). Diverged runs are drawn too (their RMS is large); the legend gives their count.
 Needs Debian's python3-matplotlib.
 """
-import argparse
-import json
+from plot_summary import open_summary
 
 JOINTS = 4
 SPEEDS = (("slow", "slow, T = 20 s"), ("fast", "fast, T = 10 s"))
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("summary")
-    parser.add_argument("--out", required=True)
-    args = parser.parse_args()
-    with open(args.summary) as f:
-        summary = json.load(f)
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    args, summary, plt = open_summary(__doc__.splitlines()[0])
 
     laws = list(summary["summary"].keys())
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]

@@ -7,24 +7,15 @@ Tables 2 and 3, one panel per speed (docs/experiment.md).
 SUMMARY.json is mrac-experiment's summary ("runs" and "paper": {"table2", "table3"}). Solid bars
 are ours, hatched bars the paper's (for the laws it has). Needs Debian's python3-matplotlib.
 """
-import argparse
-import json
 import sys
+
+from plot_summary import open_summary
 
 JOINTS = 4
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("summary")
-    parser.add_argument("--out", required=True)
-    args = parser.parse_args()
-    with open(args.summary) as f:
-        summary = json.load(f)
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    args, summary, plt = open_summary(__doc__.splitlines()[0])
 
     paper = summary.get("paper", {})
     laws = []
