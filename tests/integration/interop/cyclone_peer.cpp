@@ -326,9 +326,10 @@ std::set<int> parse_states(const std::string& list) {
 }
 
 bool write_and_wait_for_ack(dds_entity_t w, const void* sample, const char* what,
-                            double timeout_s) {
-  if (!wait_for(timeout_s, [&] { return publication_matches(w) > 0; })) {
-    fail(std::string(what) + " writer matched no reader");
+                            double timeout_s, unsigned min_readers = 1) {
+  if (!wait_for(timeout_s, [&] { return publication_matches(w) >= min_readers; })) {
+    fail(std::string(what) + " writer matched " + std::to_string(publication_matches(w)) +
+         " readers, fewer than " + std::to_string(min_readers));
     return false;
   }
   // The command is volatile: a reader that matches after the write never gets it. Several of
@@ -377,7 +378,10 @@ void safety(dds_entity_t pp, const Args& args) {
     return;
   }
   const auto sent = Clock::now();
-  if (!write_and_wait_for_ack(w, &c, "SafetyCommand", timeout_s)) {
+  // --min-readers: the system's readers of the command (supervisor, gateway, recorder); their
+  // matches may come more than the settle time apart.
+  const auto min_readers = static_cast<unsigned>(args.number("min-readers", 1));
+  if (!write_and_wait_for_ack(w, &c, "SafetyCommand", timeout_s, min_readers)) {
     return;
   }
   const auto wanted = parse_states(args.get("expect"));

@@ -112,13 +112,13 @@ TEST(Interop, CycloneReadsEveryTopicMovesTheArmStopsAndResetsIt) {
 
   const auto stop = peer(dir, domain, "stop.log",
                          {"safety", "--command", "stop", "--category", "1", "--expect", "STOPPED",
-                          "--timeout-s", "10", "--wait-state", "RUNNING"});
+                          "--timeout-s", "10", "--wait-state", "RUNNING", "--min-readers", "3"});
   EXPECT_EQ(stop.exit_code, 0) << stop.output;
   EXPECT_TRUE(contains(stop.output, "state after stop: STOPPED")) << stop.output;
 
   const auto reset = peer(dir, domain, "reset.log",
                           {"safety", "--command", "reset", "--expect", "RUNNING", "--timeout-s",
-                           "20", "--wait-state", "STOPPED"});
+                           "20", "--wait-state", "STOPPED", "--min-readers", "3"});
   EXPECT_EQ(reset.exit_code, 0) << reset.output;
   EXPECT_TRUE(contains(reset.output, "state after reset: RUNNING")) << reset.output;
 
