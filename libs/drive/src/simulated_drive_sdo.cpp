@@ -58,6 +58,8 @@ SdoAbortCode find_object(Mapping mapping, std::uint16_t index, std::uint8_t sub_
     case 0x1A00:
     case 0x1A01:
       return find_mapping(mapping, index, sub_index, info);
+    case 0x1000:
+    case 0x1001:
     case 0x1017:
     case 0x6041:
     case 0x2000:
@@ -72,6 +74,9 @@ SdoAbortCode find_object(Mapping mapping, std::uint16_t index, std::uint8_t sub_
     return SdoAbortCode::kNoSubIndex;
   }
   switch (index) {
+    case 0x1001:
+      info = {1, Access::kReadOnly};
+      break;
     case 0x1017:
     case 0x6007:
     case 0x605A:
@@ -80,7 +85,7 @@ SdoAbortCode find_object(Mapping mapping, std::uint16_t index, std::uint8_t sub_
     case 0x6041:
       info = {2, Access::kReadOnly};
       break;
-    default:  // 0x2000, 0x6064
+    default:  // 0x1000, 0x2000, 0x6064
       info = {4, Access::kReadOnly};
       break;
   }
@@ -99,6 +104,12 @@ SdoAbortCode SimulatedDrive::read_object(std::uint16_t index, std::uint8_t sub_i
   }
   size_bytes = info.size_bytes;
   switch (index) {
+    case 0x1000:
+      value = kSimDeviceType;
+      break;
+    case 0x1001:
+      value = error_register_;
+      break;
     case 0x1018: {
       const std::uint32_t serial =
           config_.serial_number != 0 ? config_.serial_number : 0x10000U + config_.node_id;

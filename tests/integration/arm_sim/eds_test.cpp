@@ -117,6 +117,21 @@ drive::SdoResponse upload(drive::SimulatedDrive& sim, std::uint16_t index, std::
   return sdo(sim, {drive::SdoRequestType::kUpload, index, sub, 0, 0, drive::SdoAbortCode::kNone});
 }
 
+// The object indices a list section ([MandatoryObjects], ...) names.
+std::set<std::uint16_t> object_list(const std::map<std::string, Section>& ini,
+                                    const std::string& name) {
+  std::set<std::uint16_t> out;
+  if (!ini.contains(name)) {
+    return out;
+  }
+  for (const auto& [key, value] : ini.at(name)) {
+    if (key != "SupportedObjects") {
+      out.insert(static_cast<std::uint16_t>(number(value)));
+    }
+  }
+  return out;
+}
+
 class EdsTest : public testing::TestWithParam<int> {};
 
 TEST_P(EdsTest, MatchesTheSimulatedDrivesSdoAnswersAndPdoMapping) {
@@ -142,6 +157,26 @@ TEST_P(EdsTest, MatchesTheSimulatedDrivesSdoAnswersAndPdoMapping) {
   EXPECT_EQ(number(ini.at("DeviceInfo").at("VendorNumber")), drive::kSimVendorId);
   EXPECT_EQ(number(ini.at("DeviceInfo").at("ProductNumber")), drive::kSimProductCode);
 
+  // CiA 301's mandatory objects, and the object lists agree with the object sections.
+  const auto mandatory = object_list(ini, "MandatoryObjects");
+  EXPECT_EQ(mandatory, (std::set<std::uint16_t>{0x1000, 0x1001, 0x1018})) << path;
+  std::set<std::uint16_t> in_lists = mandatory;
+  for (const char* list : {"OptionalObjects", "ManufacturerObjects"}) {
+    const auto objects = object_list(ini, list);
+    EXPECT_EQ(number(ini.at(list).at("SupportedObjects")), objects.size()) << path << " " << list;
+    in_lists.insert(objects.begin(), objects.end());
+  }
+  EXPECT_EQ(number(ini.at("MandatoryObjects").at("SupportedObjects")), mandatory.size()) << path;
+  for (const auto index : in_lists) {
+    char section[8];
+    std::snprintf(section, sizeof(section), "%04X", unsigned{index});
+    EXPECT_TRUE(ini.contains(section)) << path << ": object list names 0x" << section;
+  }
+  const drive::SdoResponse device_type = upload(sim, 0x1000, 0);
+  EXPECT_EQ(device_type.type, drive::SdoResponseType::kUploadData);
+  EXPECT_EQ(device_type.value, drive::kSimDeviceType);  // CiA 402, servo drive
+  EXPECT_EQ(upload(sim, 0x1001, 0).value, sim.error_register());
+
   // The drive's PDO mapping entries: index << 16 | sub << 8 | bits.
   std::set<std::uint32_t> mapped;
   for (const auto& object : drive::pdo_mapping_objects(drive::Mapping::kDefault)) {
@@ -156,6 +191,7 @@ TEST_P(EdsTest, MatchesTheSimulatedDrivesSdoAnswersAndPdoMapping) {
     std::snprintf(section, sizeof(section), "[%04Xsub%u]", e.index, unsigned{e.sub_index});
     const std::string where = path + " " + section;
     listed.emplace(e.index, e.sub_index);
+    EXPECT_TRUE(in_lists.contains(e.index)) << where << ": in no object list";
     const std::uint8_t size = size_of(e.fields.at("DataType"));
     ASSERT_NE(size, 0) << where << ": unknown DataType";
     const std::string access = e.fields.at("AccessType");

@@ -241,6 +241,7 @@ TEST_F(DriveTest, LeavingThePositionLimitsFaultsOnce) {
   EXPECT_EQ(drive().state(), DriveState::kFaultReactionActive);
   EXPECT_EQ(emcy_codes(take()), std::vector<std::uint16_t>{emcy::kPositionLimit});
   EXPECT_EQ(drive().error_register(), error_register::kGeneric | error_register::kDeviceProfile);
+  EXPECT_EQ(upload(0x1001).value, error_register::kGeneric | error_register::kDeviceProfile);
 
   drive().tick(20 * kMs);
   rpdo(0x0000, 0, 30 * kMs);
@@ -248,6 +249,7 @@ TEST_F(DriveTest, LeavingThePositionLimitsFaultsOnce) {
   EXPECT_EQ(drive().state(), DriveState::kSwitchOnDisabled);
   EXPECT_EQ(emcy_codes(take()), std::vector<std::uint16_t>{emcy::kErrorReset});
   EXPECT_EQ(drive().error_register(), 0);
+  EXPECT_EQ(upload(0x1001).value, 0u);
 
   drive().measure({100500, 0.0, 0.0, 0.0}, 50 * kMs);  // still outside: may drive back
   EXPECT_EQ(drive().state(), DriveState::kSwitchOnDisabled);

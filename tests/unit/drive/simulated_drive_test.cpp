@@ -153,8 +153,9 @@ TEST_F(DriveTest, SdoUploadsEveryServedObject) {
     std::uint32_t value;
     std::uint8_t size;
   } expected[] = {
-      {0x1016, 0, 1, 1}, {0x1016, 1, 0, 4}, {0x1017, 0, 100, 2},    {0x2000, 0, 3500, 4},
-      {0x6007, 0, 3, 2}, {0x605A, 0, 2, 2}, {0x6041, 0, 0x0240, 2}, {0x6064, 0, 0xFFFFFFD6, 4},
+      {0x1000, 0, 0x00020192, 4}, {0x1001, 0, 0, 1},          {0x1016, 0, 1, 1}, {0x1016, 1, 0, 4},
+      {0x1017, 0, 100, 2},        {0x2000, 0, 3500, 4},       {0x6007, 0, 3, 2}, {0x605A, 0, 2, 2},
+      {0x6041, 0, 0x0240, 2},     {0x6064, 0, 0xFFFFFFD6, 4},
   };
   for (const auto& e : expected) {
     const SdoResponse r = upload(e.index, e.sub);
@@ -209,6 +210,9 @@ INSTANTIATE_TEST_SUITE_P(
         AbortCase{"write position", {kDown, 0x6064, 0, 0, 4, kNo}, SdoAbortCode::kReadOnly},
         AbortCase{"write resolution", {kDown, 0x2000, 0, 1, 4, kNo}, SdoAbortCode::kReadOnly},
         AbortCase{"write 1016 sub 0", {kDown, 0x1016, 0, 1, 1, kNo}, SdoAbortCode::kReadOnly},
+        AbortCase{"write device type", {kDown, 0x1000, 0, 0, 4, kNo}, SdoAbortCode::kReadOnly},
+        AbortCase{"write error register", {kDown, 0x1001, 0, 0, 1, kNo}, SdoAbortCode::kReadOnly},
+        AbortCase{"1001 sub 1", {kUp, 0x1001, 1, 0, 0, kNo}, SdoAbortCode::kNoSubIndex},
         AbortCase{"4 bytes to a u16", {kDown, 0x1017, 0, 5, 4, kNo}, SdoAbortCode::kLengthMismatch},
         AbortCase{"2 bytes to a u32", {kDown, 0x1016, 1, 5, 2, kNo}, SdoAbortCode::kLengthMismatch},
         AbortCase{"6007 out of range", {kDown, 0x6007, 0, 4, 2, kNo}, SdoAbortCode::kValueRange},

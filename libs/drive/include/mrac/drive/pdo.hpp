@@ -44,6 +44,8 @@ std::span<const PdoMappingObject> pdo_mapping_objects(Mapping mapping) noexcept;
 /// Identity (0x1018) of the simulated drives: vendor id (sub 1) and product code (sub 2).
 inline constexpr std::uint32_t kSimVendorId = 0x004D5241;  // "MRA"
 inline constexpr std::uint32_t kSimProductCode = 0x00000402;
+/// Device type (0x1000) of the simulated drives: CiA 402 (0x0192) servo drive (0x02 << 16).
+inline constexpr std::uint32_t kSimDeviceType = 0x00020192;
 
 /// Rounds and clamps a voltage command to the +-5000 mV wire range.
 std::int16_t voltage_to_mv(double voltage_v) noexcept;
