@@ -143,6 +143,29 @@
       </topic>
     </data_reader>
 
+    <!-- Requests of short-lived writers (mrac-move): kept for late joiners, so that a recorder
+         whose reader matches only after the write still records the request. Only the
+         recorder reads with request_reader; the services read with command_reader (VOLATILE),
+         which a TRANSIENT_LOCAL writer never replays to. -->
+    <data_writer profile_name="request_writer">
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos>
+      </topic>
+    </data_writer>
+    <data_reader profile_name="request_reader">
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+      </topic>
+    </data_reader>
+
     <!-- Status topics (ControllerStatus, GatewayStatus): monitoring, best effort. -->
     <data_writer profile_name="status_writer">
       <qos>

@@ -8,7 +8,7 @@
     libs/dds), so that a same-host reader gets each sample once, not once per transport.
   - QoS presets used by libs/dds (deadline and liveliness lease are set per rate in code):
     loop_writer/loop_reader, state_writer/state_reader, command_writer/command_reader,
-    status_writer/status_reader, record_reader.
+    status_writer/status_reader, record_reader, request_writer/request_reader.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
@@ -159,6 +159,29 @@
       </qos>
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos>
+      </topic>
+    </data_reader>
+
+    <!-- Requests of short-lived writers (mrac-move): kept for late joiners, so that a recorder
+         whose reader matches only after the write still records the request. Only the
+         recorder reads with request_reader; the services read with command_reader (VOLATILE),
+         which a TRANSIENT_LOCAL writer never replays to. -->
+    <data_writer profile_name="request_writer">
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos>
+      </topic>
+    </data_writer>
+    <data_reader profile_name="request_reader">
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
       </topic>
     </data_reader>
 

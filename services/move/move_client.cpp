@@ -21,12 +21,15 @@ constexpr const char* kSource = "mrac-move";
 constexpr auto kGatewayWait = std::chrono::milliseconds(1000);
 constexpr auto kLinger = std::chrono::milliseconds(300);
 constexpr auto kRecorderSettle = std::chrono::milliseconds(700);
+constexpr auto kLateRecorderWait = std::chrono::milliseconds(1500);
 
 template <class T>
 Result<void> publish(dds::Participant& participant, const T& sample, std::chrono::milliseconds wait,
                      const char* expected_subscriber) {
+  // TRANSIENT_LOCAL (kRequest): a recorder whose reader matches after the write still gets the
+  // request from this writer; the services read VOLATILE, so they never get it replayed.
   dds::TopicQos qos;
-  qos.preset = dds::QosPreset::kCommand;
+  qos.preset = dds::QosPreset::kRequest;
   auto writer = dds::Publisher<T>::create(participant, qos);
   if (!writer) {
     return std::unexpected(writer.error());
@@ -48,10 +51,9 @@ Result<void> publish(dds::Participant& participant, const T& sample, std::chrono
                 " on DDS domain " + domain + " (waited " + std::to_string(wait.count()) +
                 " ms; other readers matched: " + std::to_string((*writer)->matched()) + ")");
   }
-  // The recorder must record every request: wait for its reader too when one runs (best
-  // effort), and for MotionRequest give its side of the match time as well. This helps but
-  // does not close the gap: a full run still loses some requests in the recorder
-  // (docs/operations.md, mrac-move).
+  // The recorder must record every request: wait for its reader too when one runs, and for
+  // MotionRequest give its side of the match time as well. A recorder this process has not
+  // discovered yet is waited for after the write (below).
   bool recorder_reading = false;
   if (participant.watch_name("mrac-record").alive() > 0) {
     recorder_reading = (*writer)->wait_for_reader_of("mrac-record", std::min(wait, kGatewayWait));
@@ -93,6 +95,15 @@ Result<void> publish(dds::Participant& participant, const T& sample, std::chrono
   if (!(*writer)->wait_for_acknowledgments(wait)) {
     return fail("the " + topic + " subscriber on domain " + domain +
                 " did not acknowledge within " + std::to_string(wait.count()) + " ms");
+  }
+  // A recorder discovered only now (seen under load: about 1 in 25 requests) matches this
+  // writer after the write and gets the request from its history, if the writer is still
+  // there: wait for its reader and its acknowledgment, up to kLateRecorderWait.
+  if (!recorder_reading &&
+      (*writer)->wait_for_reader_of("mrac-record", std::min(wait, kLateRecorderWait)) &&
+      !(*writer)->wait_for_acknowledgments(wait)) {
+    std::fprintf(stderr, "mrac-move: the mrac-record that joined late did not acknowledge %s\n",
+                 topic.c_str());
   }
   // An acknowledged sample may still wait in a reader's history for its listener, and Fast DDS
   // drops the unread samples of a writer whose participant left: exiting at once lost

@@ -55,6 +55,11 @@ GapCounter::Verdict GapCounter::observe(const SampleIds& sample, bool restored) 
   return Verdict::kNew;
 }
 
+bool GapCounter::seen(const SampleIds& sample) const {
+  const auto it = index_.find(sample.writer_id);
+  return it != index_.end() && sample.writer_sequence <= writers_[it->second].last_writer_sequence;
+}
+
 void GapCounter::set_participant(std::uint64_t writer_id, std::uint64_t participant) {
   if (const auto it = index_.find(writer_id); it != index_.end()) {
     writers_[it->second].participant = participant;

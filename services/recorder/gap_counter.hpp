@@ -84,6 +84,11 @@ class GapCounter {
   /// restart). A writer's first sample is a baseline: what it wrote before is not counted.
   Verdict observe(const SampleIds& sample, bool restored = false);
 
+  /// Whether `sample`'s writer was already counted at or past its sequence number: the same
+  /// sample through the other reader of a topic that has two (observe() would call it a
+  /// duplicate).
+  bool seen(const SampleIds& sample) const;
+
   /// Sets the participant of a writer known from restored rows (which do not carry it).
   void set_participant(std::uint64_t writer_id, std::uint64_t participant);
 

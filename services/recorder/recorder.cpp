@@ -18,8 +18,11 @@ constexpr auto kStatusInterval = std::chrono::seconds(5);
 constexpr std::size_t kMaxWriterLines = 24;
 
 // Loop and status topics: kRecord keeps a burst; SafetyState: kState, so the latched verdict
-// is recorded on joining; commands: kCommand (reliable, never replayed); MotionResult:
-// kResult (reliable, the latest results replayed on joining).
+// is recorded on joining; commands: kCommand (reliable, VOLATILE: it matches every writer,
+// a foreign VOLATILE one too) plus a second reader, kRequest (TRANSIENT_LOCAL), which gets the
+// request of an mrac-move writer that matched this recorder only after its write (with
+// kCommand alone that request was lost, about 1 in 25); MotionResult: kResult (reliable, the
+// latest results replayed on joining).
 template <class T>
 dds::QosPreset preset_for() {
   if constexpr (std::is_same_v<T, msg::SafetyState>) {
@@ -69,8 +72,14 @@ Result<std::unique_ptr<Recorder>> Recorder::create(dds::Participant& participant
           }
           dds::TopicQos qos;
           qos.preset = preset_for<typename Topic::Sample>();
+          using Sample = typename Topic::Sample;
+          constexpr bool kRequestTopic = std::is_same_v<Sample, msg::MotionRequest> ||
+                                         std::is_same_v<Sample, msg::SafetyCommand>;
+          dds::TopicQos request_qos;
+          request_qos.preset = dds::QosPreset::kRequest;
           auto made = Topic::create(participant, qos, options.out_dir, options.queue_limit,
-                                    append ? &self->carried_ : nullptr);
+                                    append ? &self->carried_ : nullptr,
+                                    kRequestTopic ? &request_qos : nullptr);
           if (!made) {
             created = std::unexpected(made.error());
             return;

@@ -33,12 +33,15 @@ class TopicRecorder {
   /// Opens `<dir>/<Topic>.csv` and creates the reader. A new recording truncates the file and
   /// writes the header; `previous` (a restart into the same recording) keeps every whole row,
   /// reads them back into the gap count, with the writers' participants from the previous
-  /// summary, and appends after them.
+  /// summary, and appends after them. `second_qos`: a second reader of the topic with that QoS
+  /// (a writer both readers match delivers each sample twice; the second is not recorded and
+  /// not counted as a duplicate).
   static Result<std::unique_ptr<TopicRecorder>> create(dds::Participant& participant,
                                                        const dds::TopicQos& qos,
                                                        const std::filesystem::path& dir,
                                                        std::size_t queue_limit,
-                                                       const PreviousRun* previous) {
+                                                       const PreviousRun* previous,
+                                                       const dds::TopicQos* second_qos = nullptr) {
     const bool append = previous != nullptr;
     std::unique_ptr<TopicRecorder> self(new TopicRecorder(queue_limit));
     self->path_ = (dir / (std::string(dds::TopicTraits<T>::kName) + ".csv")).string();
@@ -68,6 +71,13 @@ class TopicRecorder {
     callbacks.on_sample = [raw = self.get()](const T& sample, const dds::SampleMeta& meta) {
       raw->enqueue(sample, meta);
     };
+    if (second_qos != nullptr) {
+      auto second = dds::Subscriber<T>::create(participant, *second_qos, callbacks);
+      if (!second) {
+        return std::unexpected(second.error());
+      }
+      self->second_subscriber_ = std::move(*second);
+    }
     auto subscriber = dds::Subscriber<T>::create(participant, qos, std::move(callbacks));
     if (!subscriber) {
       return std::unexpected(subscriber.error());
@@ -78,6 +88,7 @@ class TopicRecorder {
 
   ~TopicRecorder() {
     subscriber_.reset();
+    second_subscriber_.reset();
     if (file_.fd >= 0) {
       close(file_.fd);
     }
@@ -87,10 +98,9 @@ class TopicRecorder {
 
   /// Deletes the reader: no callback runs after this returns.
   void stop_reading() {
-    if (subscriber_) {
-      dds_lost_ = subscriber_->stats().samples_lost;
-    }
+    note_dds_lost();
     subscriber_.reset();
+    second_subscriber_.reset();
   }
 
   /// Writer thread: counts and formats every queued sample (a duplicate of a recorded one is
@@ -100,13 +110,14 @@ class TopicRecorder {
       std::lock_guard lock(mutex_);
       draining_.swap(pending_);
     }
-    if (subscriber_) {
-      dds_lost_ = subscriber_->stats().samples_lost;
-    }
+    note_dds_lost();
     for (const auto& entry : draining_) {
       SampleIds ids =
           sample_ids(entry.sample, entry.writer_id, entry.writer_sequence, entry.receive_ns);
       ids.participant = entry.writer_participant;
+      if (second_subscriber_ && gaps_.seen(ids)) {
+        continue;  // the same sample through the other reader
+      }
       if (gaps_.observe(ids) == GapCounter::Verdict::kDuplicate) {
         continue;
       }
@@ -190,6 +201,13 @@ class TopicRecorder {
         Entry{sample, receive_ns, meta.writer_id, meta.writer_participant, meta.writer_sequence});
   }
 
+  void note_dds_lost() {
+    if (subscriber_) {
+      dds_lost_ = subscriber_->stats().samples_lost +
+                  (second_subscriber_ ? second_subscriber_->stats().samples_lost : 0);
+    }
+  }
+
   template <class Int>
   void append_number(Int value) {
     char buffer[24];
@@ -221,7 +239,8 @@ class TopicRecorder {
   std::string path_;
   CsvFile file_;
   std::string buffer_;
-  std::unique_ptr<dds::Subscriber<T>> subscriber_;  // last: destroyed first
+  std::unique_ptr<dds::Subscriber<T>> second_subscriber_;  // destroyed first with subscriber_
+  std::unique_ptr<dds::Subscriber<T>> subscriber_;         // last: destroyed first
 };
 
 }  // namespace mrac::recorder

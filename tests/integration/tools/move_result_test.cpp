@@ -5,9 +5,11 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <regex>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "system_run.hpp"
 #include "tools_support.hpp"
@@ -16,8 +18,6 @@ namespace mrac::test {
 namespace {
 
 using namespace std::chrono_literals;
-
-int count_rows(const std::string& csv_path) { return static_cast<int>(read_csv(csv_path).size()); }
 
 TEST(MoveResult, RejectionsExit1WithTheReasonAndAGoodGoalExits0WhenDone) {
   SystemRun run(
@@ -52,31 +52,45 @@ TEST(MoveResult, RejectionsExit1WithTheReasonAndAGoodGoalExits0WhenDone) {
   const auto unwaited = run.tool("mrac-move", {"--goal", "1,0,0,0", "--no-wait"}, 30s);
   EXPECT_EQ(unwaited.exit_code, 0) << unwaited.output;
   EXPECT_TRUE(contains(unwaited.output, "acknowledged")) << unwaited.output;
+  // More rejections, each from its own short-lived mrac-move: every one must be recorded.
+  constexpr int kMoreRejections = 6;
+  for (int i = 0; i < kMoreRejections; ++i) {
+    const auto more = run.tool("mrac-move", {"--goal", i % 2 == 0 ? "200,0,0,0" : "2,0,0,0"}, 30s);
+    EXPECT_EQ(more.exit_code, 1) << more.output;
+  }
 
   std::this_thread::sleep_for(1s);
   run.launcher().signal(SIGTERM);
   ASSERT_TRUE(run.launcher().wait_for(30s).has_value());
 
-  // Every result recorded: rejected, accepted + done, rejected, rejected (the planner's end of
-  // run only when the recorder outlives it: here both get SIGTERM together). The requests:
-  // NOT FIXED yet. mrac-move waits for the recorder's reader, yet in a full run the recorder
-  // still misses up to 2 of 4 requests of short-lived mrac-move writers (standalone about 1 in
-  // 25; VOLATILE and TRANSIENT_LOCAL alike; its summary shows no loss, duplicate or drop). The
-  // count is printed, not asserted, until the cause (the recorder's reader or Fast DDS) is found.
-  std::printf("MotionRequest: %d of 4 recorded\n",
-              count_rows(run.out() + "/recording/MotionRequest.csv"));
-  const auto results = read_csv(run.out() + "/recording/MotionResult.csv");
-  int rejected = 0, accepted = 0, done = 0, ended = 0;
-  for (const auto& row : results) {
+  // Every request recorded, each with its results: rejected; accepted + done; rejected (STOPPED);
+  // rejected (--no-wait); 6 x rejected. The planner's end of run (status 4, request id 0) only
+  // when the recorder outlives it: here both get SIGTERM together.
+  const auto requests = read_csv(run.out() + "/recording/MotionRequest.csv");
+  EXPECT_EQ(requests.size(), 4U + kMoreRejections) << "MotionRequest rows recorded";
+  std::map<double, std::vector<int>> results;  // request id -> statuses, in order
+  int ended = 0;
+  for (const auto& row : read_csv(run.out() + "/recording/MotionResult.csv")) {
     const int status = static_cast<int>(row.at("status"));
-    rejected += status == 1 ? 1 : 0;
-    accepted += status == 0 ? 1 : 0;
-    done += status == 2 ? 1 : 0;
-    ended += status == 4 ? 1 : 0;
+    if (status == 4) {
+      ++ended;
+    } else {
+      results[row.at("request_id")].push_back(status);
+    }
   }
-  EXPECT_EQ(rejected, 3);
-  EXPECT_EQ(accepted, 1);
+  int rejected = 0, done = 0;
+  for (const auto& request : requests) {
+    const auto& statuses = results[request.at("request_id")];
+    if (statuses == std::vector<int>{1}) {
+      ++rejected;
+    } else {
+      EXPECT_EQ(statuses, (std::vector<int>{0, 2})) << "request " << request.at("request_id");
+      ++done;
+    }
+  }
+  EXPECT_EQ(rejected, 3 + kMoreRejections);
   EXPECT_EQ(done, 1);
+  EXPECT_EQ(results.size(), requests.size()) << "a result whose request was not recorded";
   EXPECT_LE(ended, 1);
 }
 

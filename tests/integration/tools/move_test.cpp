@@ -1,11 +1,17 @@
 // mrac-move: the request reaches a subscriber; with nothing listening it fails clearly.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <mutex>
 #include <optional>
+#include <set>
+#include <sstream>
 #include <string>
+#include <thread>
 #include <type_traits>
+#include <vector>
 
 #include "mrac/dds/subscriber.hpp"
 #include "mrac/service/dds_setup.hpp"
@@ -63,6 +69,72 @@ class Probe {
   int count_ = 0;
   std::unique_ptr<dds::Subscriber<T>> reader_;  // last: destroyed first
 };
+
+// The cells of `name` in a recorder CSV file (no quoted commas in the columns read here).
+std::vector<std::string> csv_column(const std::string& path, const std::string& name) {
+  std::ifstream in(path);
+  std::vector<std::string> cells;
+  std::string line;
+  if (!std::getline(in, line)) {
+    return cells;
+  }
+  const auto split = [](const std::string& text) {
+    std::vector<std::string> out;
+    std::istringstream parts(text);
+    for (std::string cell; std::getline(parts, cell, ',');) {
+      out.push_back(cell);
+    }
+    return out;
+  };
+  const auto header = split(line);
+  const auto at = std::find(header.begin(), header.end(), name) - header.begin();
+  while (std::getline(in, line)) {
+    const auto row = split(line);
+    if (static_cast<std::size_t>(at) < row.size()) {
+      cells.push_back(row[static_cast<std::size_t>(at)]);
+    }
+  }
+  return cells;
+}
+
+// The recorder records every request: the real recorder and planner and one short-lived
+// mrac-move per request (--no-wait: with no system the planner does not answer; the results are
+// checked against the whole system in MoveResult.*). Before the request writers became
+// TRANSIENT_LOCAL with a second recorder reader, 3 of 30 such requests were missing.
+TEST(Move, TheRecorderRecordsEveryRequest) {
+  const std::string dir = fresh_dir("tools_move_recorded");
+  const std::string domain = std::to_string(test_domain_id(38));
+  Probe<msg::SafetyCommand> supervisor(test_domain_id(38));
+  auto recorder = ChildProcess::start({kBin + "/mrac-record", "--out", dir + "/rec", "--domain",
+                                       domain, "--flush-interval-s", "0.2"},
+                                      dir + "/record.log");
+  auto planner = ChildProcess::start(
+      {kBin + "/mrac-planner", "--trajectory", "hold", "--domain", domain}, dir + "/planner.log");
+  constexpr int kGoals = 12;
+  constexpr int kSafetyCommands = 4;
+  for (int i = 0; i < kGoals; ++i) {
+    const auto r =
+        run({kMove, "--goal", i % 2 == 0 ? "2,0,0,0" : "1,0,0,0", "--no-wait", "--domain", domain},
+            30s, dir + "/move.log");
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+  }
+  for (int i = 0; i < kSafetyCommands; ++i) {
+    const auto r =
+        run({kMove, i % 2 == 0 ? "--stop" : "--reset", "--domain", domain}, 30s, dir + "/move.log");
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+  }
+  std::this_thread::sleep_for(500ms);
+  EXPECT_EQ(recorder.stop(), 0) << read_file(dir + "/record.log");
+  planner.stop();
+
+  const auto requests = csv_column(dir + "/rec/MotionRequest.csv", "request_id");
+  EXPECT_EQ(requests.size(), static_cast<std::size_t>(kGoals)) << "MotionRequest rows recorded";
+  const std::set<std::string> request_ids(requests.begin(), requests.end());
+  EXPECT_EQ(request_ids.size(), requests.size()) << "a request recorded twice";
+  EXPECT_EQ(csv_column(dir + "/rec/SafetyCommand.csv", "request_id").size(),
+            static_cast<std::size_t>(kSafetyCommands));
+  EXPECT_EQ(supervisor.count(), kSafetyCommands);
+}
 
 TEST(Move, StopReachesTheSafetyCommandSubscriber) {
   const std::string dir = fresh_dir("tools_move_stop");

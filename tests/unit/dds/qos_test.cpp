@@ -54,6 +54,7 @@ TEST(Qos, PresetNamesMatchProfileNames) {
   EXPECT_STREQ(preset_name(QosPreset::kState), "state");
   EXPECT_STREQ(preset_name(QosPreset::kCommand), "command");
   EXPECT_STREQ(preset_name(QosPreset::kStatus), "status");
+  EXPECT_STREQ(preset_name(QosPreset::kRequest), "request");
 }
 
 }  // namespace

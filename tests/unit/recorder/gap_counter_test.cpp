@@ -66,6 +66,17 @@ TEST(GapCounter, WritersAreCountedApart) {
   EXPECT_EQ(gaps.totals().samples, 5u);
 }
 
+TEST(GapCounter, SeenTellsASampleAlreadyCountedWithoutCountingIt) {
+  GapCounter gaps;
+  EXPECT_FALSE(gaps.seen(sample(1, 1, 0)));  // an unknown writer
+  gaps.observe(sample(1, 1, 0));
+  EXPECT_TRUE(gaps.seen(sample(1, 1, 0)));  // the same sample through the second reader
+  EXPECT_FALSE(gaps.seen(sample(1, 2, 0)));
+  EXPECT_FALSE(gaps.seen(sample(2, 1, 0)));  // another writer's first
+  EXPECT_EQ(gaps.writers()[0].duplicates, 0u);
+  EXPECT_EQ(gaps.totals().samples, 1u);
+}
+
 TEST(GapCounter, ASampleAtOrBelowTheLastSequenceNumberIsADuplicate) {
   GapCounter gaps;
   gaps.observe(sample(1, 5, 0));
