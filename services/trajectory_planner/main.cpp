@@ -143,15 +143,17 @@ int run(int argc, char** argv) {
   if (const int code = service::init_logging("mrac-planner", common); code >= 0) {
     return code;
   }
+  // A missing root or a refused robot file is a runtime failure (exit 1), as in every service;
+  // the limits and the trajectory below are checks of the arguments (exit 2).
   auto paths = service::resolve_paths(common);
   if (!paths) {
     spdlog::error("{}", paths.error().message);
-    return 2;
+    return 1;
   }
   auto arm = config::load_arm_model_file(service::resolve(paths->root, robot).string());
   if (!arm) {
     spdlog::error("--robot: {}", arm.error().message);
-    return 2;
+    return 1;
   }
   auto limits = make_limits(*arm, limit_options);
   if (!limits) {

@@ -243,7 +243,7 @@ INSTANTIATE_TEST_SUITE_P(
         ConfigUser{"joint_control",
                    {"mrac-joint", "--joint", "1", "--control", "{file}", "--domain", "231"},
                    1},
-        ConfigUser{"planner_robot", {"mrac-planner", "--robot", "{file}", "--domain", "231"}, 2},
+        ConfigUser{"planner_robot", {"mrac-planner", "--robot", "{file}", "--domain", "231"}, 1},
         ConfigUser{
             "supervisor_robot", {"mrac-supervisor", "--robot", "{file}", "--domain", "231"}, 1},
         ConfigUser{"arm_sim_robot", {"mrac-arm-sim", "--robot", "{file}"}, 1},
