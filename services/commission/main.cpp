@@ -27,6 +27,7 @@
 #include "mrac/service/options.hpp"
 #include "mrac/service/paths.hpp"
 #include "mrac/service/signals.hpp"
+#include "mrac/service/tool_log.hpp"
 #include "mrac/sim/nominal_joint_model.hpp"
 
 namespace {
@@ -269,13 +270,13 @@ int run(int argc, char** argv) {
     return code;
   }
   options.spec.sequential = !options.simultaneous;
-  if (const int code = service::init_logging("mrac-commission", common); code >= 0) {
+  if (const int code = service::init_tool_logging("mrac-commission", common); code >= 0) {
     return code;
   }
   auto paths = service::resolve_paths(common);
   if (!paths) {
     std::fprintf(stderr, "mrac-commission: %s\n", paths.error().message.c_str());
-    return 2;
+    return 1;
   }
   if (!options.out.empty()) {
     // The base of --out is checked before anything moves, not after the excitation.

@@ -21,6 +21,7 @@
 #include "mrac/service/guarded_main.hpp"
 #include "mrac/service/options.hpp"
 #include "mrac/service/paths.hpp"
+#include "mrac/service/tool_log.hpp"
 #include "mrac/sim/nominal_joint_model.hpp"
 #include "scenario.hpp"
 
@@ -278,7 +279,12 @@ int run_calibrate(int argc, char** argv) {
   app.add_option("--root", root, "Repository root (default: found from the executable)");
   app.add_flag("--fit", do_fit, "Search winding, gear drag, dead time and lag per joint first");
   app.add_option("--rounds", rounds, "Rounds of the coordinate search")->check(CLI::Range(1, 50));
+  std::string log_file;
+  service::add_log_file_option(app, log_file);
   if (const int code = service::parse_cli(app, argc, argv); code >= 0) {
+    return code;
+  }
+  if (const int code = service::start_tool_log("mrac-calibrate", log_file); code >= 0) {
     return code;
   }
   auto project = service::project_root(root);

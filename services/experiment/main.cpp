@@ -26,6 +26,7 @@
 #include "mrac/service/guarded_main.hpp"
 #include "mrac/service/options.hpp"
 #include "mrac/service/paths.hpp"
+#include "mrac/service/tool_log.hpp"
 #include "adaptation_scenarios.hpp"
 #include "montecarlo.hpp"
 #include "mrac/sim/nominal_joint_model.hpp"
@@ -419,7 +420,12 @@ int run(int argc, char** argv) {
   app.add_flag("--no-figures", options.no_figures, "Skip tools/plot_runs.py");
   app.add_flag("--commission", options.commission,
                "Commission the arm in process first; mrac_dr and mrac use the identified models");
+  std::string log_file;
+  service::add_log_file_option(app, log_file);
   if (const int code = service::parse_cli(app, argc, argv); code >= 0) {
+    return code;
+  }
+  if (const int code = service::start_tool_log("mrac-experiment", log_file); code >= 0) {
     return code;
   }
   return run_experiment(options);

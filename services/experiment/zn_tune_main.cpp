@@ -10,6 +10,7 @@
 #include "mrac/service/guarded_main.hpp"
 #include "mrac/service/options.hpp"
 #include "mrac/service/paths.hpp"
+#include "mrac/service/tool_log.hpp"
 
 namespace {
 
@@ -25,7 +26,12 @@ int run(int argc, char** argv) {
   app.add_option("--rate", rate_hz, "Control rate, Hz")->check(service::control_rate());
   app.add_option("--step-deg", test.step_deg, "Setpoint step, deg")
       ->check(service::finite_range(0.01, 30.0));
+  std::string log_file;
+  service::add_log_file_option(app, log_file);
   if (const int code = service::parse_cli(app, argc, argv); code >= 0) {
+    return code;
+  }
+  if (const int code = service::start_tool_log("mrac-zn-tune", log_file); code >= 0) {
     return code;
   }
   test.control_period_s = 1.0 / rate_hz;

@@ -8,6 +8,7 @@
 #include "mrac/service/guarded_main.hpp"
 #include "mrac/service/options.hpp"
 #include "mrac/service/signals.hpp"
+#include "mrac/service/tool_log.hpp"
 
 namespace {
 
@@ -30,7 +31,7 @@ int run(int argc, char** argv) {
       code >= 0) {
     return code;
   }
-  if (const int code = mrac::service::init_logging("mrac-monitor", common); code >= 0) {
+  if (const int code = mrac::service::init_tool_logging("mrac-monitor", common); code >= 0) {
     return code;
   }
   mrac::service::install_stop_handlers();

@@ -12,6 +12,7 @@
 #include "mrac/service/dds_setup.hpp"
 #include "mrac/service/guarded_main.hpp"
 #include "mrac/service/options.hpp"
+#include "mrac/service/tool_log.hpp"
 
 namespace {
 
@@ -156,7 +157,7 @@ int run(int argc, char** argv) {
     }
     wait = std::chrono::milliseconds(static_cast<std::int64_t>(*wait_s * 1000.0));
   }
-  if (const int code = mrac::service::init_logging("mrac-move", common); code >= 0) {
+  if (const int code = mrac::service::init_tool_logging("mrac-move", common); code >= 0) {
     return code;
   }
   auto participant = mrac::service::make_participant(common, "mrac-move");

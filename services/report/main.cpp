@@ -9,6 +9,7 @@
 #include "mrac/service/guarded_main.hpp"
 #include "mrac/service/options.hpp"
 #include "mrac/service/paths.hpp"
+#include "mrac/service/tool_log.hpp"
 #include "run_table.hpp"
 
 namespace {
@@ -52,8 +53,13 @@ int run(int argc, char** argv) {
   app.add_option("--scenario", scenario, "Scenario label")->type_name("SCENARIO");
   app.add_option("--json", json_path, "Write the experiment JSON schema here");
   app.add_flag("--figures", figures, "Write <out>/run.png with tools/plot_runs.py");
+  std::string log_file;
+  service::add_log_file_option(app, log_file);
   if (const int code = service::parse_cli(app, argc, argv, {{"--duration", "--duration-s"}});
       code >= 0) {
+    return code;
+  }
+  if (const int code = service::start_tool_log("mrac-report", log_file); code >= 0) {
     return code;
   }
   auto rows = report::load_run(out_dir + "/recording", 1.0 / rate_hz, duration_s);

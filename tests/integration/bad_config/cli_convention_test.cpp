@@ -3,6 +3,7 @@
 // a usage error names the program and exits 2; a runtime failure exits 1.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -127,6 +128,69 @@ TEST(CliConventionRuntime, AMissingRunFolderIsARuntimeFailure) {
   const auto r = run_program("mrac-report", "runtime", {"/nonexistent-run-folder"});
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("/nonexistent-run-folder"), std::string::npos) << r.output;
+}
+
+// A robot file that cannot be read, and a --root without deploy/, are runtime failures (exit 1)
+// in every program that takes them, naming the file or the folder.
+TEST(CliConventionRuntime, AMissingRobotFileOrRootIsARuntimeFailureInEveryService) {
+  const std::string robot = "/nonexistent/robot.yaml";
+  const std::vector<std::vector<std::string>> robot_users = {
+      {"mrac-gateway", "--robot", robot, "--domain", "231"},
+      {"mrac-joint", "--joint", "1", "--robot", robot, "--domain", "231"},
+      {"mrac-planner", "--robot", robot, "--domain", "231"},
+      {"mrac-supervisor", "--robot", robot, "--domain", "231"},
+      {"mrac-arm-sim", "--robot", robot},
+      {"mrac-experiment", "--robot", robot},
+      {"mrac-zn-tune", "--robot", robot},
+      {"mrac-commission", "--in-process", "--robot", robot}};
+  for (const auto& command : robot_users) {
+    const std::vector<std::string> args(command.begin() + 1, command.end());
+    const auto r = run_program(command[0], "robot", args);
+    EXPECT_EQ(r.exit_code, 1) << command[0] << ": " << r.output;
+    EXPECT_NE(r.output.find(robot), std::string::npos) << command[0] << ": " << r.output;
+  }
+  for (const std::string program :
+       {"mrac-gateway", "mrac-joint", "mrac-planner", "mrac-supervisor", "mrac-commission"}) {
+    std::vector<std::string> args = {"--root", "/nonexistent-root", "--domain", "231"};
+    if (program == "mrac-joint") {
+      args.insert(args.end(), {"--joint", "1"});
+    }
+    const auto r = run_program(program, "root", args);
+    EXPECT_EQ(r.exit_code, 1) << program << ": " << r.output;
+    EXPECT_NE(r.output.find("/nonexistent-root"), std::string::npos) << program << ": " << r.output;
+  }
+}
+
+// --log-file is one option with one meaning in every tool and service: what the program reports
+// on stderr also goes to the file (tools copy their stderr; services log through spdlog). Each
+// case is a runtime failure before any DDS traffic; its message must be in the file.
+TEST(CliConventionLogFile, EveryToolAndServiceWritesItsMessagesToTheLogFile) {
+  const std::string robot = "/nonexistent/robot.yaml";
+  const std::vector<std::vector<std::string>> cases = {
+      {"mrac-report", "/nonexistent-run-folder"},
+      {"mrac-experiment", "--robot", robot},
+      {"mrac-zn-tune", "--robot", robot},
+      {"mrac-calibrate", "--root", "/nonexistent-root"},
+      {"mrac-commission", "--in-process", "--robot", robot},
+      {"mrac-move", "--reset", "--root", "/nonexistent-root"},
+      {"mrac-monitor", "--once", "--root", "/nonexistent-root"},
+      {"mrac-planner", "--robot", robot, "--domain", "231"},
+      {"mrac-gateway", "--robot", robot, "--domain", "231"}};
+  for (const auto& command : cases) {
+    const std::string& program = command[0];
+    const std::string log_file = scratch_dir("cli_log_file_" + program) + "/logs/tool.log";
+    std::vector<std::string> args(command.begin() + 1, command.end());
+    args.insert(args.end(), {"--log-file", log_file});
+    const auto r = run_program(program, "log_file", args);
+    EXPECT_EQ(r.exit_code, 1) << program << ": " << r.output;
+    const std::string wanted = *std::find_if(command.begin(), command.end(), [](const auto& a) {
+      return a.starts_with("/nonexistent");
+    });
+    EXPECT_NE(r.output.find(wanted), std::string::npos) << program << ": " << r.output;
+    const std::string logged = read_file(log_file);
+    EXPECT_NE(logged.find(wanted), std::string::npos) << program << ": " << log_file << " has:\n"
+                                                      << logged;
+  }
 }
 
 }  // namespace
