@@ -17,6 +17,11 @@ foreach(pair IN LISTS tool_tests)
     DEPS mrac_test_support mrac_service_dds LABELS integration TIMEOUT 120)
   add_dependencies(tools_${name}_test ${tool} tools_standin tools_topic_pub)
 endforeach()
+add_dependencies(tools_move_test mrac_recorder mrac_planner)
+# deploy/plotjuggler's layout against the recorder's CSV headers (tools/plotjuggler_csv.py).
+mrac_add_test(tools_plotjuggler_layout_test SOURCES plotjuggler_layout_test.cpp
+  DEPS mrac_test_support LABELS integration TIMEOUT 120)
+add_dependencies(tools_plotjuggler_layout_test mrac_recorder tools_topic_pub)
 # mrac-move's MotionResult and the end of a normal run, against the whole system.
 mrac_add_test(tools_move_result_test SOURCES move_result_test.cpp
   DEPS mrac_system_test_support mrac_common LABELS integration system TIMEOUT 300 RUN_SERIAL)
