@@ -130,14 +130,17 @@ TEST(Wireshark, DiscoveryShowsOurTopicAndTypeNamesAndCanEthDecodesAsCanopen) {
     std::printf("%s: %zu candump -L lines, %zu others\n", path.c_str(), good, bad);
     EXPECT_GT(good, 400U) << path << ": a 4 s run at 100 Hz has SYNCs and PDOs";
     EXPECT_EQ(bad, 0U) << path;
-    if (std::system("command -v log2asc > /dev/null 2>&1") == 0) {
-      const RunResult asc =
-          run({"/usr/bin/env", "log2asc", "-I", path, "-O", path + ".asc", "can0", "caneth0"}, 30s,
-              path + ".log2asc.txt");
-      EXPECT_EQ(asc.exit_code, 0) << asc.output;
-      EXPECT_GT(occurrences(read_file(path + ".asc"), " Rx "), 400U)
-          << "log2asc (can-utils) read " << path;
+    // can-utils is one of deploy/lib/setup.sh's packages, as tshark is: missing, it is a failure.
+    if (std::system("command -v log2asc > /dev/null 2>&1") != 0) {
+      ADD_FAILURE() << "log2asc not found: install can-utils (deploy/test.sh does)";
+      continue;
     }
+    const RunResult asc =
+        run({"/usr/bin/env", "log2asc", "-I", path, "-O", path + ".asc", "can0", "caneth0"}, 30s,
+            path + ".log2asc.txt");
+    EXPECT_EQ(asc.exit_code, 0) << asc.output;
+    EXPECT_GT(occurrences(read_file(path + ".asc"), " Rx "), 400U)
+        << "log2asc (can-utils) read " << path;
   }
 }
 
