@@ -215,5 +215,17 @@
         <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
       </topic>
     </data_reader>
+    <!-- The recorder's SafetyState reader: like state_reader (the latched verdict on joining),
+         but a burst deep, so a recorder starved for a few 50 Hz periods loses no sample (with
+         depth 1 a counter gap appeared under load 20). -->
+    <data_reader profile_name="record_state_reader">
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+      </topic>
+    </data_reader>
   </profiles>
 </dds>

@@ -17,8 +17,8 @@ constexpr auto kStopPoll = std::chrono::milliseconds(20);
 constexpr auto kStatusInterval = std::chrono::seconds(5);
 constexpr std::size_t kMaxWriterLines = 24;
 
-// Loop and status topics: kRecord keeps a burst; SafetyState: kState, so the latched verdict
-// is recorded on joining; commands: kCommand (reliable, VOLATILE: it matches every writer,
+// Loop and status topics: kRecord keeps a burst; SafetyState: kRecordState, kState's latched
+// verdict on joining with a burst-deep history; commands: kCommand (reliable, VOLATILE: it matches every writer,
 // a foreign VOLATILE one too) plus a second reader, kRequest (TRANSIENT_LOCAL), which gets the
 // request of an mrac-move writer that matched this recorder only after its write (with
 // kCommand alone that request was lost, about 1 in 25); MotionResult: kResult (reliable, the
@@ -26,7 +26,7 @@ constexpr std::size_t kMaxWriterLines = 24;
 template <class T>
 dds::QosPreset preset_for() {
   if constexpr (std::is_same_v<T, msg::SafetyState>) {
-    return dds::QosPreset::kState;
+    return dds::QosPreset::kRecordState;
   } else if constexpr (std::is_same_v<T, msg::MotionRequest> ||
                        std::is_same_v<T, msg::SafetyCommand>) {
     return dds::QosPreset::kCommand;

@@ -37,6 +37,8 @@ const char* preset_name(QosPreset preset) {
       return "result";
     case QosPreset::kRecord:
       return "record";
+    case QosPreset::kRecordState:
+      return "record_state";
     case QosPreset::kRequest:
       return "request";
   }

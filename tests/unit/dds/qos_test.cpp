@@ -55,6 +55,7 @@ TEST(Qos, PresetNamesMatchProfileNames) {
   EXPECT_STREQ(preset_name(QosPreset::kCommand), "command");
   EXPECT_STREQ(preset_name(QosPreset::kStatus), "status");
   EXPECT_STREQ(preset_name(QosPreset::kRequest), "request");
+  EXPECT_STREQ(preset_name(QosPreset::kRecordState), "record_state");
 }
 
 }  // namespace

@@ -19,13 +19,15 @@ enum class QosPreset {
   kResult,   ///< MotionResult: RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 8 (late joiners get the
              ///< latest results)
   kRecord,   ///< recorder readers of loop/status topics: BEST_EFFORT, KEEP_LAST 64, no deadline
+  kRecordState,  ///< the recorder's SafetyState reader: kState's RELIABLE, TRANSIENT_LOCAL, but
+                 ///< KEEP_LAST 64, so a recorder starved for a few cycles loses no verdict
   kRequest,  ///< mrac-move's MotionRequest/SafetyCommand writer and the recorder's second
              ///< reader of them: RELIABLE, TRANSIENT_LOCAL, so a recorder that matches after the
              ///< write still gets the request; kCommand readers (VOLATILE) get no replay
 };
 
 /// The XML profile base name of a preset: "loop", "state", "command", "status",
-/// "result", "record", "request".
+/// "result", "record", "record_state", "request".
 const char* preset_name(QosPreset preset);
 
 struct TopicQos {
