@@ -51,6 +51,7 @@ struct Options {
   int plants = 50;          // montecarlo
   std::uint64_t seed = 1;   // montecarlo
   unsigned threads = 0;     // adaptation scenarios and montecarlo; 0 = every core
+  bool diagnose = false;    // montecarlo
 };
 
 constexpr const char* kPidZn = "pid_zn";
@@ -256,7 +257,8 @@ int run_issue13_scenario(const Options& options) {
                            .root = in.root,
                            .json_path = options.json_path,
                            .figures = !options.no_figures,
-                           .threads = options.threads});
+                           .threads = options.threads,
+                           .diagnose = options.diagnose});
   }
   print_nominal_errors(in.arm, in.laws);
   return run_adaptation_scenario(options.scenario, {.arm = in.arm,
@@ -408,6 +410,9 @@ int run(int argc, char** argv) {
   app.add_option("--seed", options.seed, "montecarlo: seed of the random arms");
   app.add_option("--threads", options.threads,
                  "adapt_* and montecarlo: worker threads (0 = every core)");
+  app.add_flag("--diagnose", options.diagnose,
+               "montecarlo: per arm, mrac_dr also with gamma = 0 and from the simulator's "
+               "linearised model (a diagnostic: no result row uses it)");
   app.add_option("--out", options.out_dir, "Folder for the CSV files and figures");
   app.add_option("--json", options.json_path,
                  "Write the RMS summary as JSON here (default: OUT/<scenario>_summary.json)");

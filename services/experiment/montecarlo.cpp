@@ -82,6 +82,17 @@ LawRun run_law(const sim::ArmModel& arm, const JointLawParams& laws, control::La
   out.ran = true;
   out.rms_deg = result->summary.rms_deg;
   out.max_abs_error_deg = max_abs_error_deg(result->cycles);
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    out.diverged_at_s[j] = std::nan("");
+    for (const CycleRecord& c : result->cycles) {
+      out.max_u_before_v[j] = std::max(out.max_u_before_v[j], std::abs(c.u_v[j]));
+      out.max_d_before_v[j] = std::max(out.max_d_before_v[j], std::abs(c.d[j]));
+      if (!(std::abs(c.e_deg[j]) <= kDivergedDeg)) {
+        out.diverged_at_s[j] = c.t_s;
+        break;
+      }
+    }
+  }
   std::array<std::optional<control::GainBounds>, kJointCount> none{};
   const GainBoundCheck bounds = check_gain_bounds(
       result->cycles, id == control::LawId::kMracDr ? mrac_dr_bounds(laws) : none);
@@ -130,10 +141,11 @@ PlantResult run_plant(const MonteCarloInput& input, int index) {
   for (double load : plant.gravity_load) {
     plant.feasible = plant.feasible && load <= 1.0;
   }
-  for (std::size_t j = 0; j < kJointCount; ++j) {  // reported only; no law reads it
-    const sim::NominalJointModel truth = sim::nominal_joint_model(arm, static_cast<int>(j), q0);
-    plant.true_gain[j] = truth.gain_deg_s2_per_v;
-    plant.true_damping[j] = truth.damping_per_s;
+  std::array<sim::NominalJointModel, kJointCount> truth{};
+  for (std::size_t j = 0; j < kJointCount; ++j) {  // reported only; only --diagnose runs it
+    truth[j] = sim::nominal_joint_model(arm, static_cast<int>(j), q0);
+    plant.true_gain[j] = truth[j].gain_deg_s2_per_v;
+    plant.true_damping[j] = truth[j].damping_per_s;
   }
   const JointLawParams model_laws = with_variant(nominal_laws(arm, input.laws, plant),
                                                  kMracDrVariant);
@@ -146,6 +158,24 @@ PlantResult run_plant(const MonteCarloInput& input, int index) {
     plant.zn_tu = zn->tu_s;
   } else {
     plant.zn_error = zn.error().message;
+  }
+  if (input.diagnose) {
+    ArmModels oracle{};
+    for (std::size_t j = 0; j < kJointCount; ++j) {
+      ident::JointModelEstimate& m = oracle[j].model;
+      m.gain_deg_s2_per_v = {truth[j].gain_deg_s2_per_v, 0.0};
+      m.damping_per_s = {truth[j].damping_per_s, 0.0};
+      m.gravity_stiffness_per_s2 = {truth[j].gravity_stiffness_per_s2, 0.0};
+    }
+    const JointLawParams oracle_laws =
+        with_variant(with_commissioned_nominal(input.laws, oracle), kMracDrVariant);
+    const JointLawParams frozen_laws = with_variant(model_laws, AdaptationVariant::kFrozen);
+    for (std::size_t s = 0; s < kSpeedCount; ++s) {
+      plant.oracle_runs[s] = run_law(arm, oracle_laws, control::LawId::kMracDr, kSpeeds[s],
+                                     plant.draw.payload_step);
+      plant.frozen_runs[s] = run_law(arm, frozen_laws, control::LawId::kMracDr, kSpeeds[s],
+                                     plant.draw.payload_step);
+    }
   }
   for (std::size_t l = 0; l < kLawCount; ++l) {
     for (std::size_t s = 0; s < kSpeedCount; ++s) {
@@ -205,6 +235,9 @@ int run_montecarlo(const MonteCarloInput& input) {
   }
   print_report(plants, true);
   print_by_payload(plants);
+  if (input.diagnose) {
+    print_diagnosis(plants);
+  }
   const std::string summary_feasible = summary_json(plants, true);
 
   std::string json = "{\"scenario\": \"montecarlo\", \"plants\": " + std::to_string(input.plants) +

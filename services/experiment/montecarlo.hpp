@@ -23,6 +23,9 @@ struct MonteCarloInput {
   std::string json_path;       ///< "" = OUT/montecarlo_summary.json
   bool figures = true;
   unsigned threads = 0;        ///< 0 = every core
+  /// Per arm, mrac_dr also from the simulator's linearised model (a diagnostic only: it
+  /// separates the commissioned model's error from the law's) and with γ = 0; printed per arm.
+  bool diagnose = false;
 };
 
 /// Returns the process exit code (0 also when a target is missed: that is a result).

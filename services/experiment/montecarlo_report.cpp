@@ -274,4 +274,47 @@ void print_by_payload(const std::vector<PlantResult>& plants) {
   }
 }
 
+void print_diagnosis(const std::vector<PlantResult>& plants) {
+  std::printf(
+      "\ndiagnosis, slow: per arm the payload (+step), commissioned K / true K - 1 [%%], and "
+      "mrac_dr's max |e| [deg] per joint from the arm's model, with gamma = 0, and from the "
+      "linearised true model (diagnostic only); pid_zn's max |e|\n");
+  const auto row = [](const LawRun& r) {
+    std::array<char, 64> text{};
+    if (!r.ran) {
+      return std::string("        (not run)          ");
+    }
+    std::snprintf(text.data(), text.size(), "%5.2g %5.2g %5.2g %5.2g%s", r.max_abs_error_deg[0],
+                  r.max_abs_error_deg[1], r.max_abs_error_deg[2], r.max_abs_error_deg[3],
+                  r.diverged ? " D" : "  ");
+    return std::string(text.data());
+  };
+  for (const PlantResult& p : plants) {
+    std::array<char, 96> head{};
+    std::snprintf(head.data(), head.size(), "  arm %2d %.2f%s kg K err", p.index,
+                  p.draw.payload_kg, p.draw.payload_step ? "+.5" : "   ");
+    std::string line = head.data();
+    for (std::size_t j = 0; j < kJointCount; ++j) {
+      std::array<char, 16> k{};
+      std::snprintf(k.data(), k.size(), " %+5.0f",
+                    p.commissioned ? 100.0 * (p.gain[j] / p.true_gain[j] - 1.0) : std::nan(""));
+      line += k.data();
+    }
+    std::printf("%s | model %s | g0 %s | true %s | zn %s\n", line.c_str(),
+                row(p.runs[0][0]).c_str(), row(p.frozen_runs[0]).c_str(),
+                row(p.oracle_runs[0]).c_str(), row(p.runs[1][0]).c_str());
+    std::printf("         gravity load %s\n", json_values(p.gravity_load).c_str());
+    for (const auto& [name, r] : {std::pair{"model", &p.runs[0][0]}, {"true ", &p.oracle_runs[0]}}) {
+      for (std::size_t j = 0; j < kJointCount; ++j) {
+        if (r->ran && std::isfinite(r->diverged_at_s[j])) {
+          std::printf("         %s joint %zu: |e| > 10 deg at t = %.2f s, max |u| %.2f V, max |d| "
+                      "%.2f V before\n",
+                      name, j + 1, r->diverged_at_s[j], r->max_u_before_v[j],
+                      r->max_d_before_v[j]);
+        }
+      }
+    }
+  }
+}
+
 }  // namespace mrac::experiment

@@ -30,6 +30,9 @@ struct LawRun {
   JointValues max_abs_error_deg{};
   std::array<bool, kJointCount> diverged_joint{};
   bool diverged = false;
+  /// Per joint: the first t with |e| > 10° (NaN: never), and the largest |u| [V] and |d| [V]
+  /// (the law's disturbance term) up to then: a cause of the divergence (--diagnose).
+  JointValues diverged_at_s{}, max_u_before_v{}, max_d_before_v{};
 };
 
 struct PlantResult {
@@ -48,7 +51,12 @@ struct PlantResult {
   std::string zn_error;
   JointValues zn_ku{}, zn_tu{};
   std::array<std::array<LawRun, kSpeedCount>, kLawCount> runs{};
+  /// --diagnose: mrac_dr from the linearised true model, and from the arm's model with γ = 0.
+  std::array<LawRun, kSpeedCount> oracle_runs{}, frozen_runs{};
 };
+
+/// --diagnose: one line per arm with the model's K error and each mrac_dr variant's RMS.
+void print_diagnosis(const std::vector<PlantResult>& plants);
 
 /// {law: {speed: {"median_deg", "p90_deg", "max_deg", "diverged", "runs"}}} (docs/experiment.md), over
 /// every arm or only over those that can hold their own gravity.
