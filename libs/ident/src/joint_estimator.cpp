@@ -135,7 +135,68 @@ DeadTime fractional_delay(const Vector& p, const Matrix& covariance, const Physi
   return best;
 }
 
+/// K and a of each of `segments` contiguous parts of the record, fitted at delay m as the
+/// whole record was; segments without a physical fit are left out.
+struct SegmentValues {
+  std::vector<double> gain, damping;
+};
+
+SegmentValues fit_segments(std::span<const double> position_deg, std::span<const double> voltage_v,
+                           std::span<const std::span<const double>> coupled_deg, std::ptrdiff_t m,
+                           const EstimatorParams& params) {
+  SegmentValues out;
+  const auto count = static_cast<std::size_t>(params.stderr_segments);
+  const std::size_t length = position_deg.size() / count;
+  std::array<std::span<const double>, kMaxCoupledJoints> others;
+  for (std::size_t s = 0; s < count; ++s) {
+    const std::size_t first = s * length;
+    for (std::size_t k = 0; k < coupled_deg.size(); ++k) {
+      others[k] = coupled_deg[k].subspan(first, length);
+    }
+    const auto theta = position_deg.subspan(first, length);
+    Fit fit = detail::fit_at_delay(theta, voltage_v.subspan(first, length),
+                                   std::span(others.data(), coupled_deg.size()), m, params);
+    if (!fit.ok) {
+      continue;
+    }
+    if (params.prediction_horizon > 1) {
+      const Vector refined = detail::refine_multi_step(fit, theta, params.prediction_horizon,
+                                                       params.estimate_initial_positions);
+      if (to_physical(refined, params.period_s).ok) {
+        fit.p = refined;
+      }
+    }
+    const Physical x = to_physical(fit.p, params.period_s);
+    if (x.ok) {
+      out.gain.push_back(x.gain);
+      out.damping.push_back(x.damping);
+    }
+  }
+  return out;
+}
+
+std::string percent(double part, double whole) {
+  return std::to_string(static_cast<int>(std::lround(100.0 * part / std::abs(whole)))) + "%";
+}
+
 }  // namespace
+
+double batch_standard_error(std::span<const double> values) noexcept {
+  if (values.size() < 2) {
+    return 0.0;
+  }
+  double mean = 0.0;
+  for (double v : values) {
+    mean += v;
+  }
+  mean /= static_cast<double>(values.size());
+  double squares = 0.0;
+  for (double v : values) {
+    squares += (v - mean) * (v - mean);
+  }
+  const auto n = static_cast<double>(values.size());
+  return std::sqrt(squares / (n - 1.0) / n);
+}
 
 Result<void> validate(const EstimatorParams& p) {
   if (!(std::isfinite(p.period_s) && p.period_s > 0.0)) {
@@ -146,6 +207,13 @@ Result<void> validate(const EstimatorParams& p) {
   }
   if (!(std::isfinite(p.sign_deadband_deg_s) && p.sign_deadband_deg_s >= 0.0)) {
     return fail("sign_deadband_deg_s: " + std::to_string(p.sign_deadband_deg_s) +
+                " must be finite and >= 0");
+  }
+  if (p.stderr_segments < 0 || p.stderr_segments > 20) {
+    return fail("stderr_segments: " + std::to_string(p.stderr_segments) + " must be in [0, 20]");
+  }
+  if (!(std::isfinite(p.max_relative_stderr) && p.max_relative_stderr >= 0.0)) {
+    return fail("max_relative_stderr: " + std::to_string(p.max_relative_stderr) +
                 " must be finite and >= 0");
   }
   return {};
@@ -267,6 +335,32 @@ Result<JointModelEstimate> estimate_joint_model(
                      fraction.standard_error_s};
   out.residual_rms_deg = std::sqrt(best.rss / static_cast<double>(best.samples));
   out.samples = best.samples;
+  if (params.stderr_segments > 1) {
+    const SegmentValues segments =
+        fit_segments(position_deg, voltage_v, coupled_deg, best_delay, params);
+    // Fewer than two physical segments: nothing to compare, so no confidence (100%).
+    const bool compared = segments.gain.size() >= 2;
+    out.gain_segment_stderr_deg_s2_per_v =
+        compared ? batch_standard_error(segments.gain) : std::abs(x.gain);
+    out.damping_segment_stderr_per_s =
+        compared ? batch_standard_error(segments.damping) : std::abs(x.damping);
+    out.gain_deg_s2_per_v.standard_error =
+        std::max(out.gain_deg_s2_per_v.standard_error, out.gain_segment_stderr_deg_s2_per_v);
+    out.damping_per_s.standard_error =
+        std::max(out.damping_per_s.standard_error, out.damping_segment_stderr_per_s);
+  }
+  const double limit = params.max_relative_stderr;
+  if (limit > 0.0 && (out.gain_deg_s2_per_v.standard_error > limit * x.gain ||
+                      out.damping_per_s.standard_error > limit * x.damping)) {
+    return fail("the fit is not reproducible: K = " + std::to_string(x.gain) + " ± " +
+                percent(out.gain_deg_s2_per_v.standard_error, x.gain) +
+                " deg/s²/V, a = " + std::to_string(x.damping) + " ± " +
+                percent(out.damping_per_s.standard_error, x.damping) + " 1/s over " +
+                std::to_string(params.stderr_segments) +
+                " segments of the record (limit " + percent(limit, 1.0) +
+                "): too little excitation against the noise, or a joint the rigid model does "
+                "not describe (compliance, drive lag)");
+  }
   return out;
 }
 

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <random>
 #include <vector>
@@ -93,6 +95,54 @@ TEST(JointEstimatorTest, RefusesTooFewSamplesAndMismatchedRecords) {
   m = estimate_joint_model(r.position_deg, r.voltage_v, {}, bad);
   ASSERT_FALSE(m.has_value());
   EXPECT_NE(m.error().message.find("period_s"), std::string::npos);
+}
+
+TEST(JointEstimatorTest, BatchStandardErrorIsTheSpreadOverRootN) {
+  // mean 2.5, Σ(x − mean)² = 5, sample variance 5/3, over n = 4: √(5/12).
+  const std::vector<double> values{1.0, 2.0, 3.0, 4.0};
+  EXPECT_NEAR(batch_standard_error(values), std::sqrt(5.0 / 12.0), 1e-12);
+  EXPECT_EQ(batch_standard_error(std::vector<double>{3.0}), 0.0);
+  EXPECT_EQ(batch_standard_error({}), 0.0);
+}
+
+TEST(JointEstimatorTest, SegmentStandardErrorsAreAFloorUnderTheCriterionsOwn) {
+  const Plant plant{2386.0, 84.0, 0.0, 0.024};
+  const Record r = simulate(plant, 0.01, 3000);
+  EstimatorParams criterion_only;
+  criterion_only.stderr_segments = 0;
+  criterion_only.max_relative_stderr = 0.0;
+  auto plain = estimate_joint_model(r.position_deg, r.voltage_v, {}, criterion_only);
+  ASSERT_TRUE(plain.has_value()) << plain.error().message;
+  EXPECT_EQ(plain->gain_segment_stderr_deg_s2_per_v, 0.0);
+
+  auto m = estimate_joint_model(r.position_deg, r.voltage_v, {}, EstimatorParams{});
+  ASSERT_TRUE(m.has_value()) << m.error().message;
+  // The same fit; only the errors change.
+  EXPECT_EQ(m->gain_deg_s2_per_v.value, plain->gain_deg_s2_per_v.value);
+  EXPECT_GT(m->gain_segment_stderr_deg_s2_per_v, 0.0);
+  EXPECT_GT(m->damping_segment_stderr_per_s, 0.0);
+  EXPECT_EQ(m->gain_deg_s2_per_v.standard_error,
+            std::max(plain->gain_deg_s2_per_v.standard_error,
+                     m->gain_segment_stderr_deg_s2_per_v));
+  EXPECT_EQ(m->damping_per_s.standard_error,
+            std::max(plain->damping_per_s.standard_error, m->damping_segment_stderr_per_s));
+}
+
+TEST(JointEstimatorTest, RefusesAFitThatIsNotReproducibleAndSaysWhy) {
+  const Plant plant{2386.0, 84.0, 0.0, 0.024};
+  const Record r = simulate(plant, 0.01, 3000);
+  EstimatorParams strict;
+  strict.max_relative_stderr = 1e-6;  // no real fit is this reproducible
+  auto m = estimate_joint_model(r.position_deg, r.voltage_v, {}, strict);
+  ASSERT_FALSE(m.has_value());
+  EXPECT_NE(m.error().message.find("not reproducible"), std::string::npos) << m.error().message;
+  EXPECT_NE(m.error().message.find("K = "), std::string::npos) << m.error().message;
+
+  EstimatorParams bad;
+  bad.stderr_segments = -1;
+  m = estimate_joint_model(r.position_deg, r.voltage_v, {}, bad);
+  ASSERT_FALSE(m.has_value());
+  EXPECT_NE(m.error().message.find("stderr_segments"), std::string::npos);
 }
 
 }  // namespace

@@ -38,6 +38,14 @@ struct EstimatorParams {
   /// the noise, +20% on a noisy synthetic joint, but closer on the compliant joints of the
   /// calibrated arm4.yaml). docs/commissioning.md has the numbers.
   bool estimate_initial_positions = false;
+  /// The record is also fitted in this many contiguous segments at the winning dead time; the
+  /// standard errors of K and a are at least the spread of the segments' values over
+  /// √segments (batch means: honest against coloured residuals and a structure the rigid
+  /// model lacks, where the criterion's covariance is optimistic). 0 or 1: off.
+  std::ptrdiff_t stderr_segments = 4;
+  /// A fit whose K or a has a standard error above this fraction of its value is refused,
+  /// with the values, as not reproducible; 0: off.
+  double max_relative_stderr = 0.5;
 };
 
 Result<void> validate(const EstimatorParams& params);
@@ -57,7 +65,15 @@ struct JointModelEstimate {
   Estimate dead_time_s;
   double residual_rms_deg = 0.0;  ///< one-step prediction error of θ
   std::size_t samples = 0;
+  /// Batch-means standard errors of K and a from `stderr_segments` segments (0: off, or
+  /// fewer than two segments gave a physical fit, which counts as a 100% error).
+  double gain_segment_stderr_deg_s2_per_v = 0.0;
+  double damping_segment_stderr_per_s = 0.0;
 };
+
+/// The batch-means standard error of the mean of `values` (one per segment): their sample
+/// standard deviation over √n; 0 for fewer than two values. Pure.
+double batch_standard_error(std::span<const double> values) noexcept;
 
 /// At most this many other joints' positions enter a joint's fit (the arm's other joints).
 inline constexpr int kMaxCoupledJoints = 3;
@@ -66,7 +82,8 @@ inline constexpr int kMaxCoupledJoints = 3;
 /// [nT, (n+1)T); `coupled_deg` are the other joints' positions at the same samples (may be
 /// empty), whose accelerations enter as inertial coupling (a held neighbour's reaction would
 /// otherwise be taken for this joint's inertia). Errors: too few samples (< 50 after the delay), a
-/// singular fit (no excitation), or discrete poles that no second-order continuous model has.
+/// singular fit (no excitation), discrete poles that no second-order continuous model has, or
+/// K or a not reproducible over the record's segments (max_relative_stderr).
 Result<JointModelEstimate> estimate_joint_model(
     std::span<const double> position_deg, std::span<const double> voltage_v,
     std::span<const std::span<const double>> coupled_deg, const EstimatorParams& params);
