@@ -5,7 +5,8 @@ mrac_add_library(config SOURCES src/config_node.cpp src/config_source.cpp DEPS m
 #   arm_config.cpp      deploy/robots/arm4.yaml `arm:`            -> mrac::sim::ArmModel
 #   drive_config.cpp    deploy/robots/arm4.yaml `drives:`, `bus:` -> mrac::drive config
 #   control_config.cpp  deploy/control/*.yaml                     -> mrac::control params
-foreach(domain_lib arm:sim drive:drive control:control)
+#   warm_start_config.cpp  a joint controller's --save-state file  <-> control::AdaptedState
+foreach(domain_lib arm:sim drive:drive control:control warm_start:control)
   string(REPLACE ":" ";" pair ${domain_lib})
   list(GET pair 0 domain)
   list(GET pair 1 lib)
@@ -15,3 +16,4 @@ foreach(domain_lib arm:sim drive:drive control:control)
     target_link_libraries(mrac_config_${domain} PUBLIC mrac_config mrac_${lib} PRIVATE mrac_warnings)
   endif()
 endforeach()
+target_link_libraries(mrac_config_warm_start PRIVATE fmt::fmt)

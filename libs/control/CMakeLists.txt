@@ -14,4 +14,5 @@ mrac_add_library(control
     src/pid.cpp
     src/tde_ntsm.cpp
     src/joint_law.cpp
+    src/adapted_state.cpp
   DEPS mrac_common mrac_wire Eigen3::Eigen)

@@ -9,7 +9,9 @@
 
 #include "mrac/common/clock.hpp"
 #include "mrac/common/units.hpp"
+#include "mrac/config/warm_start.hpp"
 #include "mrac/service/signals.hpp"
+#include "state_file.hpp"
 
 namespace mrac::joint {
 namespace {
@@ -214,7 +216,11 @@ void JointNode::answer_parked() noexcept {
   const bool own_enabled = st.drive_state == kOperationEnabled;
   if (!active_ && own_enabled && (st.flags & kAllEnabledFlag) != 0) {
     active_ = true;
-    law_.reset();  // gains start from their configured initial values
+    active_cycles_ = 0;
+    law_.reset();  // gains start from their configured initial values or the warm start
+    if (config_.warm_start) {
+      law_.restore(*config_.warm_start);
+    }
   } else if (active_ && !own_enabled) {
     active_ = false;
   }
@@ -235,6 +241,14 @@ void JointNode::answer_parked() noexcept {
     if (out.saturated) {
       bits |= kBitSaturated;
     }
+    if (const auto adapted = law_.adapted_state()) {
+      adapted_.store({*adapted, true});
+    }
+    ++active_cycles_;
+  }
+  if (active_ && active_cycles_ <= config_.sync_cycles) {
+    answered_seq_ = st.seq;  // shadowing before a takeover: the writer stays silent (not alive)
+    return;
   }
 
   command_.seq(st.seq);
@@ -284,15 +298,47 @@ void JointNode::publish_status(const ParkedState& st, const SetpointSlot& sp) no
 }
 
 JointNodeCounters JointNode::counters() const noexcept {
-  return {commands_sent_.load(),     rejected_states_.load(),  rejected_setpoints_.load(),
-          missing_setpoints_.load(), step_time_max_ns_.load(), path_time_max_ns_.load()};
+  return {commands_sent_.load(),
+          rejected_states_.load(),
+          rejected_setpoints_.load(),
+          missing_setpoints_.load(),
+          step_time_max_ns_.load(),
+          path_time_max_ns_.load(),
+          state_saves_,
+          state_save_max_ns_};
+}
+
+void JointNode::save_state() {
+  const AdaptedSnapshot snapshot = adapted_.load();
+  if (config_.state_file.empty() || !snapshot.valid) {
+    return;
+  }
+  const std::int64_t t0 = monotonic_ns();
+  const config::WarmStartRecord record{.joint_id = config_.joint_id,
+                                       .law = law_.id(),
+                                       .saved_ns = realtime_ns(),
+                                       .state = snapshot.state};
+  if (auto ok = write_file_atomically(config_.state_file, config::format_warm_start(record)); !ok) {
+    spdlog::warn("{}", ok.error().message);
+    return;
+  }
+  ++state_saves_;
+  state_save_max_ns_ = std::max(state_save_max_ns_, monotonic_ns() - t0);
 }
 
 int JointNode::run() {
   std::uint64_t reported_states = 0;
   std::uint64_t reported_setpoints = 0;
+  const auto save_every = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(config_.save_every_s));
+  auto next_save = std::chrono::steady_clock::now() + save_every;
   while (!service::stop_requested()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    // Saved here, on the main thread: the sample path only stores a snapshot (a seqlock).
+    if (config_.save_every_s > 0.0 && std::chrono::steady_clock::now() >= next_save) {
+      save_state();
+      next_save += save_every;
+    }
     const auto c = counters();
     if (c.rejected_states != reported_states) {
       spdlog::warn("rejected {} JointState samples so far (last: {})", c.rejected_states,
@@ -305,12 +351,14 @@ int JointNode::run() {
       reported_setpoints = c.rejected_setpoints;
     }
   }
+  save_state();  // a clean shutdown
   const auto c = counters();
   spdlog::info(
       "joint {}: {} commands, {} states and {} setpoints rejected, {} held setpoints, step max "
-      "{} ns, sample path max {} us",
+      "{} ns, sample path max {} us, {} state saves (max {} us)",
       config_.joint_id, c.commands_sent, c.rejected_states, c.rejected_setpoints,
-      c.missing_setpoints, c.step_time_max_ns, c.sample_path_max_ns / 1000);
+      c.missing_setpoints, c.step_time_max_ns, c.sample_path_max_ns / 1000, c.state_saves,
+      c.state_save_max_ns / 1000);
   return 0;
 }
 

@@ -6,6 +6,8 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <optional>
+#include <string>
 
 #include "input_checks.hpp"
 #include "mrac/control/joint_law.hpp"
@@ -28,6 +30,15 @@ struct JointNodeConfig {
   /// standby controller, which shadows the primary and is applied only when the primary is not
   /// alive (docs/topics.md).
   std::uint32_t ownership_strength = dds::kPrimaryStrength;
+  /// Restored after the reset at every activation instead of the configured initial gains
+  /// (--warm-start, docs/operations.md).
+  std::optional<control::AdaptedState> warm_start;
+  /// Cycles to run the law after activation before the first JointCommand write: a restarted
+  /// primary shadows its backup until its fast state has converged, then takes over (--sync-s).
+  std::uint64_t sync_cycles = 0;
+  /// Where run() saves the adapted state (atomic replace); empty = never (--state-dir).
+  std::string state_file;
+  double save_every_s = 1.0;  ///< 0 = only at a clean shutdown
 };
 
 struct JointNodeCounters {
@@ -37,6 +48,8 @@ struct JointNodeCounters {
   std::uint64_t missing_setpoints = 0;
   std::int64_t step_time_max_ns = 0;
   std::int64_t sample_path_max_ns = 0;
+  std::uint64_t state_saves = 0;
+  std::int64_t state_save_max_ns = 0;  ///< the longest save (format + write + fsync + rename)
 };
 
 class JointNode {
@@ -73,6 +86,8 @@ class JointNode {
   void publish_status(const ParkedState& state, const SetpointSlot& setpoint) noexcept;
   void reject_state(Verdict verdict) noexcept;
   void reject_setpoint(Verdict verdict) noexcept;
+  /// Writes the latest adapted state to config_.state_file; off the sample path.
+  void save_state();
 
   dds::Participant& participant_;
   JointNodeConfig config_;
@@ -81,6 +96,11 @@ class JointNode {
   std::uint64_t status_every_;
 
   rt::Seqlock<ParkedState> parked_;
+  struct AdaptedSnapshot {
+    control::AdaptedState state;
+    bool valid = false;
+  };
+  rt::Seqlock<AdaptedSnapshot> adapted_;  // written by the claim each active cycle, read by run()
   std::array<rt::Seqlock<SetpointSlot>, kRing> ring_{};
   std::atomic<std::uint64_t> latest_setpoint_seq_{0};
   std::atomic<bool> busy_{false};
@@ -92,6 +112,7 @@ class JointNode {
   std::uint64_t writer_seq_ = 0;
   std::uint64_t status_writer_seq_ = 0;
   SetpointSlot last_setpoint_{};
+  std::uint64_t active_cycles_ = 0;
   msg::JointCommand command_;
   msg::ControllerStatus status_;
 
@@ -106,6 +127,8 @@ class JointNode {
   std::atomic<std::int64_t> step_time_ns_{0};
   std::atomic<std::int64_t> step_time_max_ns_{0};
   std::atomic<std::int64_t> path_time_max_ns_{0};
+  std::uint64_t state_saves_ = 0;       // run()'s thread only
+  std::int64_t state_save_max_ns_ = 0;  // run()'s thread only
   std::atomic<std::uint8_t> last_state_verdict_{0};
   std::atomic<std::uint8_t> last_setpoint_verdict_{0};
 

@@ -1,10 +1,15 @@
 // mrac-joint: one joint's controller process (docs/architecture.md).
 #include <spdlog/spdlog.h>
 
+#include <cmath>
+#include <filesystem>
+
 #include "joint_node.hpp"
+#include "mrac/common/clock.hpp"
 #include "mrac/common/units.hpp"
 #include "mrac/config/arm_config.hpp"
 #include "mrac/config/control_config.hpp"
+#include "mrac/config/warm_start.hpp"
 #include "mrac/service/cli_checks.hpp"
 #include "mrac/service/dds_setup.hpp"
 #include "mrac/service/guarded_main.hpp"
@@ -39,6 +44,29 @@ int run(int argc, char** argv) {
                "Run as the joint's standby controller (participant mrac-joint-N-backup, lower "
                "JointCommand ownership strength): it shadows the primary and takes over when "
                "the primary dies");
+  std::string state_dir;
+  app.add_option("--state-dir", state_dir,
+                 "Save the adapted state to DIR/<participant>.yaml (atomic replace) every "
+                 "--save-every-s and at a clean shutdown");
+  app.add_option("--save-every-s", config.save_every_s, "Seconds between saves; 0 = at shutdown")
+      ->check(service::finite_range(0.0, 3600.0));
+  std::string warm_start;
+  app.add_option("--warm-start", warm_start,
+                 "Start the adaptation from a saved state (a --state-dir file); a missing or "
+                 "bad file is an error (the last one given counts)")
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  std::string fallback = "error";
+  app.add_option("--warm-start-fallback", fallback,
+                 "cold: start from the configured gains when the --warm-start file is missing "
+                 "or bad (logged as a warning)")
+      ->check(CLI::IsMember({"error", "cold"}))
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  double sync_s = 0.0;
+  app.add_option("--sync-s", sync_s,
+                 "Run the law this long after activation before writing the first command (a "
+                 "restarted primary shadows its backup, then takes over)")
+      ->check(service::finite_range(0.0, 60.0))
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   if (const int code = service::parse_cli(app, argc, argv); code >= 0) {
     return code;
   }
@@ -80,6 +108,38 @@ int run(int argc, char** argv) {
   if (!law) {
     spdlog::error("{}: joint {}: {}", control_file, config.joint_id, law.error().message);
     return 1;
+  }
+
+  if (!warm_start.empty()) {
+    const std::string file = service::resolve(paths->root, warm_start).string();
+    auto record = config::load_warm_start_file(file);
+    Result<void> ok = record ? config::check_warm_start(*record, config.joint_id, *law, file)
+                             : Result<void>(std::unexpected(record.error()));
+    if (!ok && fallback != "cold") {
+      spdlog::error("--warm-start: {}", ok.error().message);
+      return 1;
+    }
+    if (!ok) {
+      spdlog::warn("--warm-start: {}; starting cold (--warm-start-fallback cold)",
+                   ok.error().message);
+    } else {
+      config.warm_start = record->state;
+      const auto& g = record->state.gains;
+      spdlog::info("warm start from {} (saved {:.1f} s ago): k1 {:.6g}, k2 {:.6g}, phi {:.6g}",
+                   file, static_cast<double>(realtime_ns() - record->saved_ns) / 1e9,
+                   g.k1_v_per_deg, g.k2_v_s_per_deg, g.phi_v_per_deg);
+    }
+  }
+  config.sync_cycles = static_cast<std::uint64_t>(std::llround(sync_s * config.rate_hz));
+  if (!state_dir.empty()) {
+    const auto dir = service::resolve(paths->root, state_dir);
+    std::error_code error;
+    std::filesystem::create_directories(dir, error);
+    if (error) {
+      spdlog::error("--state-dir {}: {}", dir.string(), error.message());
+      return 1;
+    }
+    config.state_file = (dir / (process + ".yaml")).string();
   }
 
   service::install_stop_handlers();

@@ -298,6 +298,10 @@ void Launcher::start(Child& child, std::int64_t now_ns) {
   request.name = child.spec.name;
   request.exec = child.command.exec;
   request.args = child.command.args;
+  if (child.record.restarts > 0) {
+    request.args.insert(request.args.end(), child.command.restart_args.begin(),
+                        child.command.restart_args.end());
+  }
   request.log_path = child.log_path;
   request.truncate_log = child.record.pids.empty();
   request.start_number = static_cast<int>(child.record.pids.size()) + 1;

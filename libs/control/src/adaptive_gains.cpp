@@ -116,4 +116,11 @@ void GainAdaptation::adapt(double sliding_error, const Eigen::Vector3d& regresso
   }
 }
 
+void GainAdaptation::set_gains(const AdaptiveGains& gains) noexcept {
+  gains_ = as_vector(gains);
+  if (params_.projection) {
+    gains_ = gains_.cwiseMax(lower_).cwiseMin(upper_);
+  }
+}
+
 }  // namespace mrac::control

@@ -98,4 +98,16 @@ void Mrac::reset() noexcept {
   diagnostics_ = {};
 }
 
+AdaptedState Mrac::adapted_state() const noexcept {
+  return {
+      .gains = adaptation_.gains(), .disturbance_estimate_deg_s2 = 0.0, .model = params_.nominal};
+}
+
+void Mrac::restore(const AdaptedState& state) noexcept {
+  adaptation_.set_gains(state.gains);
+  started_ = false;
+}
+
+NominalJointModel Mrac::adapted_against() const noexcept { return params_.nominal; }
+
 }  // namespace mrac::control

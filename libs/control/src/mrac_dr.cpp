@@ -183,4 +183,18 @@ void MracDr::reset() noexcept {
   diagnostics_ = {};
 }
 
+AdaptedState MracDr::adapted_state() const noexcept {
+  return {.gains = adaptation_.gains(),
+          .disturbance_estimate_deg_s2 = observer_.estimate_deg_s2(),
+          .model = params_.mrac.nominal};
+}
+
+void MracDr::restore(const AdaptedState& state) noexcept {
+  adaptation_.set_gains(state.gains);
+  observer_.set_estimate(state.disturbance_estimate_deg_s2);
+  started_ = false;
+}
+
+NominalJointModel MracDr::adapted_against() const noexcept { return params_.mrac.nominal; }
+
 }  // namespace mrac::control

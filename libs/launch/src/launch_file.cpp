@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <set>
+#include <tuple>
 
 #include "deployment_parse.hpp"
 #include "mrac/config/config_node.hpp"
@@ -55,18 +56,19 @@ Result<Variables> parse_defaults(const ConfigNode& root) {
   return defaults;
 }
 
-Result<std::vector<std::string>> parse_args(const ConfigNode& process) {
+Result<std::vector<std::string>> parse_args(const ConfigNode& process,
+                                            const std::string& key = "args") {
   std::vector<std::string> args;
-  if (!process.has("args")) {
+  if (!process.has(key)) {
     return args;
   }
-  const YAML::Node list = process.yaml()["args"];
+  const YAML::Node list = process.yaml()[key];
   if (!list.IsSequence()) {
-    return std::unexpected(process.error_at("args", "must be a list of arguments"));
+    return std::unexpected(process.error_at(key, "must be a list of arguments"));
   }
   for (std::size_t i = 0; i < list.size(); ++i) {
     if (!list[i].IsScalar() && !list[i].IsNull()) {
-      return std::unexpected(process.error_at("args[" + std::to_string(i) + "]",
+      return std::unexpected(process.error_at(key + "[" + std::to_string(i) + "]",
                                               "must be a single value, not a list or mapping"));
     }
     args.push_back(list[i].IsNull() ? "" : list[i].Scalar());
@@ -137,9 +139,9 @@ Result<ProcessSpec> parse_process(const ConfigNode& node) {
   if (!node.is_map()) {
     return std::unexpected(node.error_at("", "must be a mapping with name, exec and args"));
   }
-  if (auto ok =
-          node.allow_only({"name", "exec", "args", "cpu", "priority", "restart", "max_restarts",
-                           "backoff_s", "backoff_max_s", "ends_run", "standby"});
+  if (auto ok = node.allow_only({"name", "exec", "args", "cpu", "priority", "restart",
+                                 "max_restarts", "backoff_s", "backoff_max_s", "ends_run",
+                                 "standby", "warm_start", "warm_start_fallback", "restart_args"});
       !ok) {
     return std::unexpected(ok.error());
   }
@@ -187,6 +189,32 @@ Result<ProcessSpec> parse_process(const ConfigNode& node) {
     return std::unexpected(standby.error());
   }
   spec.standby = *standby;
+  auto restart_args = parse_args(node, "restart_args");
+  if (!restart_args) {
+    return std::unexpected(restart_args.error());
+  }
+  spec.restart_args = std::move(*restart_args);
+  // Warm start (docs/operations.md): plain mrac-joint options, checked there.
+  auto warm_start = node.string_or("warm_start", "");
+  if (!warm_start) {
+    return std::unexpected(warm_start.error());
+  }
+  auto fallback = node.has("warm_start_fallback")
+                      ? node.choice("warm_start_fallback", {"error", "cold"})
+                      : Result<std::string>("");
+  if (!fallback) {
+    return std::unexpected(fallback.error());
+  }
+  if (!fallback->empty() && warm_start->empty()) {
+    return std::unexpected(node.error_at("warm_start_fallback", "needs warm_start"));
+  }
+  spec.warm_start = !warm_start->empty();
+  if (spec.warm_start) {
+    args->insert(args->end(), {"--warm-start", *warm_start});
+  }
+  if (!fallback->empty()) {
+    args->insert(args->end(), {"--warm-start-fallback", *fallback});
+  }
   spec.args = std::move(*args);
   spec.cpus = std::move(*cpus);
   spec.priority = static_cast<int>(*priority);
@@ -226,6 +254,9 @@ Result<void> add_standby_controllers(const ConfigNode& root, LaunchFile& file) {
     return {};
   };
   for (const auto& spec : file.processes) {
+    if (!is_joint_controller(spec) && spec.warm_start) {
+      return fail(spec.where + ".warm_start: only a joint controller (mrac-joint) has one");
+    }
     if (!is_joint_controller(spec)) {
       if (spec.standby) {
         return fail(spec.where + ".standby: only a joint controller (mrac-joint) has a standby");
@@ -353,13 +384,17 @@ Result<ProcessCommand> expand_command(const ProcessSpec& process, const Variable
     return prefix(exec.error(), process.where + ".exec");
   }
   command.exec = std::move(*exec);
-  for (std::size_t i = 0; i < process.args.size(); ++i) {
-    auto arg = substitute(process.args[i], variables);
-    if (!arg) {
-      return prefix(arg.error(), process.where + ".args[" + std::to_string(i) + "]");
-    }
-    if (!arg->empty()) {
-      command.args.push_back(std::move(*arg));
+  for (const auto& [key, list, out] :
+       {std::tuple{"args", &process.args, &command.args},
+        std::tuple{"restart_args", &process.restart_args, &command.restart_args}}) {
+    for (std::size_t i = 0; i < list->size(); ++i) {
+      auto arg = substitute((*list)[i], variables);
+      if (!arg) {
+        return prefix(arg.error(), process.where + "." + key + "[" + std::to_string(i) + "]");
+      }
+      if (!arg->empty()) {
+        out->push_back(std::move(*arg));
+      }
     }
   }
   return command;

@@ -7,6 +7,7 @@ mrac_add_test(robust_adaptation_test SOURCES robust_adaptation_test.cpp DEPS mra
 mrac_add_test(pid_test SOURCES pid_test.cpp DEPS mrac_control)
 mrac_add_test(tde_ntsm_test SOURCES tde_ntsm_test.cpp DEPS mrac_control)
 mrac_add_test(joint_law_test SOURCES joint_law_test.cpp DEPS mrac_control)
+mrac_add_test(adapted_state_test SOURCES adapted_state_test.cpp DEPS mrac_control)
 mrac_add_test(allocation_test SOURCES allocation_test.cpp DEPS mrac_control)
 # Count C allocations too: calls to malloc/calloc/realloc from our objects go through
 # __wrap_* in the test.

@@ -99,7 +99,7 @@ LawParams robust_params() {
   return p;
 }
 
-TEST(Allocation, StepResetAndDiagnosticsAllocateNothing) {
+TEST(Allocation, StepResetDiagnosticsAndStateRestoreAllocateNothing) {
   for (int variant = 0; variant < 5; ++variant) {
     const LawId id = variant < 4 ? testing::kAllLaws[variant] : LawId::kMracDr;
     auto law =
@@ -119,6 +119,11 @@ TEST(Allocation, StepResetAndDiagnosticsAllocateNothing) {
         plant.advance(out.voltage_v, 200.0);
         if (k == 500) {
           law->reset();
+        }
+        if (k == 700) {
+          if (const auto adapted = law->adapted_state()) {
+            static_cast<void>(law->restore(*adapted));  // the warm-start path
+          }
         }
       }
       static_cast<void>(law->diagnostics());

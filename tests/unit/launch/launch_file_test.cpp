@@ -217,5 +217,43 @@ TEST(LaunchFile, TwoControllersOfOneRoleForAJointAreRefused) {
             std::string::npos);
 }
 
+TEST(LaunchFile, WarmStartKeysBecomeJointControllerOptions) {
+  const auto file = parse_ok(
+      "processes:\n"
+      "  - name: joint2\n"
+      "    exec: mrac-joint\n"
+      "    args: [--joint, 2]\n"
+      "    warm_start: '${out}/state/mrac-joint-2.yaml'\n"
+      "    warm_start_fallback: cold\n"
+      "    restart_args: [--warm-start, '${out}/state/mrac-joint-2-backup.yaml', --sync-s, 2]\n"
+      "    standby: true\n");
+  ASSERT_EQ(file.processes.size(), 2u);
+  const std::vector<std::string> args{
+      "--joint", "2", "--warm-start", "${out}/state/mrac-joint-2.yaml", "--warm-start-fallback",
+      "cold"};
+  EXPECT_EQ(file.processes[0].args, args);
+  auto command = expand_command(file.processes[0], {{"out", "/r"}});
+  ASSERT_TRUE(command.has_value()) << command.error().message;
+  EXPECT_EQ(command->restart_args,
+            (std::vector<std::string>{"--warm-start", "/r/state/mrac-joint-2-backup.yaml",
+                                      "--sync-s", "2"}));
+  EXPECT_EQ(command->args.back(), "cold");
+
+  EXPECT_NE(parse_error("processes:\n"
+                        "  - {name: p, exec: mrac-planner, warm_start: x.yaml}\n")
+                .find("processes[0].warm_start: only a joint controller"),
+            std::string::npos);
+  EXPECT_NE(parse_error("processes:\n"
+                        "  - {name: j, exec: mrac-joint, args: [--joint, 1], "
+                        "warm_start: x.yaml, warm_start_fallback: warm}\n")
+                .find("warm_start_fallback"),
+            std::string::npos);
+  EXPECT_NE(parse_error("processes:\n"
+                        "  - {name: j, exec: mrac-joint, args: [--joint, 1], "
+                        "warm_start_fallback: cold}\n")
+                .find("needs warm_start"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace mrac::launch

@@ -96,6 +96,9 @@ class GainAdaptation {
              bool saturated) noexcept;
   /// Back to the initial gains. Real-time: no allocation, locks or I/O.
   void reset() noexcept { gains_ = initial_; }
+  /// Continues from `gains`, projected onto the box when projection is on.
+  /// Real-time: no allocation, locks or I/O.
+  void set_gains(const AdaptiveGains& gains) noexcept;
 
   AdaptiveGains gains() const noexcept { return {gains_(0), gains_(1), gains_(2)}; }
   const AdaptationParams& params() const noexcept { return params_; }

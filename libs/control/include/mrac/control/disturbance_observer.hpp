@@ -35,6 +35,9 @@ class DisturbanceObserver {
   void set_bandwidth(double bandwidth_rad_s, double dt_s) noexcept;
   /// Back to empty, at the configured ωf. Real-time: no allocation, locks or I/O.
   void reset() noexcept;
+  /// Starts the filter at d̂ = `estimate_deg_s2` (a warm start; call after reset()).
+  /// Real-time: no allocation, locks or I/O.
+  void set_estimate(double estimate_deg_s2) noexcept { estimate_deg_s2_ = estimate_deg_s2; }
 
   double estimate_deg_s2() const noexcept { return estimate_deg_s2_; }
   const DisturbanceObserverParams& params() const noexcept { return params_; }

@@ -1,9 +1,11 @@
 #pragma once
 /// One joint's control law, selected by name: what services hold.
+#include <optional>
 #include <utility>
 #include <variant>
 
 #include "mrac/common/error.hpp"
+#include "mrac/control/adapted_state.hpp"
 #include "mrac/control/mrac.hpp"
 #include "mrac/control/mrac_dr.hpp"
 #include "mrac/control/pid.hpp"
@@ -35,6 +37,18 @@ class JointLaw {
   void reset() noexcept;
   LawDiagnostics diagnostics() const noexcept;
   LawId id() const noexcept;
+
+  /// The adapted state of mrac and mrac_dr; nullopt for pid and tde_ntsm, which learn nothing.
+  /// Real-time: no allocation, locks or I/O.
+  std::optional<AdaptedState> adapted_state() const noexcept;
+  /// Continues from `state` (call after reset()); false, and nothing changed, for a law
+  /// without one or a state that check_adapted_state() refuses in part (non-finite).
+  /// Real-time: no allocation, locks or I/O.
+  bool restore(const AdaptedState& state) noexcept;
+  /// Whether `state` may be restored into this law: finite, adapted against the nominal model
+  /// this law is configured with, and gains within the law's projection box (or, without one,
+  /// within kWarmStartGainFactor × the largest ideal gain). The error names the field.
+  Result<void> check_adapted_state(const AdaptedState& state) const;
 
  private:
   using Law = std::variant<Pid, TdeNtsm, Mrac, MracDr>;

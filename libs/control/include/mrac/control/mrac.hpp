@@ -1,6 +1,7 @@
 #pragma once
 /// The paper's model reference adaptive controller, eqs. (9), (12) and (16).
 #include "mrac/common/error.hpp"
+#include "mrac/control/adapted_state.hpp"
 #include "mrac/control/adaptive_gains.hpp"
 #include "mrac/control/reference_model.hpp"
 #include "mrac/control/types.hpp"
@@ -35,6 +36,17 @@ class Mrac {
   void reset() noexcept;
   LawDiagnostics diagnostics() const noexcept { return diagnostics_; }
   AdaptiveGains gains() const noexcept { return adaptation_.gains(); }
+  /// The learned state (adapted_state.hpp). Real-time: no allocation, locks or I/O.
+  AdaptedState adapted_state() const noexcept;
+  /// Continues from `state`'s gains (and d̂ for mrac_dr), projected onto the box; the
+  /// reference model restarts on the next step. Real-time: no allocation, locks or I/O.
+  void restore(const AdaptedState& state) noexcept;
+  /// The nominal model the gains adapt against (adapted_model() for mrac_dr).
+  NominalJointModel adapted_against() const noexcept;
+  /// The projection box in use; nullopt = none.
+  const std::optional<GainBounds>& projection() const noexcept {
+    return adaptation_.params().projection;
+  }
   const MracParams& params() const noexcept { return params_; }
 
  private:

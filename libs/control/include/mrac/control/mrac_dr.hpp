@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "mrac/common/error.hpp"
+#include "mrac/control/adapted_state.hpp"
 #include "mrac/control/confidence_bounds.hpp"
 #include "mrac/control/disturbance_observer.hpp"
 #include "mrac/control/mrac.hpp"
@@ -75,6 +76,17 @@ class MracDr {
   /// disturbance_estimate is the observer's compensation −d̂/K0 [V].
   LawDiagnostics diagnostics() const noexcept { return diagnostics_; }
   AdaptiveGains gains() const noexcept { return adaptation_.gains(); }
+  /// The learned state (adapted_state.hpp). Real-time: no allocation, locks or I/O.
+  AdaptedState adapted_state() const noexcept;
+  /// Continues from `state`'s gains (and d̂ for mrac_dr), projected onto the box; the
+  /// reference model restarts on the next step. Real-time: no allocation, locks or I/O.
+  void restore(const AdaptedState& state) noexcept;
+  /// The nominal model the gains adapt against (adapted_model() for mrac_dr).
+  NominalJointModel adapted_against() const noexcept;
+  /// The projection box in use; nullopt = none.
+  const std::optional<GainBounds>& projection() const noexcept {
+    return adaptation_.params().projection;
+  }
   /// The observer's bandwidth now (ωf unless the back-off lowered it) [rad/s].
   double observer_bandwidth_rad_s() const noexcept { return backoff_.bandwidth_rad_s(); }
   const MracDrParams& params() const noexcept { return params_; }

@@ -35,6 +35,11 @@ struct ProcessSpec {
   /// `standby: true` on a joint controller (mrac-joint with --joint N): the launcher also
   /// starts "<name>-backup", the same command with --backup (docs/operations.md, standby).
   bool standby = false;
+  /// `warm_start: FILE` (and `warm_start_fallback`) on a joint controller: its args end in
+  /// --warm-start FILE (docs/operations.md, warm start).
+  bool warm_start = false;
+  /// Appended to `args` on every restart, not the first start (a later option wins).
+  std::vector<std::string> restart_args;
   std::string where;      ///< "<file>: processes[i]", for messages
 };
 
@@ -62,6 +67,7 @@ Result<LaunchFile> parse_launch_file(const std::string& text, const std::string&
 struct ProcessCommand {
   std::string exec;
   std::vector<std::string> args;
+  std::vector<std::string> restart_args;  ///< appended to args on a restart
 };
 Result<ProcessCommand> expand_command(const ProcessSpec& process, const Variables& variables);
 
