@@ -3,6 +3,8 @@
 #   build/bin/mrac-launch deploy/launch/sim.yaml [--law pid] [--trajectory sine:T=10]
 #       [--duration-s 40] [--lockstep] [--rate 100] [--domain 0] [--out out/run]
 # `standby: true` on a joint also starts its hot standby "<name>-backup" (docs/operations.md).
+# Each joint controller saves its adapted state to ${out}/state/<participant>.yaml every second
+# and at the end; `warm_start: FILE` on a joint starts a later run from it (docs/operations.md).
 # Schema and semantics: docs/operations.md. Relative paths in arguments (robot, control)
 # resolve against --root, which every service gets.
 defaults:
@@ -69,7 +71,7 @@ processes:
     args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
            --dds-profile, "${dds_profile}",
            --joint, 1, --law, "${law}", --rate, "${rate_hz}", "${lockstep_flag}",
-           --control, "${control}", --robot, "${robot}"]
+           --control, "${control}", --robot, "${robot}", --state-dir, "${out}/state"]
     cpu: [1]
     priority: 55
     restart: on-failure
@@ -81,7 +83,7 @@ processes:
     args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
            --dds-profile, "${dds_profile}",
            --joint, 2, --law, "${law}", --rate, "${rate_hz}", "${lockstep_flag}",
-           --control, "${control}", --robot, "${robot}"]
+           --control, "${control}", --robot, "${robot}", --state-dir, "${out}/state"]
     cpu: [1]
     priority: 55
     restart: on-failure
@@ -93,7 +95,7 @@ processes:
     args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
            --dds-profile, "${dds_profile}",
            --joint, 3, --law, "${law}", --rate, "${rate_hz}", "${lockstep_flag}",
-           --control, "${control}", --robot, "${robot}"]
+           --control, "${control}", --robot, "${robot}", --state-dir, "${out}/state"]
     cpu: [1]
     priority: 55
     restart: on-failure
@@ -105,7 +107,7 @@ processes:
     args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
            --dds-profile, "${dds_profile}",
            --joint, 4, --law, "${law}", --rate, "${rate_hz}", "${lockstep_flag}",
-           --control, "${control}", --robot, "${robot}"]
+           --control, "${control}", --robot, "${robot}", --state-dir, "${out}/state"]
     cpu: [1]
     priority: 55
     restart: on-failure

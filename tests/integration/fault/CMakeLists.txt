@@ -41,3 +41,9 @@ mrac_add_test(planner_restart_test SOURCES planner_restart_test.cpp
 mrac_add_test(standby_test SOURCES standby_test.cpp
   DEPS mrac_fault_test_support mrac_common
   LABELS fault fault_system standby TIMEOUT 300 RUN_SERIAL)
+
+# Warm start of the adaptation, bad warm-start files, and a killed standby primary that rejoins
+# (restarted, warm from its backup's state, synchronised, then bumpless takeover).
+mrac_add_test(standby_rejoin_test SOURCES standby_rejoin_test.cpp
+  DEPS mrac_fault_test_support mrac_common
+  LABELS fault fault_system standby TIMEOUT 400 RUN_SERIAL)

@@ -22,7 +22,7 @@ namespace {
 std::string launch_file(const FaultRunOptions& options, const std::string& out) {
   const std::string original = std::string(MRAC_SOURCE_DIR) + "/deploy/launch/sim.yaml";
   if (options.planner_ends_run && options.arm_sim_args.empty() && options.restart.empty() &&
-      options.standby.empty()) {
+      options.standby.empty() && options.process_lines.empty()) {
     return original;
   }
   std::string extra;
@@ -39,10 +39,11 @@ std::string launch_file(const FaultRunOptions& options, const std::string& out) 
       in_standby = std::find(options.standby.begin(), options.standby.end(), line.substr(10)) !=
                    options.standby.end();
     }
-    // A restarted primary would take its joint back from the standby at once, with a cold
-    // state: the standby cases keep the killed primary down.
-    if (in_standby && (line.starts_with("    restart:") || line.starts_with("    max_restarts:") ||
-                       line.starts_with("    backoff_s:"))) {
+    // The failover cases keep the killed primary down; the rejoin case restarts it (warm, then
+    // synchronised, through restart_args below).
+    if (in_standby && !options.rejoin &&
+        (line.starts_with("    restart:") || line.starts_with("    max_restarts:") ||
+         line.starts_with("    backoff_s:"))) {
       continue;
     }
     if (!options.planner_ends_run && line.find("ends_run: true") != std::string::npos) {
@@ -61,6 +62,16 @@ std::string launch_file(const FaultRunOptions& options, const std::string& out) 
     for (const auto& name : options.standby) {
       if (line == "  - name: " + name) {
         copy << "    standby: true\n";
+        if (options.rejoin) {
+          // The joint controller's participant is mrac-joint-N for the process jointN.
+          copy << "    restart_args: [--warm-start, \"${out}/state/mrac-joint-" << name.substr(5)
+               << "-backup.yaml\", --sync-s, \"" << options.rejoin_sync_s << "\"]\n";
+        }
+      }
+    }
+    for (const auto& [name, text] : options.process_lines) {
+      if (line == "  - name: " + name) {
+        copy << text << "\n";
       }
     }
   }

@@ -32,6 +32,12 @@ struct FaultRunOptions {
   std::vector<std::string> arm_sim_args;  ///< extra mrac-arm-sim options (fault injection)
   std::vector<std::string> restart;       ///< processes given `restart: on-failure`
   std::vector<std::string> standby;       ///< joint processes given `standby: true`
+  /// Standby joints keep sim.yaml's `restart` and rejoin: a restarted primary warm-starts from
+  /// its backup's saved state and shadows it for `rejoin_sync_s` before taking over.
+  bool rejoin = false;
+  double rejoin_sync_s = 2.0;
+  /// Extra launch-file lines, each put right after `  - name: <process>` (e.g. warm_start).
+  std::vector<std::pair<std::string, std::string>> process_lines;
   /// The arm these mechanics tests run on: the ideal arm, on which their bounds were set. The
   /// calibrated arm (deploy/robots/arm4.yaml, the default of every tool) is the experiment's;
   /// on it the paper's MRAC moves joint 4 by 8.6 deg during a controller kill (bound 8) and
