@@ -42,6 +42,7 @@ JointNode::JointNode(dds::Participant& participant, const JointNodeConfig& confi
       config_(config),
       law_(std::move(law)),
       period_s_(1.0 / config.rate_hz),
+      period_ns_(static_cast<std::int64_t>(1e9 / config.rate_hz)),
       status_every_(std::max<std::uint64_t>(
           1, static_cast<std::uint64_t>(std::llround(config.rate_hz / config.status_rate_hz)))),
       checks_({.joint_id = config.joint_id,
@@ -214,6 +215,17 @@ void JointNode::answer_parked() noexcept {
   }
 
   const bool own_enabled = st.drive_state == kOperationEnabled;
+  if (active_ && own_enabled && last_received_ns_ != 0 &&
+      st.received_ns - last_received_ns_ > kResyncGapPeriods * period_ns_) {
+    // No JointState for a while (a partition) and the drive still enabled: another controller
+    // (the standby) drove the joint meanwhile. Keep the learned gains, restart the fast state
+    // from this measurement, and shadow for --sync-s before writing again.
+    if (const auto adapted = law_.adapted_state()) {
+      law_.restore(*adapted);
+    }
+    active_cycles_ = 0;
+  }
+  last_received_ns_ = st.received_ns;
   if (!active_ && own_enabled && (st.flags & kAllEnabledFlag) != 0) {
     active_ = true;
     active_cycles_ = 0;

@@ -33,8 +33,9 @@ struct JointNodeConfig {
   /// Restored after the reset at every activation instead of the configured initial gains
   /// (--warm-start, docs/operations.md).
   std::optional<control::AdaptedState> warm_start;
-  /// Cycles to run the law after activation before the first JointCommand write: a restarted
-  /// primary shadows its backup until its fast state has converged, then takes over (--sync-s).
+  /// Cycles to run the law after activation (and after a JointState gap of more than 10
+  /// periods) before writing JointCommand again: a restarted or reconnected primary shadows
+  /// its backup until its fast state has converged, then takes over (--sync-s).
   std::uint64_t sync_cycles = 0;
   /// Where run() saves the adapted state (atomic replace); empty = never (--state-dir).
   std::string state_file;
@@ -93,6 +94,7 @@ class JointNode {
   JointNodeConfig config_;
   control::JointLaw law_;
   double period_s_;
+  std::int64_t period_ns_;
   std::uint64_t status_every_;
 
   rt::Seqlock<ParkedState> parked_;
@@ -113,6 +115,9 @@ class JointNode {
   std::uint64_t status_writer_seq_ = 0;
   SetpointSlot last_setpoint_{};
   std::uint64_t active_cycles_ = 0;
+  std::int64_t last_received_ns_ = 0;
+  /// A JointState gap longer than this many periods while active restarts the fast state.
+  static constexpr std::int64_t kResyncGapPeriods = 10;
   msg::JointCommand command_;
   msg::ControllerStatus status_;
 

@@ -104,8 +104,8 @@ AdaptedState Mrac::adapted_state() const noexcept {
 }
 
 void Mrac::restore(const AdaptedState& state) noexcept {
+  reset();
   adaptation_.set_gains(state.gains);
-  started_ = false;
 }
 
 NominalJointModel Mrac::adapted_against() const noexcept { return params_.nominal; }

@@ -190,9 +190,9 @@ AdaptedState MracDr::adapted_state() const noexcept {
 }
 
 void MracDr::restore(const AdaptedState& state) noexcept {
+  reset();
   adaptation_.set_gains(state.gains);
   observer_.set_estimate(state.disturbance_estimate_deg_s2);
-  started_ = false;
 }
 
 NominalJointModel MracDr::adapted_against() const noexcept { return params_.mrac.nominal; }

@@ -41,8 +41,8 @@ class JointLaw {
   /// The adapted state of mrac and mrac_dr; nullopt for pid and tde_ntsm, which learn nothing.
   /// Real-time: no allocation, locks or I/O.
   std::optional<AdaptedState> adapted_state() const noexcept;
-  /// Continues from `state` (call after reset()); false, and nothing changed, for a law
-  /// without one or a state that check_adapted_state() refuses in part (non-finite).
+  /// reset(), then continues from `state`'s learned part; false, and nothing changed, for a
+  /// law without one or a non-finite state.
   /// Real-time: no allocation, locks or I/O.
   bool restore(const AdaptedState& state) noexcept;
   /// Whether `state` may be restored into this law: finite, adapted against the nominal model

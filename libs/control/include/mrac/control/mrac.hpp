@@ -38,8 +38,9 @@ class Mrac {
   AdaptiveGains gains() const noexcept { return adaptation_.gains(); }
   /// The learned state (adapted_state.hpp). Real-time: no allocation, locks or I/O.
   AdaptedState adapted_state() const noexcept;
-  /// Continues from `state`'s gains (and d̂ for mrac_dr), projected onto the box; the
-  /// reference model restarts on the next step. Real-time: no allocation, locks or I/O.
+  /// reset(), then continues from `state`'s gains (and d̂ for mrac_dr), projected onto the
+  /// box: the fast state restarts from the next measurement. Real-time: no allocation, locks or
+  /// I/O.
   void restore(const AdaptedState& state) noexcept;
   /// The nominal model the gains adapt against (adapted_model() for mrac_dr).
   NominalJointModel adapted_against() const noexcept;
