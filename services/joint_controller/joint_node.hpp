@@ -33,9 +33,9 @@ struct JointNodeConfig {
   /// Restored after the reset at every activation instead of the configured initial gains
   /// (--warm-start, docs/operations.md).
   std::optional<control::AdaptedState> warm_start;
-  /// Cycles to run the law after activation (and after a JointState gap of more than 10
-  /// periods) before writing JointCommand again: a restarted or reconnected primary shadows
-  /// its backup until its fast state has converged, then takes over (--sync-s).
+  /// Cycles to run the law after activation before the first JointCommand write (after a
+  /// JointState gap of more than 10 periods: at least 1 s): a restarted or reconnected primary
+  /// shadows its backup until its fast state has converged, then takes over (--sync-s).
   std::uint64_t sync_cycles = 0;
   /// Where run() saves the adapted state (atomic replace); empty = never (--state-dir).
   std::string state_file;
@@ -118,6 +118,9 @@ class JointNode {
   std::int64_t last_received_ns_ = 0;
   /// A JointState gap longer than this many periods while active restarts the fast state.
   static constexpr std::int64_t kResyncGapPeriods = 10;
+  /// After such a gap the node shadows at least this long before writing again.
+  static constexpr double kResyncShadow_s = 1.0;
+  std::uint64_t shadow_cycles_ = 0;  // cycles to run silently since activation or a gap
   msg::JointCommand command_;
   msg::ControllerStatus status_;
 
@@ -132,6 +135,7 @@ class JointNode {
   std::atomic<std::int64_t> step_time_ns_{0};
   std::atomic<std::int64_t> step_time_max_ns_{0};
   std::atomic<std::int64_t> path_time_max_ns_{0};
+  std::atomic<std::uint64_t> resyncs_{0};
   std::uint64_t state_saves_ = 0;       // run()'s thread only
   std::int64_t state_save_max_ns_ = 0;  // run()'s thread only
   std::atomic<std::uint8_t> last_state_verdict_{0};

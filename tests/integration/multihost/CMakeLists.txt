@@ -16,3 +16,7 @@ mrac_add_test(multihost_discovery_test SOURCES discovery_test.cpp
   LABELS integration multihost TIMEOUT 240 RUN_SERIAL)
 mrac_add_test(multihost_deployment_cli_test SOURCES deployment_cli_test.cpp
   DEPS mrac_test_support LABELS integration multihost tools TIMEOUT 60)
+# Hot standby across hosts (docs/safety.md): the primary's host link cut, its backup on another host.
+mrac_add_test(multihost_standby_test SOURCES standby_multihost_test.cpp
+  DEPS mrac_multihost_test_support mrac_system_test_support mrac_common
+  LABELS integration multihost standby TIMEOUT 300 RUN_SERIAL)
