@@ -98,6 +98,8 @@ TEST_F(MultihostStandby, CuttingThePrimarysHostLinkHandsTheJointToTheBackupOnAno
   std::this_thread::sleep_for(4s);  // mid-motion
   const double cut_ns = static_cast<double>(realtime_ns());
   ASSERT_TRUE(lab->set_link(multi.index("joints12"), false));
+  // set_link runs netns.sh: the link goes down somewhere in [cut_ns, cut_done_ns].
+  const double cut_done_ns = static_cast<double>(realtime_ns());
   std::this_thread::sleep_for(3s);
   const double restore_ns = static_cast<double>(realtime_ns());
   ASSERT_TRUE(lab->set_link(multi.index("joints12"), true));
@@ -129,13 +131,16 @@ TEST_F(MultihostStandby, CuttingThePrimarysHostLinkHandsTheJointToTheBackupOnAno
   const double late_switch = gateway_at(gateway, "late_commands", 0, cut_ns + 0.5e9);
   const double failover_ms = (failover_ns - cut_ns) * 1e-6;
   const double du_failover = du_around(states, failover_ns);
+  const double cut_command_ms = (cut_done_ns - cut_ns) * 1e-6;
   std::printf("FAULT_MEASURE multihost_standby failover_switch %.3f ms\n", failover_ms);
+  std::printf("FAULT_MEASURE multihost_standby cut_command %.3f ms\n", cut_command_ms);
   std::printf("FAULT_MEASURE multihost_standby late_commands %.0f cycles\n",
               late_switch - late_before);
   std::printf("FAULT_MEASURE multihost_standby du_at_failover %.3f V\n", du_failover);
   EXPECT_EQ(active_cut, 2.0) << "the backup is not active during the cut";
   EXPECT_GT(failover_ms, 0.0);
-  EXPECT_LE(failover_ms, 4 * kPeriod_ns * 1e-6) << "the switch took longer than 4 cycles";
+  EXPECT_LE(failover_ms, 4 * kPeriod_ns * 1e-6 + cut_command_ms)
+      << "the switch took longer than 4 cycles after the cut command returned";
   EXPECT_LE(late_switch - late_before, 3.0);
 
   const double takeover_ns = gateway_at(gateway, "last_switch_ns", restore_ns, end_ns);
