@@ -266,7 +266,8 @@ TEST(StandbyRejoin, ARestartedPrimaryTakesItsJointBackBumplessly) {
     }
   }
   const double failover_ns = gateway_at(run, "last_switch_ns", kill, kill + 0.5e9);
-  const double switches = gateway_at(run, "controller_switches", kill, end);
+  const double switches = gateway_at(run, "controller_switches", kill, end) -
+                          gateway_at(run, "controller_switches", 0, kill);  // since the kill
   const double active = gateway_at(run, "active_controller", end - 1e9, end);
   const double takeover_ns = gateway_at(run, "last_switch_ns", kill, end);
   EXPECT_EQ(switches, 2.0) << "expected the failover and the takeover";

@@ -145,7 +145,10 @@ TEST_F(MultihostStandby, CuttingThePrimarysHostLinkHandsTheJointToTheBackupOnAno
 
   const double takeover_ns = gateway_at(gateway, "last_switch_ns", restore_ns, end_ns);
   const double active_end = gateway_at(gateway, "active_controller", end_ns - 1e9, end_ns);
-  const double switches = gateway_at(gateway, "controller_switches", cut_ns, end_ns);
+  // Counted from the cut: at start-up the backup may be matched first (the hosts start at
+  // different times), and the primary's arrival is then a hand-over too (1 run of 9).
+  const double switches = gateway_at(gateway, "controller_switches", cut_ns, end_ns) -
+                          gateway_at(gateway, "controller_switches", 0, cut_ns);
   const double du_takeover = du_around(states, takeover_ns);
   std::printf("FAULT_MEASURE multihost_standby takeover_after_restore %.3f ms\n",
               (takeover_ns - restore_ns) * 1e-6);
