@@ -127,15 +127,16 @@ Result<control::MracParams> read_mrac_common(const ConfigNode& node,
                                              const control::MracParams& defaults) {
   control::MracParams params = defaults;
   AdaptationParams& adaptation = params.adaptation;
-  if (auto ok = read_numbers(
-          node, {{"gamma1", &adaptation.gamma1, 0.0, 1000.0},
-                 {"gamma2", &adaptation.gamma2, 0.0, 1000.0},
-                 {"p12", &adaptation.p12, 0.0, 1000.0},
-                 {"p22", &adaptation.p22, 0.0, 1000.0},
-                 {"sigma_leakage", &adaptation.sigma_leakage, 0.0, 1e6, 0.0},
-                 {"e_modification", &adaptation.e_modification, 0.0, 1e6, 0.0},
-                 {"gradient_normalisation", &adaptation.gradient_normalisation, 0.0, 1e6, 0.0},
-                 {"initial_gain_scale", &adaptation.initial_gain_scale, 0.0, 10.0, 1.0}});
+  if (auto ok = read_numbers(node, {{"gamma1", &adaptation.gamma1, 0.0, 1000.0},
+                                    {"gamma2", &adaptation.gamma2, 0.0, 1000.0},
+                                    {"p12", &adaptation.p12, 0.0, 1000.0},
+                                    {"p22", &adaptation.p22, 0.0, 1000.0},
+                                    {"sigma_leakage", &adaptation.sigma_leakage, 0.0, 1e6, 0.0},
+                                    {"e_modification", &adaptation.e_modification, 0.0, 1e6, 0.0},
+                                    {"gradient_normalisation", &adaptation.gradient_normalisation,
+                                     0.0, 1e6, 0.0},
+                                    {"initial_gain_scale", &adaptation.initial_gain_scale, 0.0,
+                                     10.0, 1.0}});
       !ok) {
     return std::unexpected(ok.error());
   }
@@ -185,31 +186,17 @@ Result<control::MracParams> read_mrac(const ConfigNode& node, const control::Mra
 
 Result<control::MracDrParams> read_mrac_dr(const ConfigNode& node,
                                            const control::MracParams& defaults) {
-  if (auto ok = node.allow_only({"gamma1",
-                                 "gamma2",
-                                 "p12",
-                                 "p22",
-                                 "initial_gains",
-                                 "reference_hold",
-                                 "sigma_leakage",
-                                 "e_modification",
-                                 "gradient_normalisation",
-                                 "dead_zone_sigmas",
-                                 "projection_confidence_sigmas",
-                                 "projection_min_relative_width",
-                                 "freeze_on_saturation",
-                                 "projection",
-                                 "initial_gain_scale",
-                                 "disturbance_bandwidth_rad_s",
-                                 "disturbance_limit_v",
-                                 "adaptation_filter_time_constant_s",
-                                 "nominal_gain_deg_s2_per_v",
-                                 "nominal_damping_per_s",
-                                 "nominal_gravity_stiffness_per_s2",
+  if (auto ok = node.allow_only({"gamma1", "gamma2", "p12", "p22", "initial_gains",
+                                 "reference_hold", "sigma_leakage", "e_modification",
+                                 "gradient_normalisation", "dead_zone_sigmas",
+                                 "projection_confidence_sigmas", "projection_min_relative_width",
+                                 "freeze_on_saturation", "projection",
+                                 "disturbance_bandwidth_rad_s", "disturbance_limit_v",
+                                 "adaptation_filter_time_constant_s", "nominal_gain_deg_s2_per_v",
+                                 "nominal_damping_per_s", "nominal_gravity_stiffness_per_s2",
                                  "nominal_gain_stderr_deg_s2_per_v",
-                                 "nominal_damping_stderr_per_s",
-                                 "observer_backoff_limit_v",
-                                 "observer_min_bandwidth_rad_s"});
+                                 "nominal_damping_stderr_per_s", "observer_backoff_limit_v",
+                                 "observer_min_bandwidth_rad_s", "initial_gain_scale"});
       !ok) {
     return std::unexpected(ok.error());
   }
