@@ -134,7 +134,9 @@ Result<control::MracParams> read_mrac_common(const ConfigNode& node,
                                     {"sigma_leakage", &adaptation.sigma_leakage, 0.0, 1e6, 0.0},
                                     {"e_modification", &adaptation.e_modification, 0.0, 1e6, 0.0},
                                     {"gradient_normalisation", &adaptation.gradient_normalisation,
-                                     0.0, 1e6, 0.0}});
+                                     0.0, 1e6, 0.0},
+                                    {"initial_gain_scale", &adaptation.initial_gain_scale, 0.0,
+                                     10.0, 1.0}});
       !ok) {
     return std::unexpected(ok.error());
   }
@@ -175,7 +177,7 @@ Result<control::MracParams> read_mrac(const ConfigNode& node, const control::Mra
   if (auto ok =
           node.allow_only({"gamma1", "gamma2", "p12", "p22", "initial_gains", "reference_hold",
                            "sigma_leakage", "e_modification", "gradient_normalisation",
-                           "freeze_on_saturation", "projection"});
+                           "freeze_on_saturation", "projection", "initial_gain_scale"});
       !ok) {
     return std::unexpected(ok.error());
   }
@@ -194,7 +196,7 @@ Result<control::MracDrParams> read_mrac_dr(const ConfigNode& node,
                                  "nominal_damping_per_s", "nominal_gravity_stiffness_per_s2",
                                  "nominal_gain_stderr_deg_s2_per_v",
                                  "nominal_damping_stderr_per_s", "observer_backoff_limit_v",
-                                 "observer_min_bandwidth_rad_s"});
+                                 "observer_min_bandwidth_rad_s", "initial_gain_scale"});
       !ok) {
     return std::unexpected(ok.error());
   }
