@@ -34,6 +34,26 @@ Result<void> load_profile_file(const std::string& path) {
   return {};
 }
 
+/// The dds.sec.* properties of Fast DDS's builtin plugins (PKI-DH, Access-Permissions,
+/// AES-GCM-GMAC) for `files`.
+void apply_security(const SecurityFiles& files, fdds::DomainParticipantQos& qos) {
+  auto& properties = qos.properties().properties();
+  const auto add = [&properties](const std::string& name, const std::string& value) {
+    properties.emplace_back(name, value);
+  };
+  const std::string auth = "dds.sec.auth.builtin.PKI-DH.";
+  const std::string access = "dds.sec.access.builtin.Access-Permissions.";
+  add("dds.sec.auth.plugin", "builtin.PKI-DH");
+  add(auth + "identity_ca", "file://" + files.identity_ca);
+  add(auth + "identity_certificate", "file://" + files.identity_certificate);
+  add(auth + "private_key", "file://" + files.private_key);
+  add("dds.sec.access.plugin", "builtin.Access-Permissions");
+  add(access + "permissions_ca", "file://" + files.permissions_ca);
+  add(access + "governance", "file://" + files.governance);
+  add(access + "permissions", "file://" + files.permissions);
+  add("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
 }  // namespace
 
 Participant::Participant(ParticipantConfig config) : config_(std::move(config)) {}
@@ -62,6 +82,9 @@ Result<std::unique_ptr<Participant>> Participant::create(ParticipantConfig confi
     return std::unexpected(user_data.error());
   }
   qos.name(config.name);
+  if (config.security) {
+    apply_security(*config.security, qos);
+  }
 
   std::unique_ptr<Participant> self(new Participant(std::move(config)));
   self->shm_user_data_ = *user_data == UserDataTransport::kShm;
@@ -89,9 +112,17 @@ Result<std::unique_ptr<Participant>> Participant::create(ParticipantConfig confi
   auto created = create_participant(static_cast<fdds::DomainId_t>(self->config_.domain_id), qos,
                                     *user_data, self->listener_.get());
   if (!created) {
+    std::string why = created.error().message;
+    if (const auto& files = self->config_.security) {
+      why += " with DDS Security role '" + files->role + "' (" + files->identity_certificate +
+             ", " + files->permissions + ", " + files->governance +
+             "): a certificate not of identity CA " + files->identity_ca +
+             " or expired, or a document not signed by permissions CA " + files->permissions_ca +
+             " (check with deploy/security/make-pki --check)";
+    }
     return fail("cannot create a DDS participant on domain " +
                 std::to_string(self->config_.domain_id) + " with profile '" +
-                self->config_.profile_file + "': " + created.error().message);
+                self->config_.profile_file + "': " + why);
   }
   self->participant_ = *created;
   // On every participant: a writer can filter for a reader only with the reader's filter
@@ -223,6 +254,9 @@ Result<fdds::DataWriterQos> Participant::writer_qos(const TopicQos& qos) const {
                 profile + "'");
   }
   apply(qos, out);
+  if (config_.security) {
+    out.data_sharing().off();  // data-sharing bypasses the security plugins
+  }
   return out;
 }
 
@@ -234,6 +268,9 @@ Result<fdds::DataReaderQos> Participant::reader_qos(const TopicQos& qos) const {
                 profile + "'");
   }
   apply(qos, out);
+  if (config_.security) {
+    out.data_sharing().off();
+  }
   return out;
 }
 

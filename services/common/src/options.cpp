@@ -19,6 +19,15 @@ void add_common_options(CLI::App& app, CommonOptions& options) {
   app.add_option("--log-file", options.log_file, "Also log to this file");
   app.add_option("--log-level", options.log_level, "trace, debug, info, warn, error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
+  auto* secure = app.add_option("--secure", options.secure_dir,
+                                "DDS Security: the make-pki folder (docs/security.md)");
+  app.add_option("--security-role", options.security_role,
+                 "DDS Security role (default: from the participant name, e.g. joint2)")
+      ->needs(secure);
+  app.add_option("--protection", options.protection,
+                 "DDS Security rtps_protection_kind: NONE, SIGN, ENCRYPT")
+      ->check(CLI::IsMember({"NONE", "SIGN", "ENCRYPT"}, CLI::ignore_case))
+      ->needs(secure);
 }
 
 void prepare_cli(CLI::App& app, const std::string& program) {
@@ -30,10 +39,11 @@ void prepare_cli(CLI::App& app, const std::string& program) {
   });
   // --help names what a text option holds, for the options every tool shares.
   static constexpr std::pair<const char*, const char*> kKinds[] = {
-      {"--root", "DIR"},      {"--out", "DIR"},         {"--dds-profile", "FILE"},
-      {"--log-file", "FILE"}, {"--robot", "FILE"},      {"--control", "FILE"},
-      {"--json", "FILE"},     {"--stats-json", "FILE"}, {"--bus-log", "FILE"},
-      {"--bus", "URI"},       {"--log-level", "LEVEL"}};
+      {"--root", "DIR"},           {"--out", "DIR"},          {"--secure", "DIR"},
+      {"--security-role", "ROLE"}, {"--dds-profile", "FILE"}, {"--log-file", "FILE"},
+      {"--robot", "FILE"},         {"--control", "FILE"},     {"--json", "FILE"},
+      {"--stats-json", "FILE"},    {"--bus-log", "FILE"},     {"--bus", "URI"},
+      {"--log-level", "LEVEL"}};
   for (CLI::Option* option : app.get_options()) {
     for (const auto& [name, kind] : kKinds) {
       if (option->get_name() == name && option->get_type_name().starts_with("TEXT")) {

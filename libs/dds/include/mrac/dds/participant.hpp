@@ -14,6 +14,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,7 @@
 #include "mrac/dds/discovery.hpp"
 #include "mrac/dds/named_peers.hpp"
 #include "mrac/dds/qos.hpp"
+#include "mrac/dds/security.hpp"
 
 namespace mrac::dds {
 
@@ -31,6 +33,10 @@ struct ParticipantConfig {
   std::string profile_file;  ///< DDS XML profile, e.g. deploy/dds/loopback.xml
   std::uint32_t domain_id = 0;
   std::string name;  ///< participant name seen by monitors, e.g. "mrac-joint-2"
+  /// DDS Security (docs/security.md): this participant authenticates with the role's identity
+  /// and is held to its permissions; writers and readers then never use data-sharing (it
+  /// does not work with security). nullopt: no security.
+  std::optional<SecurityFiles> security;
   /// Called from a Fast DDS thread for every participant discovered (not our own).
   std::function<void(const DiscoveredParticipant&)> on_participant_discovered;
 };

@@ -1,6 +1,6 @@
 #pragma once
 /// Command-line options every service shares: --root, --domain, --dds-profile, --log-file,
-/// --log-level.
+/// --log-level, and DDS Security's --secure, --security-role, --protection (docs/security.md).
 #include <cstdint>
 #include <filesystem>
 #include <initializer_list>
@@ -15,11 +15,14 @@ namespace mrac::service {
 inline constexpr const char* kDefaultDdsProfile = "deploy/dds/loopback.xml";
 
 struct CommonOptions {
-  std::string root;                            ///< repository root ("" = from the executable)
-  std::uint32_t domain_id = 0;                 ///< DDS domain
+  std::string root;                              ///< repository root ("" = from the executable)
+  std::uint32_t domain_id = 0;                   ///< DDS domain
   std::string dds_profile = kDefaultDdsProfile;  ///< relative paths resolve against the root
-  std::string log_file;                        ///< "" = stderr only
+  std::string log_file;                          ///< "" = stderr only
   std::string log_level = "info";
+  std::string secure_dir;           ///< make-pki folder; "" = no DDS Security
+  std::string security_role;        ///< "" = from the participant name (security_role_of())
+  std::string protection = "SIGN";  ///< the governance's rtps_protection_kind
 };
 
 void add_common_options(CLI::App& app, CommonOptions& options);
