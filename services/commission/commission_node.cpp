@@ -61,13 +61,13 @@ Result<void> CommissionNode::configure() {
   const auto loop = dds::loop_qos(period);
   for (std::size_t i = 0; i < joints_.size(); ++i) {
     dds::Participant& participant = *joints_[i].participant;
-    auto pub = dds::Publisher<msg::JointCommand>::create(participant, loop);
+    auto loop_in = loop;  // the joint's partition, where the gateway reads its commands
+    loop_in.partition = dds::joint_partition(joints_[i].joint_id);
+    auto pub = dds::Publisher<msg::JointCommand>::create(participant, loop_in);
     if (!pub) {
       return std::unexpected(pub.error());
     }
     command_pub_[i] = std::move(*pub);
-    auto loop_in = loop;
-    loop_in.partition = dds::joint_partition(joints_[i].joint_id);
     dds::SubscriberCallbacks<msg::JointState> callbacks;
     callbacks.on_sample = [this, i](const msg::JointState& s, const dds::SampleMeta&) {
       on_state(i, s);

@@ -87,27 +87,38 @@ Result<void> GatewayNode::configure() {
   }
   supervisor_peers_ = &participant_.watch_name(config_.supervisor_name);
 
-  dds::SubscriberCallbacks<msg::JointCommand> on_command;
-  on_command.on_sample = [this](const msg::JointCommand& c, const dds::SampleMeta& meta) {
-    const std::uint32_t j = c.joint_id();
-    CommandSource source = CommandSource::kForeign;
-    if (j >= 1 && j <= kDriveCount) {
-      const dds::NamedPeers* backup = backup_peers_[j - 1];
-      if (controller_peers_[j - 1]->contains(meta.writer_participant)) {
-        source = CommandSource::kPrimary;
-      } else if (backup != nullptr && backup->contains(meta.writer_participant)) {
-        source = CommandSource::kBackup;
+  // One reader per joint, in the joint's partition: under DDS Security only that joint's
+  // controller may write JointCommand there (docs/security.md), so a command is accepted for
+  // joint N only when it came in partition jointN with joint_id N; any other joint_id is
+  // foreign (rejected and counted).
+  for (int partition_joint = 1; partition_joint <= kDriveCount; ++partition_joint) {
+    dds::SubscriberCallbacks<msg::JointCommand> on_command;
+    on_command.on_sample = [this, partition_joint](const msg::JointCommand& c,
+                                                   const dds::SampleMeta& meta) {
+      const std::uint32_t j = c.joint_id();
+      CommandSource source = CommandSource::kForeign;
+      if (j == static_cast<std::uint32_t>(partition_joint)) {
+        const dds::NamedPeers* backup = backup_peers_[j - 1];
+        if (controller_peers_[j - 1]->contains(meta.writer_participant)) {
+          source = CommandSource::kPrimary;
+        } else if (backup != nullptr && backup->contains(meta.writer_participant)) {
+          source = CommandSource::kBackup;
+        }
       }
+      inbox_.offer(j, c.seq(), c.voltage_v(), meta.writer_id, source, monotonic_ns());
+      // Fast DDS 2.9.1 delivers a participant's samples from the receive thread of its one
+      // user-data locator, so the four readers' listeners do not run concurrently.
+      command_transit_.add(realtime_ns() - c.stamp_ns());
+    };
+    auto in_partition = loop;
+    in_partition.partition = dds::joint_partition(partition_joint);
+    auto command_sub =
+        dds::Subscriber<msg::JointCommand>::create(participant_, in_partition, on_command);
+    if (!command_sub) {
+      return std::unexpected(command_sub.error());
     }
-    inbox_.offer(j, c.seq(), c.voltage_v(), meta.writer_id, source, monotonic_ns());
-    // Fast DDS calls one reader's listener from one thread at a time.
-    command_transit_.add(realtime_ns() - c.stamp_ns());
-  };
-  auto command_sub = dds::Subscriber<msg::JointCommand>::create(participant_, loop, on_command);
-  if (!command_sub) {
-    return std::unexpected(command_sub.error());
+    command_subs_[static_cast<std::size_t>(partition_joint - 1)] = std::move(*command_sub);
   }
-  command_sub_ = std::move(*command_sub);
 
   dds::SubscriberCallbacks<msg::SafetyState> on_safety;
   on_safety.on_sample = [this](const msg::SafetyState& s, const dds::SampleMeta& meta) {
@@ -217,7 +228,14 @@ void GatewayNode::wait_for_peers() {
     }
     return joints;
   };
-  while (command_sub_->stats().matched < config_.expected_controllers ||
+  const auto command_writers = [this] {
+    std::int32_t matched = 0;
+    for (const auto& sub : command_subs_) {
+      matched += sub->stats().matched;
+    }
+    return matched;
+  };
+  while (command_writers() < config_.expected_controllers ||
          state_readers() < config_.expected_controllers) {
     if (service::stop_requested()) {
       return;
@@ -226,14 +244,14 @@ void GatewayNode::wait_for_peers() {
       spdlog::warn(
           "only {} JointCommand writers and {} controllers' JointState readers matched "
           "after {} s; cycling anyway",
-          command_sub_->stats().matched, state_readers(), config_.peer_timeout_s);
+          command_writers(), state_readers(), config_.peer_timeout_s);
       return;
     }
     bus_.poll();
     std::this_thread::sleep_for(kPeerPollInterval);
   }
   std::this_thread::sleep_for(kReaderMatchGrace);
-  spdlog::info("{} controllers matched; starting the cycle", command_sub_->stats().matched);
+  spdlog::info("{} controllers matched; starting the cycle", command_writers());
 }
 
 bool GatewayNode::wait_for_commands(std::uint64_t seq, std::int64_t deadline_ns) noexcept {
@@ -498,7 +516,9 @@ void GatewayNode::report_lockstep_timeout(std::uint64_t seq) {
 
 int GatewayNode::finish() {
   shutdown_drives();
-  command_sub_.reset();  // no more command_transit_ samples while the stats are written
+  for (auto& sub : command_subs_) {
+    sub.reset();  // no more command_transit_ samples while the stats are written
+  }
   write_stats();
   spdlog::info("stopped after {} cycles: {} late commands, {} missed cycles, {} skipped periods",
                cycles_, late_commands_, missed_cycles_, clock_ ? clock_->skipped_cycles() : 0);

@@ -136,7 +136,8 @@ class GatewayNode {
   /// One JointState writer per joint, each in its joint's partition (TopicQos::partition).
   std::array<std::unique_ptr<dds::Publisher<msg::JointState>>, kDriveCount> state_pubs_;
   std::unique_ptr<dds::Publisher<msg::GatewayStatus>> status_pub_;
-  std::unique_ptr<dds::Subscriber<msg::JointCommand>> command_sub_;
+  /// One per joint, in partition jointN (docs/security.md).
+  std::array<std::unique_ptr<dds::Subscriber<msg::JointCommand>>, kDriveCount> command_subs_;
   std::unique_ptr<dds::Subscriber<msg::SafetyState>> safety_sub_;
   std::unique_ptr<dds::Subscriber<msg::SafetyCommand>> reset_sub_;
 };

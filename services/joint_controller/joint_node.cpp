@@ -56,8 +56,10 @@ JointNode::JointNode(dds::Participant& participant, const JointNodeConfig& confi
 Result<void> JointNode::configure() {
   const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 * period_s_));
   const auto loop = dds::loop_qos(period);
-  auto command_pub = dds::Publisher<msg::JointCommand>::create(
-      participant_, dds::joint_command_qos(period, config_.ownership_strength));
+  // In the joint's partition, where the gateway reads joint N (docs/security.md).
+  auto command_qos = dds::joint_command_qos(period, config_.ownership_strength);
+  command_qos.partition = dds::joint_partition(config_.joint_id);
+  auto command_pub = dds::Publisher<msg::JointCommand>::create(participant_, command_qos);
   if (!command_pub) {
     return std::unexpected(command_pub.error());
   }

@@ -1,5 +1,5 @@
-// Zero allocations in whole gateway cycles after warm-up (docs/performance.md): SYNC, the TPDOs from the
-// real mrac-arm-sim over CAN-ETH, four JointState writes, the wait for the four
+// Zero allocations in whole gateway cycles after warm-up (docs/performance.md): SYNC, the TPDOs
+// from the real mrac-arm-sim over CAN-ETH, four JointState writes, the wait for the four
 // JointCommands, the CiA 402 decisions and the RPDO batch, with the drives in Operation
 // enabled. Lock-step, so that the result does not depend on the load of the machine. The
 // controllers and the supervisor are stood in for by a forked DDS process. DDS runs on UDP
@@ -8,8 +8,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <array>
 #include <atomic>
 #include <csignal>
+#include <memory>
 #include <thread>
 
 #include "alloc_counter.hpp"
@@ -52,16 +54,29 @@ dds::ParticipantConfig participant_config(const char* name, unsigned domain,
   }
   const auto loop =
       dds::loop_qos(std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / kRateHz)));
-  auto commands = dds::Publisher<msg::JointCommand>::create(**participant, loop);
+  // One command writer per joint, in the joint's partition, where the gateway reads joint N.
+  std::array<std::unique_ptr<dds::Publisher<msg::JointCommand>>, 4> commands;
+  for (int j = 1; j <= 4; ++j) {
+    auto in_partition = loop;
+    in_partition.partition = dds::joint_partition(j);
+    auto made = dds::Publisher<msg::JointCommand>::create(**participant, in_partition);
+    if (!made) {
+      _exit(3);
+    }
+    commands[static_cast<std::size_t>(j - 1)] = std::move(*made);
+  }
   auto safety =
       dds::Publisher<msg::SafetyState>::create(**participant, {dds::QosPreset::kState, {}, {}, {}});
-  if (!commands || !safety) {
+  if (!safety) {
     _exit(3);
   }
   std::atomic<unsigned> enabled_mask{0};
-  dds::Publisher<msg::JointCommand>* writer = commands->get();
   dds::SubscriberCallbacks<msg::JointState> on_state;
-  on_state.on_sample = [&, writer](const msg::JointState& s, const dds::SampleMeta&) {
+  on_state.on_sample = [&](const msg::JointState& s, const dds::SampleMeta&) {
+    if (s.joint_id() < 1 || s.joint_id() > 4) {
+      return;
+    }
+    dds::Publisher<msg::JointCommand>* writer = commands[s.joint_id() - 1].get();
     if (s.drive_state() == 4) {
       enabled_mask.fetch_or(1U << s.joint_id());
     }
