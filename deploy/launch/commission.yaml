@@ -49,6 +49,7 @@ processes:
 
   - name: commission
     exec: mrac-commission
+    security_role: commissioning  # its participants are mrac-joint-N; the role is its own
     args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
            --joints, "${joints}", --rate, "${rate_hz}", --control, "${control}",
            --excitation-s, "${excitation_s}", --voltage-limit-v, "${voltage_limit_v}",

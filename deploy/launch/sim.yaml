@@ -21,6 +21,8 @@ defaults:
   control: deploy/control/paper.yaml
   dds_profile: deploy/dds/loopback.xml  # deploy/dds/interop.xml: samples over UDP, for other DDS implementations
   following_error_deg: 10         # supervisor: |theta - theta_d| limit (the paper-gain laws need room)
+  secure: ""                      # DDS Security: a make-pki folder (or --secure DIR); "" = off
+  protection: SIGN                # NONE | SIGN | ENCRYPT (or --protection); docs/security.md
 
 # Two cores: the bus side (arm simulator, gateway) on CPU 0 at SCHED_FIFO 60, the controllers on
 # CPU 1 at SCHED_FIFO 55, the planner and the supervisor unpinned at SCHED_FIFO 50, the recorder

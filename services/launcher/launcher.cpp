@@ -4,8 +4,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -88,6 +90,49 @@ Result<void> write_atomically(const std::string& path, const std::string& text) 
   return {};
 }
 
+/// DDS Security of the run: the make-pki folder (absolute) and the protection, from the
+/// variables `secure` and `protection`; secure "" = off.
+struct Security {
+  std::string dir;
+  std::string protection = "SIGN";
+};
+
+/// The make-pki role of a process: its `security_role`, else its name with '-' as '_'.
+std::string role_of(const launch::ProcessSpec& spec) {
+  if (!spec.security_role.empty()) {
+    return spec.security_role;
+  }
+  std::string role = spec.name;
+  std::replace(role.begin(), role.end(), '-', '_');
+  return role;
+}
+
+/// Checks the role's files with make-pki --check (missing, expired, not verifying) before
+/// anything starts; the error names the process, the role and the file.
+Result<void> check_role_files(const std::string& root, const Security& security,
+                              const std::string& role, const std::string& where) {
+  const std::string command = shell_quote(root + "/deploy/security/make-pki") + " --check " +
+                              shell_quote(security.dir) + " " + shell_quote(role) + " " +
+                              shell_quote(security.protection) + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) {
+    return fail(where + ": cannot run deploy/security/make-pki --check");
+  }
+  std::string output;
+  char buffer[512];
+  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) {
+    output += buffer;
+  }
+  const int status = pclose(pipe);
+  if (status != 0) {
+    while (!output.empty() && output.back() == '\n') {
+      output.pop_back();
+    }
+    return fail(where + " (--secure): " + (output.empty() ? "make-pki --check failed" : output));
+  }
+  return {};
+}
+
 }  // namespace
 
 Result<std::unique_ptr<Launcher>> Launcher::configure(const LauncherOptions& options) {
@@ -143,10 +188,9 @@ Result<std::unique_ptr<Launcher>> Launcher::configure(const LauncherOptions& opt
   } else if (vars.contains("duration_s")) {
     const double duration_s = launch::parse_number(vars["duration_s"]).value_or(0.0);
     // duration 0: the planner runs until it is stopped, and so does the launch.
-    self->timeout_ns_ =
-        duration_s > 0.0
-            ? ns_from_s(kTimeoutPerTrajectorySecond * duration_s + kTimeoutMargin_s)
-            : 0;
+    self->timeout_ns_ = duration_s > 0.0
+                            ? ns_from_s(kTimeoutPerTrajectorySecond * duration_s + kTimeoutMargin_s)
+                            : 0;
   } else {
     self->timeout_ns_ = ns_from_s(kTimeoutWithoutDuration_s);
   }
@@ -176,6 +220,13 @@ Result<std::unique_ptr<Launcher>> Launcher::configure(const LauncherOptions& opt
   }
   vars["host"] = share->host;
   vars["host_address"] = share->address;
+  Security security;
+  if (vars.contains("secure") && !vars["secure"].empty()) {
+    security.dir = fs::absolute(vars["secure"]).lexically_normal().string();
+  }
+  if (vars.contains("protection")) {
+    security.protection = vars["protection"];
+  }
   std::vector<launch::ProcessSpec> specs = std::move(*servers);  // discovery first
   std::vector<std::string> profiles(specs.size());
   specs.insert(specs.end(), share->processes.begin(), share->processes.end());
@@ -191,6 +242,22 @@ Result<std::unique_ptr<Launcher>> Launcher::configure(const LauncherOptions& opt
     }
     if (!fs::path(command->exec).is_absolute()) {
       command->exec = (service::executable_dir() / command->exec).string();
+    }
+    // Secured: every DDS process (one with --dds-profile or a security_role) gets its role's
+    // identity.
+    const bool dds_process =
+        !spec.security_role.empty() || std::find(command->args.begin(), command->args.end(),
+                                                 "--dds-profile") != command->args.end();
+    if (!security.dir.empty() && dds_process) {
+      const std::string role = role_of(spec);
+      if (auto ok = check_role_files(root->string(), security, role, spec.where); !ok) {
+        return std::unexpected(ok.error());
+      }
+      for (const std::string& arg :
+           {std::string("--secure"), security.dir, std::string("--security-role"), role,
+            std::string("--protection"), security.protection}) {
+        command->args.push_back(arg);
+      }
     }
     Child child;
     child.spec = spec;

@@ -32,7 +32,9 @@ struct LauncherOptions {
   double stop_grace_s = 5.0;        // SIGTERM -> SIGKILL
   bool no_rt = false;               // ignore cpu and priority
   std::string host;                 // --host: this host's share of a deployment file
-  std::vector<std::string> argv;    // mrac-launch's own command line, for what_to_run_where
+  // DDS Security (docs/security.md): --secure DIR and --protection come as the overrides of the
+  // variables `secure` and `protection`, which a launch file may also set.
+  std::vector<std::string> argv;  // mrac-launch's own command line, for what_to_run_where
 };
 
 /// Exit codes of mrac-launch.

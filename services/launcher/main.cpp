@@ -20,6 +20,7 @@ using mrac::launcher::LauncherOptions;
 struct Cli {
   std::string law, trajectory, duration, rate, domain, out, log_level = "info";
   std::string timeout, stop_grace;
+  std::string secure, protection;
   std::vector<std::string> sets;
   bool lockstep = false;
   bool dry_run = false;
@@ -28,15 +29,17 @@ struct Cli {
 
 // Collects the overrides and checks the launcher's own numeric options; "" when fine.
 std::string collect(const CLI::App& app, const Cli& cli, LauncherOptions& options) {
-  const std::pair<const char*, const std::string*> variables[] = {{"--law", &cli.law},
+  const std::pair<const char*, const std::string*> variables[] = {{"--secure", &cli.secure},
+                                                                  {"--protection", &cli.protection},
+                                                                  {"--law", &cli.law},
                                                                   {"--trajectory", &cli.trajectory},
                                                                   {"--duration-s", &cli.duration},
                                                                   {"--rate", &cli.rate},
                                                                   {"--domain", &cli.domain},
                                                                   {"--out", &cli.out},
                                                                   {"--log-level", &cli.log_level}};
-  const char* names[] = {"law",    "trajectory", "duration_s", "rate_hz",
-                         "domain", "out",        "log_level"};
+  const char* names[] = {"secure",  "protection", "law", "trajectory", "duration_s",
+                         "rate_hz", "domain",     "out", "log_level"};
   for (std::size_t i = 0; i < std::size(variables); ++i) {
     if (app.count(variables[i].first) > 0) {
       options.overrides.push_back({variables[i].first, names[i], *variables[i].second});
@@ -55,8 +58,9 @@ std::string collect(const CLI::App& app, const Cli& cli, LauncherOptions& option
   if (app.count("--timeout-s") > 0) {
     auto timeout = mrac::launch::parse_number(cli.timeout);
     if (!timeout || *timeout < 0.0 || *timeout > 86400.0) {
-      return "--timeout-s: " + (timeout ? cli.timeout + " is out of range [0, 86400] s (0: no bound)"
-                                      : timeout.error().message);
+      return "--timeout-s: " + (timeout
+                                    ? cli.timeout + " is out of range [0, 86400] s (0: no bound)"
+                                    : timeout.error().message);
     }
     options.timeout_s = *timeout;
   }
@@ -109,6 +113,14 @@ int run(int argc, char** argv) {
       ->type_name("FLOAT");
   app.add_option("--stop-grace-s", cli.stop_grace, "Seconds between SIGTERM and SIGKILL (5)")
       ->type_name("FLOAT");
+  app.add_option("--secure", cli.secure,
+                 "DDS Security: every DDS process gets its role's identity and permissions from "
+                 "this make-pki folder (variable secure; docs/security.md)")
+      ->type_name("DIR");
+  app.add_option("--protection", cli.protection,
+                 "DDS Security rtps_protection_kind: NONE, SIGN, ENCRYPT (variable protection, "
+                 "default SIGN)")
+      ->type_name("{NONE,SIGN,ENCRYPT}");
   app.add_flag("--no-rt", options.no_rt, "Ignore the CPU affinity and SCHED_FIFO priorities");
   app.add_option("--root", options.root, "Repository root (default: found from the executable)");
   app.add_flag("--dry-run", cli.dry_run, "Print every process's command line and exit");

@@ -139,7 +139,7 @@ Result<ProcessSpec> parse_process(const ConfigNode& node) {
   }
   if (auto ok =
           node.allow_only({"name", "exec", "args", "cpu", "priority", "restart", "max_restarts",
-                           "backoff_s", "backoff_max_s", "ends_run", "standby"});
+                           "backoff_s", "backoff_max_s", "ends_run", "standby", "security_role"});
       !ok) {
     return std::unexpected(ok.error());
   }
@@ -187,6 +187,18 @@ Result<ProcessSpec> parse_process(const ConfigNode& node) {
     return std::unexpected(standby.error());
   }
   spec.standby = *standby;
+  auto role = node.string_or("security_role", "");
+  if (!role) {
+    return std::unexpected(role.error());
+  }
+  const bool role_ok = std::all_of(role->begin(), role->end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
+  });
+  if (!role_ok) {
+    return std::unexpected(node.error_at(
+        "security_role", "'" + *role + "' must use only a-z, 0-9 and '_' (a make-pki role)"));
+  }
+  spec.security_role = *role;
   spec.args = std::move(*args);
   spec.cpus = std::move(*cpus);
   spec.priority = static_cast<int>(*priority);
@@ -252,6 +264,9 @@ Result<void> add_standby_controllers(const ConfigNode& root, LaunchFile& file) {
     }
     ProcessSpec copy = spec;
     copy.name = spec.name + "-backup";
+    if (!spec.security_role.empty()) {
+      copy.security_role = spec.security_role + "_backup";
+    }
     copy.args.emplace_back("--backup");
     copy.standby = false;
     copy.ends_run = false;

@@ -52,6 +52,7 @@ const ChoiceRule kChoiceRules[] = {
     {"law", {"mrac", "mrac_dr", "pid", "tde_ntsm"}},
     {"lockstep", {"true", "false"}},
     {"log_level", {"trace", "debug", "info", "warn", "error", "off"}},
+    {"protection", {"NONE", "SIGN", "ENCRYPT"}},  // DDS Security (docs/security.md)
 };
 
 std::string range_text(double min, double max, bool min_open) {
@@ -242,6 +243,7 @@ std::vector<std::string> known_variables() {
     out.push_back(std::string(rule.name) + ": " + list);
   }
   out.emplace_back("out: a folder (relative to the current directory)");
+  out.emplace_back("secure: a make-pki folder; every DDS process runs secured (\"\": off)");
   return out;
 }
 

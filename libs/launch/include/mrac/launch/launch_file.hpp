@@ -35,7 +35,10 @@ struct ProcessSpec {
   /// `standby: true` on a joint controller (mrac-joint with --joint N): the launcher also
   /// starts "<name>-backup", the same command with --backup (docs/operations.md, standby).
   bool standby = false;
-  std::string where;      ///< "<file>: processes[i]", for messages
+  /// The make-pki role of its DDS identity under `mrac-launch --secure` (docs/security.md);
+  /// "" = the name with '-' as '_' ("joint1-backup" -> "joint1_backup").
+  std::string security_role;
+  std::string where;  ///< "<file>: processes[i]", for messages
 };
 
 struct LaunchFile {
