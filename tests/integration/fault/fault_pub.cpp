@@ -109,7 +109,7 @@ int main(int argc, char** argv) {
   auto setpoint_pub = mdds::Publisher<msg::JointSetpoint>::create(**participant, joint_loop);
   // JointCommand has EXCLUSIVE ownership: the worst stranger outranks the joint's controller,
   // or DDS would never deliver its samples at all.
-  auto command_qos = loop;
+  auto command_qos = joint_loop;  // the gateway reads joint N's commands in partition jointN
   command_qos.ownership_strength = mdds::kPrimaryStrength + 1;
   auto command_pub = mdds::Publisher<msg::JointCommand>::create(**participant, command_qos);
   auto state_pub = mdds::Publisher<msg::JointState>::create(**participant, joint_loop);
