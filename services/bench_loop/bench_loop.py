@@ -6,6 +6,7 @@ and 1000 Hz, measured from the samples, next to the raw IPC round trips of the s
 usage: mrac-bench-loop [--rate HZ] [--duration-s S] [--json FILE] [--out DIR] [--domain N]
                        [--set NAME=VALUE]... [--no-rt] [--priority P] [--service-args ARGS]
                        [--dds-profile FILE] [--no-baseline] [--baseline-s S]
+                       [--secure NONE|SIGN|ENCRYPT [--pki DIR]]
 """
 import argparse
 import csv
@@ -14,6 +15,7 @@ import math
 import os
 import subprocess
 import sys
+import tempfile
 import time
 
 DEFAULT_RATES = (100, 500, 1000)
@@ -72,6 +74,7 @@ def run_baseline(args, rate):
             "--log-level", "warn"]
     if args.dds_profile:
         base += ["--dds-profile", os.path.abspath(args.dds_profile)]
+    base += security_args(args)
     cmd = base + ["--json", out]
     # Unpinned: the scheduler may put both on one CPU, the fastest case (the limit). Pinned
     # to CPUs 0 and 1, as the bus side and the controllers are, for reference.
@@ -84,6 +87,20 @@ def run_baseline(args, rate):
     with open(cross) as f:
         result["uds_cross_cpu_rtt_us"] = json.load(f)["uds_rtt_us"]
     return result
+
+
+def security_args(args):
+    """--secure: every participant (the system's and the baseline's) secured with the same
+    rtps protection (docs/security.md); the baseline's ping and pong are the role bench."""
+    return ["--secure", args.pki, "--protection", args.secure] if args.secure else []
+
+
+def make_pki(args):
+    make = os.path.join(args.root, "deploy/security/make-pki")
+    done = subprocess.run([make, args.pki], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                          text=True)
+    if done.returncode != 0:
+        sys.exit(f"mrac-bench-loop: --secure: make-pki {args.pki} failed: {done.stderr.strip()}")
 
 
 def launch_variant(args, out):
@@ -123,6 +140,8 @@ def run_system(args, rate, duration):
            "--log-level", "warn"]
     for s in args.set:
         cmd += ["--set", s]
+    if args.secure:
+        cmd += ["--secure", args.pki, "--protection", args.secure]
     if args.no_rt:
         cmd.append("--no-rt")
     launcher = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
@@ -223,7 +242,8 @@ def bench(args, rate, duration):
         "launch_exit_code": summary.get("exit_code"), "end_reason": summary.get("end_reason"),
         "out_dir": out,
         "variant": {"no_rt": args.no_rt, "priority": args.priority,
-                    "service_args": args.service_args, "dds_profile": args.dds_profile},
+                    "service_args": args.service_args, "dds_profile": args.dds_profile,
+                    "secure": args.secure or "off"},
     }
     if baseline:
         result["baseline"] = {k: baseline[k] for k in ("uds_rtt_us", "dds_rtt_us", "dds_plain_rtt_us",
@@ -242,7 +262,8 @@ def bench(args, rate, duration):
 def print_report(r):
     lat, jit = r["latency_us"], r["jitter_us"]
     print(f"== {r['rate_hz']} Hz, {r['duration_s']} s: {r['cycles']} cycles, late commands "
-          f"{r['late_commands']} ({100 * r['late_fraction']:.3f}%), missed cycles {r['missed_cycles']}")
+          f"{r['late_commands']} ({100 * r['late_fraction']:.3f}%), missed cycles {r['missed_cycles']}"
+          f", DDS Security {r['variant']['secure']}")
     print(f"  SYNC -> last RPDO, us: p50 {lat['p50']:.0f}  p90 {lat['p90']:.0f}  p99 {lat['p99']:.0f}"
           f"  p99.9 {lat['p999']:.0f}  max {lat['max']:.0f}")
     for name, h in r["hops_us"].items():
@@ -353,11 +374,18 @@ def main():
     p.add_argument("--no-baseline", action="store_true")
     p.add_argument("--baseline-s", type=number_in(0.1, 3600.0), default=5.0, help="seconds per baseline")
     p.add_argument("--warmup-s", type=number_in(0.0, 3600.0), default=6.0, help="CPU counted after this")
+    p.add_argument("--secure", choices=("NONE", "SIGN", "ENCRYPT"),
+                   help="DDS Security on every participant with this rtps protection")
+    p.add_argument("--pki", default=os.path.join(tempfile.gettempdir(), "mrac-bench-pki"),
+                   help="make-pki folder for --secure (made or kept; default in the temp dir)")
     args = p.parse_args()
     args.launch = args.launch or os.path.join(args.root, "deploy/launch/sim.yaml")
     args.out = os.path.abspath(args.out)
     if not any(s.startswith("can_port_sim=") for s in args.set):
         args.set += ["can_port_sim=12898", "can_port_gw=12899"]
+    if args.secure:
+        args.pki = os.path.abspath(args.pki)
+        make_pki(args)
     rates = [args.rate] if args.rate else list(DEFAULT_RATES)
     duration = args.duration if args.duration else 60.0
     results = []
