@@ -103,6 +103,25 @@ TEST(LaunchFile, BadFilesGiveClearErrors) {
             std::string::npos);
 }
 
+TEST(LaunchFile, SecurityRoleIsReadCheckedAndGivenToTheStandby) {
+  const auto file = parse_ok(
+      "processes:\n"
+      "  - {name: tool, exec: mrac-commission, security_role: commissioning}\n"
+      "  - {name: j2, exec: mrac-joint, args: [--joint, 2], standby: true, security_role: "
+      "joint2}\n"
+      "  - {name: planner, exec: mrac-planner}\n");
+  ASSERT_EQ(file.processes.size(), 4u);
+  EXPECT_EQ(file.processes[0].security_role, "commissioning");
+  EXPECT_EQ(file.processes[2].security_role, "");  // the launcher uses the name
+  const auto backup = std::find_if(file.processes.begin(), file.processes.end(),
+                                   [](const ProcessSpec& p) { return p.name == "j2-backup"; });
+  ASSERT_NE(backup, file.processes.end());
+  EXPECT_EQ(backup->security_role, "joint2_backup");
+  EXPECT_NE(parse_error("processes:\n  - {name: a, exec: mrac-move, security_role: Bad-Role}\n")
+                .find("security_role: 'Bad-Role' must use only a-z, 0-9 and '_'"),
+            std::string::npos);
+}
+
 TEST(LaunchFile, MissingFileIsNamed) {
   auto file = load_launch_file("/nonexistent/sim.yaml");
   ASSERT_FALSE(file.has_value());
