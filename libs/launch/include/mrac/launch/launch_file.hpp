@@ -40,7 +40,10 @@ struct ProcessSpec {
   bool warm_start = false;
   /// Appended to `args` on every restart, not the first start (a later option wins).
   std::vector<std::string> restart_args;
-  std::string where;      ///< "<file>: processes[i]", for messages
+  /// The make-pki role of its DDS identity under `mrac-launch --secure` (docs/security.md);
+  /// "" = the name with '-' as '_' ("joint1-backup" -> "joint1_backup").
+  std::string security_role;
+  std::string where;  ///< "<file>: processes[i]", for messages
 };
 
 struct LaunchFile {
