@@ -48,6 +48,61 @@ def proc_sample(pid):
         return None
 
 
+def thread_switches(pid):
+    """{tid: (voluntary, nonvoluntary context switches, thread name)} of every thread of a
+    process, from /proc/<pid>/task/*/status; {} once it is gone. A voluntary switch is the
+    thread going to sleep (and so one wake-up later); a nonvoluntary one is a preemption."""
+    threads = {}
+    try:
+        tids = os.listdir(f"/proc/{pid}/task")
+    except OSError:
+        return threads
+    for tid in tids:
+        vol = nonvol = None
+        name = ""
+        try:
+            with open(f"/proc/{pid}/task/{tid}/status") as f:
+                for line in f:
+                    if line.startswith("Name:"):
+                        name = line.split(":", 1)[1].strip()
+                    elif line.startswith("voluntary_ctxt_switches:"):
+                        vol = int(line.split()[1])
+                    elif line.startswith("nonvoluntary_ctxt_switches:"):
+                        nonvol = int(line.split()[1])
+        except (OSError, IndexError, ValueError):
+            continue
+        if vol is not None and nonvol is not None:
+            threads[int(tid)] = (vol, nonvol, name)
+    return threads
+
+
+def wakeups(first, last, rate):
+    """Per process: context switches per control cycle between the first and the last steady
+    sample, summed over its threads (a thread that started late counts from its first sample),
+    and the busiest threads. first/last: {pid: (time_s, {tid: (vol, nonvol, name)})}."""
+    result = {}
+    for pid, (t1, threads1) in last.items():
+        t0, threads0 = first[pid]
+        cycles = rate * (t1 - t0)
+        if cycles < rate:
+            continue
+        per_thread = []
+        for tid, (v1, n1, name) in threads1.items():
+            v0, n0, _ = threads0.get(tid, (v1, n1, name))
+            per_thread.append((v1 - v0, n1 - n0, tid, name))
+        vol = sum(t[0] for t in per_thread)
+        nonvol = sum(t[1] for t in per_thread)
+        per_thread.sort(reverse=True)
+        result[pid] = {
+            "wakeups_per_cycle": round((vol + nonvol) / cycles, 2),
+            "voluntary_per_cycle": round(vol / cycles, 2),
+            "nonvoluntary_per_cycle": round(nonvol / cycles, 2),
+            "threads": len(threads1),
+            "busiest_threads_per_cycle": [round((v + n) / cycles, 2) for v, n, _, _ in per_thread[:4]],
+        }
+    return result
+
+
 def children_of(ppid):
     kids = []
     for entry in os.listdir("/proc"):
@@ -127,6 +182,7 @@ def run_system(args, rate, duration):
         cmd.append("--no-rt")
     launcher = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     first, last, hwm = {}, {}, {}
+    first_sw, last_sw = {}, {}
     start = time.monotonic()
     while launcher.poll() is None:
         now = time.monotonic()
@@ -139,6 +195,12 @@ def run_system(args, rate, duration):
             if steady:
                 first.setdefault(pid, (now, s[0]))
                 last[pid] = (now, s[0])
+                # Switches only while the cycles surely run (start-up takes a few seconds, the
+                # trajectory `duration` seconds), so that they can be divided by cycles.
+                threads = thread_switches(pid) if now - start <= duration else {}
+                if threads:
+                    first_sw.setdefault(pid, (now, threads))
+                    last_sw[pid] = (now, threads)
         time.sleep(0.5)
     with open(os.path.join(out, "launch_summary.json")) as f:
         summary = json.load(f)
@@ -147,13 +209,14 @@ def run_system(args, rate, duration):
         for pid in p["pids"]:
             names[pid] = p["name"]
     cpu, rss = {}, {}
+    wake = {names.get(pid, str(pid)): w for pid, w in wakeups(first_sw, last_sw, rate).items()}
     for pid, (t1, c1) in last.items():
         t0, c0 = first[pid]
         name = names.get(pid, str(pid))
         if t1 - t0 > 1.0:
             cpu[name] = round(100.0 * (c1 - c0) / (t1 - t0), 2)
         rss[name] = hwm.get(pid, 0)
-    return out, summary, cpu, rss
+    return out, summary, cpu, rss, wake
 
 
 def read_csv(path):
@@ -200,7 +263,8 @@ def deadline_misses(out):
 
 def bench(args, rate, duration):
     baseline = {} if args.no_baseline else run_baseline(args, rate)
-    out, summary, cpu, rss = run_system(args, rate, duration)
+    load_before = os.getloadavg()
+    out, summary, cpu, rss, wake = run_system(args, rate, duration)
     try:
         with open(os.path.join(out, "gateway_stats.json")) as f:
             gw = json.load(f)
@@ -219,6 +283,11 @@ def bench(args, rate, duration):
         "deadline_missed": deadline_misses(out), "cpu_percent": cpu,
         "cpu_percent_total": total,
         "cpu_percent_total_without_recorder": round(total - cpu.get("recorder", 0.0), 2),
+        "wakeups_per_cycle": {n: w["wakeups_per_cycle"] for n, w in wake.items()},
+        "wakeups_per_cycle_total": round(sum(w["wakeups_per_cycle"] for w in wake.values()), 2),
+        "wakeups": wake,
+        "load_average": {"before": [round(x, 2) for x in load_before],
+                         "after": [round(x, 2) for x in os.getloadavg()]},
         "peak_rss_kb": rss, "recorded_samples": {"JointState": n_states, "JointCommand": n_commands},
         "launch_exit_code": summary.get("exit_code"), "end_reason": summary.get("end_reason"),
         "out_dir": out,
@@ -266,12 +335,37 @@ def print_report(r):
         q = r["ratios"]
         print(f"  latency p50 / (uds + dds p50) = {q['latency_p50_over_uds_plus_dds_p50']:.2f} "
               f"(target <= 1.5), / (2 x uds p50) = {q['latency_p50_over_two_uds_p50']:.2f}")
-    if r["rate_hz"] == 100:
-        ok = r["late_commands"] == 0 and r["missed_cycles"] == 0 and r["cpu_percent_total"] < 5
-        print(f"  target at 100 Hz (0 late/missed, < 5% CPU): {'met' if ok else 'NOT met'}")
-    if r["rate_hz"] == 1000:
-        ok = r["late_fraction"] <= 0.001 and lat["p99"] < 1000
-        print(f"  target at 1 kHz (<= 0.1% late, p99 < 1 ms): {'met' if ok else 'NOT met'}")
+    if r.get("wakeups"):
+        print("  wake-ups per cycle (voluntary + nonvoluntary switches, all threads): " + ", ".join(
+            f"{k} {w['wakeups_per_cycle']:.1f}" for k, w in r["wakeups"].items())
+              + f"; total {r['wakeups_per_cycle_total']:.1f}")
+    la = r.get("load_average")
+    if la:
+        print(f"  load average before / after: {la['before'][0]:.2f} / {la['after'][0]:.2f}")
+    for line in targets(r):
+        print("  target " + line)
+
+
+def targets(r):
+    """The issue's targets that this run can check, each with 'met' or 'NOT met'."""
+    lat, rate, total = r["latency_us"], r["rate_hz"], r["cpu_percent_total"]
+    mark = lambda ok: "met" if ok else "NOT met"
+    lines = []
+    if rate == 100:
+        lines.append(f"100 Hz CPU <= 8% of one core (stretch 5%): {total:.1f}%: {mark(total <= 8)}"
+                     f" (stretch {mark(total <= 5)})")
+        lines.append(f"100 Hz 0 late commands: {r['late_commands']}: {mark(r['late_commands'] == 0)}"
+                     f" (cycle start jitter max {r['jitter_us']['max'] / 1000:.1f} ms;"
+                     f" > 5 ms means a guest stall)")
+    if rate == 1000:
+        lines.append(f"1 kHz CPU <= 50% of one core: {total:.1f}%: {mark(total <= 50)}")
+        lines.append(f"1 kHz SYNC -> last RPDO p99 < 500 us: {lat['p99']:.0f}: {mark(lat['p99'] < 500)}")
+        lines.append(f"1 kHz late commands <= 1e-4: {r['late_fraction']:.1e}: "
+                     f"{mark(r['late_fraction'] <= 1e-4)}")
+    if "ratios" in r:
+        q = r["ratios"]["latency_p50_over_uds_plus_dds_p50"]
+        lines.append(f"median <= 1.5 x floor (uds + plain DDS p50): {q:.2f}: {mark(q <= 1.5)}")
+    return lines
 
 
 def markdown(results):
@@ -304,6 +398,14 @@ def markdown(results):
         names += [n for n in r["cpu_percent"] if n not in names]
     for n in names:
         lines.append(row(f"CPU % {n}", lambda r, n=n: f"{r['cpu_percent'].get(n, 0):.1f}"))
+    wake_names = []
+    for r in results:
+        wake_names += [n for n in r.get("wakeups_per_cycle", {}) if n not in wake_names]
+    for n in wake_names:
+        lines.append(row(f"wake-ups per cycle {n}", lambda r, n=n: f"{r['wakeups_per_cycle'].get(n, 0):.1f}"))
+    if wake_names:
+        lines.append(row("wake-ups per cycle total", lambda r: f"{r.get('wakeups_per_cycle_total', 0):.1f}"))
+    lines.append(row("load average before / after (1 min)", lambda r: f"{r['load_average']['before'][0]:.2f} / {r['load_average']['after'][0]:.2f}" if "load_average" in r else "-"))
     lines += [row("CPU % total (without recorder)", lambda r: f"{r['cpu_percent_total']:.1f} ({r['cpu_percent_total_without_recorder']:.1f})"),
               row("peak RSS MB gateway / joint1 / arm_sim", lambda r: " / ".join(f"{r['peak_rss_kb'].get(n, 0) / 1024:.0f}" for n in ("gateway", "joint1", "arm_sim")))]
     if all("baseline" in r for r in results):
