@@ -92,7 +92,7 @@ def wakeups(first, last, rate):
             per_thread.append((v1 - v0, n1 - n0, tid, name))
         vol = sum(t[0] for t in per_thread)
         nonvol = sum(t[1] for t in per_thread)
-        per_thread.sort(reverse=True)
+        per_thread.sort(key=lambda t: t[0] + t[1], reverse=True)
         result[pid] = {
             "wakeups_per_cycle": round((vol + nonvol) / cycles, 2),
             "voluntary_per_cycle": round(vol / cycles, 2),
