@@ -1,6 +1,9 @@
 // mrac-launch <launch.yaml> [overrides]: starts every process of the launch file as a direct
 // child, supervises and restarts them, and stops them all by PID. See docs/operations.md.
 #include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -8,6 +11,7 @@
 
 #include "launcher.hpp"
 #include "mrac/common/logging.hpp"
+#include "mrac/dds/shm_segments.hpp"
 #include "mrac/launch/operator_args.hpp"
 #include "mrac/service/guarded_main.hpp"
 #include "mrac/service/options.hpp"
@@ -79,6 +83,19 @@ constexpr const char* kStatisticsTopics =
     "ACKNACK_COUNT_TOPIC;NACKFRAG_COUNT_TOPIC;GAP_COUNT_TOPIC;DATA_COUNT_TOPIC;"
     "RESENT_DATAS_TOPIC;SAMPLE_DATAS_TOPIC;PDP_PACKETS_TOPIC;EDP_PACKETS_TOPIC;DISCOVERY_TOPIC;"
     "PHYSICAL_DATA_TOPIC";
+
+/// Fast DDS segments and ports of dead participants (SIGKILLed children of this or an earlier
+/// run) out of /dev/shm; never those of a live process (docs/performance.md).
+void remove_dead_shm_segments(const char* when) {
+  const auto removed = mrac::dds::remove_dead_shm_segments(mrac::dds::kShmDir, std::chrono::seconds(1));
+  if (!removed) {
+    spdlog::warn("shared memory {}: {}", when, removed.error().message);
+  } else if (removed->segments_removed + removed->ports_removed > 0) {
+    spdlog::info("shared memory {}: removed {} segments and {} ports of dead Fast DDS participants "
+                 "({} in use)", when, removed->segments_removed, removed->ports_removed,
+                 removed->in_use);
+  }
+}
 
 int run(int argc, char** argv) {
   CLI::App app{"mrac-launch: starts the processes of a launch file as direct children"};
@@ -181,7 +198,10 @@ int run(int argc, char** argv) {
     setenv("FASTDDS_STATISTICS", kStatisticsTopics, 1);
   }
   mrac::service::install_stop_handlers();
-  return (*launcher)->run();
+  remove_dead_shm_segments("before the run");
+  const int code = (*launcher)->run();
+  remove_dead_shm_segments("after the run");  // children SIGKILLed after --stop-grace-s
+  return code;
 }
 
 }  // namespace

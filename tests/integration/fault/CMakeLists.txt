@@ -6,7 +6,7 @@ target_include_directories(mrac_fault_test_support PUBLIC ${CMAKE_CURRENT_SOURCE
 target_compile_definitions(mrac_fault_test_support PRIVATE
   MRAC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" MRAC_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 target_link_libraries(mrac_fault_test_support PUBLIC mrac_test_support
-  PRIVATE mrac_system_test_support mrac_warnings)
+  PRIVATE mrac_system_test_support mrac_dds_shm mrac_warnings)
 
 mrac_add_test(process_kill_test SOURCES process_kill_test.cpp
   DEPS mrac_fault_test_support mrac_common LABELS fault fault_system TIMEOUT 300 RUN_SERIAL)

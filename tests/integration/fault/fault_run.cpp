@@ -12,6 +12,7 @@
 #include <thread>
 #include <utility>
 
+#include "mrac/dds/shm_segments.hpp"
 #include "system_run.hpp"
 
 namespace mrac::test {
@@ -68,6 +69,10 @@ std::string launch_file(const FaultRunOptions& options, const std::string& out) 
 }
 
 }  // namespace
+
+FaultRun::ShmCleanupOnExit::~ShmCleanupOnExit() {
+  (void)dds::remove_dead_shm_segments(dds::kShmDir, std::chrono::seconds(1));
+}
 
 FaultRun::FaultRun(const FaultRunOptions& options)
     : out_(scratch_dir(options.name)),

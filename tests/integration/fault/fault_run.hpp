@@ -63,6 +63,15 @@ class FaultRun {
   std::string log(const std::string& process) const;
 
  private:
+  /// Destroyed after `launcher_`: removes the Fast DDS SHM files of the participants this run
+  /// killed (and of any other dead one; never a live process's), as mrac-launch does on exit.
+  struct ShmCleanupOnExit {
+    ShmCleanupOnExit() = default;
+    ShmCleanupOnExit(const ShmCleanupOnExit&) = delete;
+    ShmCleanupOnExit& operator=(const ShmCleanupOnExit&) = delete;
+    ~ShmCleanupOnExit();
+  };
+  ShmCleanupOnExit shm_cleanup_;
   std::string out_;
   unsigned domain_;
   ChildProcess launcher_;
