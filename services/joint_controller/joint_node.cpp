@@ -55,7 +55,6 @@ JointNode::JointNode(dds::Participant& participant, const JointNodeConfig& confi
 
 Result<void> JointNode::configure() {
   const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 * period_s_));
-  const auto loop = dds::loop_qos(period);
   auto command_pub = dds::Publisher<msg::JointCommand>::create(
       participant_, dds::joint_command_qos(period, config_.ownership_strength));
   if (!command_pub) {
@@ -75,7 +74,7 @@ Result<void> JointNode::configure() {
   // drops it on arrival, and passes any joint_id outside 1-4 so that it is rejected and
   // counted here. The callbacks still drop other joints first thing.
   const auto mine = dds::joint_filter(config_.joint_id);
-  auto loop_in = loop;
+  auto loop_in = dds::joint_state_reader_qos(period);
   loop_in.partition = dds::joint_partition(config_.joint_id);
   dds::SubscriberCallbacks<msg::JointState> on_state;
   on_state.on_sample = [this](const msg::JointState& s, const dds::SampleMeta& m) {
@@ -86,12 +85,16 @@ Result<void> JointNode::configure() {
     return std::unexpected(state_sub.error());
   }
   state_sub_ = std::move(*state_sub);
+  // The setpoint reader has no deadline or lease (dds::watch_qos): a missing setpoint is held
+  // and flagged per cycle, and the planner's writers offer none.
+  auto setpoint_in = dds::watch_qos();
+  setpoint_in.partition = loop_in.partition;
   dds::SubscriberCallbacks<msg::JointSetpoint> on_setpoint;
   on_setpoint.on_sample = [this](const msg::JointSetpoint& s, const dds::SampleMeta& m) {
     this->on_setpoint(s, m);
   };
   auto setpoint_sub =
-      dds::Subscriber<msg::JointSetpoint>::create(participant_, loop_in, on_setpoint, mine);
+      dds::Subscriber<msg::JointSetpoint>::create(participant_, setpoint_in, on_setpoint, mine);
   if (!setpoint_sub) {
     return std::unexpected(setpoint_sub.error());
   }

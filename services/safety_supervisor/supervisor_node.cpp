@@ -32,7 +32,6 @@ SupervisorNode::SupervisorNode(dds::Participant& participant, const NodeConfig& 
 Result<void> SupervisorNode::configure() {
   const auto period =
       std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / config_.control_rate_hz));
-  const auto loop = dds::loop_qos(period);
   auto pub = dds::Publisher<msg::SafetyState>::create(participant_,
                                                       safety_state_qos(config_.publish_rate_hz));
   if (!pub) {
@@ -140,9 +139,12 @@ Result<void> SupervisorNode::configure() {
         r.reason().c_str());
   };
 
-  auto s1 = dds::Subscriber<msg::JointState>::create(participant_, loop, on_state);
-  auto s2 = dds::Subscriber<msg::JointSetpoint>::create(participant_, loop, on_setpoint);
-  auto s3 = dds::Subscriber<msg::JointCommand>::create(participant_, loop, on_command);
+  // Watching readers: the supervisor's own silence timeout acts, not a DDS deadline
+  // (dds::watch_qos); JointCommand keeps its lease for the hand-over to a standby.
+  auto s1 = dds::Subscriber<msg::JointState>::create(participant_, dds::watch_qos(), on_state);
+  auto s2 = dds::Subscriber<msg::JointSetpoint>::create(participant_, dds::watch_qos(), on_setpoint);
+  auto s3 = dds::Subscriber<msg::JointCommand>::create(
+      participant_, dds::joint_command_watch_qos(period), on_command);
   auto s4 = dds::Subscriber<msg::GatewayStatus>::create(
       participant_, {dds::QosPreset::kStatus, {}, {}, {}}, on_gateway);
   auto s5 = dds::Subscriber<msg::SafetyCommand>::create(

@@ -132,7 +132,9 @@ Result<std::unique_ptr<PlannerNode>> PlannerNode::create(dds::Participant& parti
                                                          const NodeConfig& config) {
   std::unique_ptr<PlannerNode> node(new PlannerNode(config));
   PlannerNode* self = node.get();
-  const dds::TopicQos loop = dds::loop_qos(config.period);
+  // Neither the setpoints nor the planner's JointState reader carry a deadline or lease: no
+  // reader acts on them (dds::watch_qos), and each would wake Fast DDS's event thread.
+  const dds::TopicQos loop = dds::watch_qos();
 
   auto setpoint_pubs = dds::joint_publishers<msg::JointSetpoint, kJointCount>(participant, loop);
   if (!setpoint_pubs) {

@@ -57,6 +57,24 @@ TopicQos joint_command_qos(std::chrono::nanoseconds period, std::uint32_t owners
   return qos;
 }
 
+TopicQos watch_qos() {
+  TopicQos qos;
+  qos.preset = QosPreset::kLoop;
+  return qos;
+}
+
+TopicQos joint_state_reader_qos(std::chrono::nanoseconds period) {
+  TopicQos qos = loop_qos(period);
+  qos.liveliness_lease = std::chrono::nanoseconds(0);
+  return qos;
+}
+
+TopicQos joint_command_watch_qos(std::chrono::nanoseconds period) {
+  TopicQos qos = loop_qos(period);
+  qos.deadline = std::chrono::nanoseconds(0);
+  return qos;
+}
+
 void apply_exclusive_ownership(const TopicQos& qos, eprosima::fastdds::dds::DataWriterQos& writer) {
   writer.ownership().kind = eprosima::fastdds::dds::EXCLUSIVE_OWNERSHIP_QOS;
   writer.ownership_strength().value = qos.ownership_strength;

@@ -102,7 +102,7 @@ int main(int argc, char** argv) {
   };
   auto state_sub = mdds::Subscriber<msg::JointState>::create(**participant, loop, on_state);
   auto setpoint_sub =
-      mdds::Subscriber<msg::JointSetpoint>::create(**participant, loop, on_setpoint);
+      mdds::Subscriber<msg::JointSetpoint>::create(**participant, mdds::watch_qos(), on_setpoint);
   // Into the joint's partition, where its controller reads (TopicQos::partition).
   auto joint_loop = loop;
   joint_loop.partition = mdds::joint_partition(joint);

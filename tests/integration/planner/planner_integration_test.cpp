@@ -67,7 +67,7 @@ class FakeGateway {
       }
     };
     setpoint_sub_ =
-        std::move(dds::Subscriber<JointSetpoint>::create(*participant_, loop, callbacks).value());
+        std::move(dds::Subscriber<JointSetpoint>::create(*participant_, dds::watch_qos(), callbacks).value());
     safety_thread_ = std::thread([this] {
       std::uint64_t counter = 0;
       while (!quit_.load()) {

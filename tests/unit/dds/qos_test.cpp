@@ -39,6 +39,26 @@ TEST(Qos, JointCommandLeaseIsOnePeriodWithAFiveMsFloor) {
   EXPECT_GT(kPrimaryStrength, kBackupStrength);
 }
 
+TEST(Qos, WatchQosHasNoDeadlineAndNoLease) {
+  const auto qos = watch_qos();
+  EXPECT_EQ(qos.preset, QosPreset::kLoop);
+  EXPECT_EQ(qos.deadline, 0ns);
+  EXPECT_EQ(qos.liveliness_lease, 0ns);
+}
+
+TEST(Qos, JointStateReaderQosKeepsTheDeadlineAndDropsTheLease) {
+  const auto qos = joint_state_reader_qos(10ms);
+  EXPECT_EQ(qos.deadline, loop_qos(10ms).deadline);
+  EXPECT_EQ(qos.liveliness_lease, 0ns);
+}
+
+TEST(Qos, JointCommandWatchQosKeepsTheLeaseForTheStandbyHandOverButNoDeadline) {
+  const auto qos = joint_command_watch_qos(10ms);
+  EXPECT_EQ(qos.deadline, 0ns);
+  EXPECT_EQ(qos.liveliness_lease, loop_qos(10ms).liveliness_lease);
+  EXPECT_GE(qos.liveliness_lease, joint_command_qos(10ms, kPrimaryStrength).liveliness_lease);
+}
+
 TEST(Qos, ExclusiveOwnershipSetsKindAndTheWritersStrength) {
   eprosima::fastdds::dds::DataWriterQos writer;
   eprosima::fastdds::dds::DataReaderQos reader;

@@ -55,6 +55,28 @@ TopicQos loop_qos(std::chrono::nanoseconds period);
 /// (3 late cycles, the limit of the late-command policy). docs/topics.md.
 TopicQos joint_command_qos(std::chrono::nanoseconds period, std::uint32_t ownership_strength);
 
+/// Loop-topic QoS without Fast DDS timers: the loop preset with no deadline and no liveliness
+/// lease. For JointSetpoint (a controller holds the last setpoint per cycle, the supervisor has
+/// its own silence timeout; no reader acts on a DDS deadline) and for the readers that only
+/// watch JointState (supervisor, planner). A finite deadline or lease makes Fast DDS 2.9.1
+/// re-arm a timer, and wake its event thread, on every write and every received sample. Such
+/// a reader still matches a loop_qos() writer (offered deadline and lease <= infinite).
+TopicQos watch_qos();
+
+/// A controller's JointState reader: loop_qos()'s deadline (it counts missing states, the
+/// design's deadline QoS), no lease: nobody acts on JointState's liveliness, and a finite
+/// reader lease re-arms Fast DDS's liveliness timer on every sample. It matches the gateway's
+/// loop_qos() writers (offered lease <= infinite).
+TopicQos joint_state_reader_qos(std::chrono::nanoseconds period);
+
+/// The supervisor's JointCommand reader: no deadline, but loop_qos()'s lease (max(5 periods,
+/// 20 ms), as before), since the EXCLUSIVE-ownership hand-over to a standby happens in each
+/// reader when it sees the owner's lease expire (a reader with an infinite lease would never
+/// leave a dead primary). Not the writers' one-period lease: a lease that short expires on
+/// ordinary jitter and wakes the liveliness timer (measured: the supervisor woke 2 more times
+/// a cycle with it).
+TopicQos joint_command_watch_qos(std::chrono::nanoseconds period);
+
 /// JointCommand ownership strengths of a joint's primary and backup (standby) controller.
 inline constexpr std::uint32_t kPrimaryStrength = 20;
 inline constexpr std::uint32_t kBackupStrength = 10;
