@@ -9,6 +9,7 @@ usage: mrac-bench-loop [--rate HZ] [--duration-s S] [--json FILE] [--out DIR] [-
                        [--secure NONE|SIGN|ENCRYPT [--pki DIR]]
 """
 import argparse
+import atexit
 import csv
 import json
 import math
@@ -453,6 +454,30 @@ def number_in(low, high, whole=False):
     return check
 
 
+def start_log_copy(path):
+    """`--log-file`, as in the C++ tools (services/common tool_log): from here on, everything
+    written to file descriptor 2, by this script or a child, also goes to `path` (truncated,
+    its folder made), through tee(1). False, after saying why, if the file cannot be opened."""
+    try:
+        os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+        open(path, "w").close()
+    except OSError as e:
+        print(f"mrac-bench-loop: cannot open log file '{path}': {e.strerror}", file=sys.stderr)
+        return False
+    sys.stderr.flush()
+    tee = subprocess.Popen(["tee", "-a", path], stdin=subprocess.PIPE, stdout=os.dup(2))
+    os.dup2(tee.stdin.fileno(), 2)
+    tee.stdin.close()
+
+    def finish():
+        sys.stderr.flush()
+        os.close(2)
+        tee.wait(timeout=5)
+
+    atexit.register(finish)
+    return True
+
+
 def main():
     p = argparse.ArgumentParser(prog="mrac-bench-loop", description=__doc__.split("\n\n")[0])
     p.add_argument("--version", action="store_true",
@@ -480,8 +505,15 @@ def main():
                    help="DDS Security on every participant with this rtps protection")
     p.add_argument("--pki", default=os.path.join(tempfile.gettempdir(), "mrac-bench-pki"),
                    help="make-pki folder for --secure (made or kept; default in the temp dir)")
+    p.add_argument("--log-file", default="",
+                   help="also copy what this tool and its children write to stderr to FILE")
     args = p.parse_args()
+    if args.log_file and not start_log_copy(args.log_file):
+        return 1
     args.launch = args.launch or os.path.join(args.root, "deploy/launch/sim.yaml")
+    if not os.path.isfile(args.launch):
+        print(f"mrac-bench-loop: cannot read launch file '{args.launch}'", file=sys.stderr)
+        return 1
     args.out = os.path.abspath(args.out)
     if not any(s.startswith("can_port_sim=") for s in args.set):
         args.set += ["can_port_sim=12898", "can_port_gw=12899"]

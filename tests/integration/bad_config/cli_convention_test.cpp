@@ -175,7 +175,8 @@ TEST(CliConventionLogFile, EveryToolAndServiceWritesItsMessagesToTheLogFile) {
       {"mrac-move", "--reset", "--root", "/nonexistent-root"},
       {"mrac-monitor", "--once", "--root", "/nonexistent-root"},
       {"mrac-planner", "--robot", robot, "--domain", "231"},
-      {"mrac-gateway", "--robot", robot, "--domain", "231"}};
+      {"mrac-gateway", "--robot", robot, "--domain", "231"},
+      {"mrac-bench-loop", "--launch", "/nonexistent/launch.yaml"}};
   for (const auto& command : cases) {
     const std::string& program = command[0];
     const std::string log_file = scratch_dir("cli_log_file_" + program) + "/logs/tool.log";
