@@ -62,6 +62,7 @@ processes:
     args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
            --dds-profile, "${dds_profile}",
            --robot, "${robot}", --rate, "${rate_hz}", "${lockstep_flag}",
+           --lockstep-observer, mrac-record,
            --bus, "caneth:${can_port_gw}@127.0.0.1:${can_port_sim}",
            --stats-json, "${out}/gateway_stats.json", "${standby_flag}",
            "${bus_log_flag}", "${gateway_bus_log}"]

@@ -228,6 +228,20 @@ void GatewayNode::wait_for_peers() {
     }
     return joints;
   };
+  // Lock-step time must not start before the observer reads it: otherwise its first recorded
+  // cycle, and the run's seq0 as mrac-report finds it, depend on the discovery time.
+  const bool wait_for_observer = config_.lockstep && !config_.lockstep_observer.empty();
+  const auto observer_matched = [this, wait_for_observer] {
+    if (!wait_for_observer) {
+      return true;
+    }
+    for (const auto& pub : state_pubs_) {
+      if (!pub->has_reader_of(config_.lockstep_observer)) {
+        return false;
+      }
+    }
+    return true;
+  };
   const auto command_writers = [this] {
     std::int32_t matched = 0;
     for (const auto& sub : command_subs_) {
@@ -236,22 +250,25 @@ void GatewayNode::wait_for_peers() {
     return matched;
   };
   while (command_writers() < config_.expected_controllers ||
-         state_readers() < config_.expected_controllers) {
+         state_readers() < config_.expected_controllers || !observer_matched()) {
     if (service::stop_requested()) {
       return;
     }
     if (monotonic_ns() > deadline) {
       spdlog::warn(
-          "only {} JointCommand writers and {} controllers' JointState readers matched "
+          "only {} JointCommand writers and {} controllers' JointState readers matched{} "
           "after {} s; cycling anyway",
-          command_writers(), state_readers(), config_.peer_timeout_s);
+          command_writers(), state_readers(),
+          observer_matched() ? "" : ", and not " + config_.lockstep_observer + "'s readers",
+          config_.peer_timeout_s);
       return;
     }
     bus_.poll();
     std::this_thread::sleep_for(kPeerPollInterval);
   }
   std::this_thread::sleep_for(kReaderMatchGrace);
-  spdlog::info("{} controllers matched; starting the cycle", command_writers());
+  spdlog::info("{} controllers{} matched; starting the cycle", command_writers(),
+               wait_for_observer ? " and " + config_.lockstep_observer : "");
 }
 
 bool GatewayNode::wait_for_commands(std::uint64_t seq, std::int64_t deadline_ns) noexcept {

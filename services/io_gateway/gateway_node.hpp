@@ -38,6 +38,10 @@ struct GatewayConfig {
   std::string stats_json;        ///< write cycle statistics here at exit
   int expected_controllers = 4;  ///< cycling starts once this many JointCommand writers matched
   double peer_timeout_s = 30.0;  ///< ... or after this long (a warning)
+  /// Lock-step: cycle 1 waits, as for the controllers, until this participant's JointState
+  /// readers matched too (e.g. "mrac-record"), so that what it records does not depend on how
+  /// long its discovery took (secured: seconds). Empty: none. Real time: ignored.
+  std::string lockstep_observer;
   /// Participant names whose writers count: joint N's controller, and the supervisor. Empty:
   /// "mrac-joint-N" and "mrac-supervisor".
   std::array<std::string, kDriveCount> controller_names{};

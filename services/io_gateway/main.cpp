@@ -86,6 +86,9 @@ int run(int argc, char** argv) {
       ->check(CLI::Range(0, 100));
   app.add_option("--lockstep-timeout-s", config.lockstep_timeout_s)
       ->check(service::finite_range(0.01, 600.0));
+  app.add_option("--lockstep-observer", config.lockstep_observer,
+                 "Lock-step: cycle 1 also waits for this participant's JointState readers "
+                 "(e.g. mrac-record)");
   app.add_option("--safety-timeout-s", config.safety_timeout_s, "No SafetyState this long: stop")
       ->check(service::finite_range(0.01, 60.0));
   app.add_option("--stop-timeout-s", config.stop_timeout_s, "Cat 1: disable drives after this")

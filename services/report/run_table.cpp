@@ -1,5 +1,6 @@
 #include "run_table.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -70,6 +71,18 @@ Result<std::vector<CycleRow>> load_run(const std::string& dir, double period_s, 
   }
   if (!std::isfinite(seq0)) {
     return fail(dir + "/JointState.csv: no cycle with every drive enabled (flag bit 1)");
+  }
+  // The recording must show the drives being enabled; one that starts with them enabled
+  // joined late (slow discovery), and t = 0 would be a later cycle than seq0.
+  double first_seq = seq0;
+  for (const auto& r : states->rows()) {
+    first_seq = std::min(first_seq, r[sk->seq]);
+  }
+  if (first_seq >= seq0) {
+    return fail(dir + "/JointState.csv: the recording starts at cycle " +
+                std::to_string(std::llround(first_seq)) +
+                " with every drive already enabled: the recorder joined after the arm started, "
+                "so the run's start (seq0) is unknown");
   }
   const auto cycles = static_cast<std::size_t>(std::llround(duration_s / period_s)) + 1;
   std::vector<CycleRow> rows(cycles);
