@@ -6,3 +6,7 @@ target_compile_definitions(mrac_system_test_support PRIVATE
 target_link_libraries(mrac_system_test_support PUBLIC mrac_test_support PRIVATE mrac_warnings)
 mrac_add_test(system_test SOURCES system_test.cpp
   DEPS mrac_system_test_support mrac_common LABELS integration system TIMEOUT 300 RUN_SERIAL)
+mrac_add_test(lockstep_secure_test SOURCES lockstep_secure_test.cpp
+  DEPS mrac_system_test_support mrac_common LABELS integration security system TIMEOUT 300
+  RUN_SERIAL)
+target_include_directories(lockstep_secure_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/integration/security)

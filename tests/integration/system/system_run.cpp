@@ -16,8 +16,12 @@ SystemRun::SystemRun(const SystemOptions& options)
       launcher_([&] {
         const unsigned port =
             20000U + (static_cast<unsigned>(getpid()) * 31U + options.salt * 2U) % 20000U;
-        const auto argv = launch_argv(std::string(MRAC_SOURCE_DIR) + "/deploy/launch/sim.yaml",
-                                      domain_, out_, port, options.robot, options.launch_args);
+        const std::string launch_file =
+            options.launch_file.empty()
+                ? std::string(MRAC_SOURCE_DIR) + "/deploy/launch/sim.yaml"
+                : options.launch_file;
+        const auto argv =
+            launch_argv(launch_file, domain_, out_, port, options.robot, options.launch_args);
         return ChildProcess::start(argv, out_ + "/launch_stdout.log");
       }()) {}
 

@@ -21,6 +21,7 @@ struct SystemOptions {
   /// on it the paper's MRAC moves joint 4 by 8.6 deg during a controller kill (bound 8) and
   /// mrac_dr ends a move 0.38 deg off (bound 0.1): docs/experiment.md.
   std::string robot = "deploy/robots/arm4_ideal.yaml";
+  std::string launch_file = {};  ///< empty: deploy/launch/sim.yaml
 };
 
 class SystemRun {

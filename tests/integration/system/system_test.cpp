@@ -3,9 +3,12 @@
 
 #include <cmath>
 #include <csignal>
+#include <fstream>
+#include <sstream>
 #include <thread>
 
 #include "mrac/common/clock.hpp"
+#include "lockstep_rms.hpp"
 #include "system_run.hpp"
 
 namespace mrac::test {
@@ -26,57 +29,39 @@ std::array<std::vector<std::map<std::string, double>>, 4> states_by_joint(const 
   return by_joint;
 }
 
-// The array after `"rms_deg": ` in a JSON text, from `from` on.
-std::vector<double> rms_after(const std::string& json, std::size_t from) {
-  std::vector<double> out;
-  auto pos = json.find("\"rms_deg\": [", from);
-  if (pos == std::string::npos) {
-    return out;
-  }
-  const char* p = json.c_str() + pos + std::string("\"rms_deg\": [").size();
-  for (int i = 0; i < 4; ++i) {
-    char* end = nullptr;
-    out.push_back(std::strtod(p, &end));
-    p = end + 1;
-  }
-  return out;
-}
-
 TEST(System, LockStepRunAgreesWithTheInProcessExperimentWithinOnePercent) {
-  const std::string dir = scratch_dir("system_lockstep_experiment");
-  const auto experiment =
-      run({std::string(MRAC_BIN_DIR) + "/mrac-experiment", "--scenario", "paper", "--laws", "mrac",
-           "--robot", "deploy/robots/arm4_ideal.yaml", "--no-figures", "--out", dir, "--json",
-           dir + "/experiment.json", "--root", MRAC_SOURCE_DIR},
-          120s, dir + "/experiment.log");
-  ASSERT_EQ(experiment.exit_code, 0) << experiment.output;
-  const std::string expected_json = read_file(dir + "/experiment.json");
-  const auto slow = expected_json.find("\"speed\": \"slow\"");
-  ASSERT_NE(slow, std::string::npos) << expected_json;
-  const auto expected = rms_after(expected_json, expected_json.rfind("{", slow));
-
   // Both on the ideal arm. On the calibrated one (the demo's) the distributed run's position
   // noise is drawn at other instants than in-process: joint 4 then differs by 1.1 %
   // (docs/experiment.md).
-  SystemRun system({"system_lockstep",
-                    {"--lockstep", "--law", "mrac", "--trajectory", "sine:T=20", "--duration", "40",
-                     "--timeout", "200"},
-                    4});
-  const auto code = system.launcher().wait_for(240s);
-  ASSERT_TRUE(code.has_value()) << system.launch_log();
-  ASSERT_EQ(*code, 0) << system.launch_log();
-  const auto direct = run({std::string(MRAC_BIN_DIR) + "/mrac-report", system.out(), "--law",
-                           "mrac", "--duration", "40", "--json", system.out() + "/report.json"},
-                          60s, system.out() + "/report.log");
-  ASSERT_EQ(direct.exit_code, 0) << direct.output;
-  const auto measured = rms_after(read_file(system.out() + "/report.json"), 0);
-  ASSERT_EQ(expected.size(), 4u);
-  ASSERT_EQ(measured.size(), 4u);
-  for (std::size_t j = 0; j < 4; ++j) {
-    std::printf("joint %zu: distributed %.6f deg, in-process %.6f deg\n", j + 1, measured[j],
-                expected[j]);
-    EXPECT_NEAR(measured[j], expected[j], 0.01 * expected[j]) << "joint " << j + 1;
-  }
+  SystemRun system({"system_lockstep", lockstep_paper_args(), 4});
+  expect_lockstep_rms_matches(system, scratch_dir("system_lockstep_experiment"));
+}
+
+// Slow discovery, unsecured: the recorder starts 2 s after the others (lock-step runs the 40 s
+// in about 5 s). Lock-step time waits for it, so the RMS is the same; before, it recorded from
+// cycle ~2160 on and the RMS was measured from there (joint 4: 2.43 instead of 3.01 deg).
+TEST(System, LockStepRunWithALateRecorderAgreesWithTheInProcessExperiment) {
+  const std::string dir = scratch_dir("system_lockstep_late_recorder_files");
+  std::ifstream in(std::string(MRAC_SOURCE_DIR) + "/deploy/launch/sim.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  const std::string recorder = "    exec: mrac-record\n    args: [";
+  const auto at = yaml.find(recorder);
+  ASSERT_NE(at, std::string::npos) << "sim.yaml's recorder entry changed";
+  yaml.replace(at, recorder.size(),
+               "    exec: /bin/sh\n    args: [-c, 'sleep 2; exec \"$0\" \"$@\"', "
+               "\"${bin}/mrac-record\", ");
+  const std::string path = dir + "/sim_late_recorder.yaml";
+  std::ofstream(path) << yaml;
+
+  SystemOptions options{"system_lockstep_late_recorder", lockstep_paper_args(), 5};
+  options.launch_file = path;
+  SystemRun system(options);
+  expect_lockstep_rms_matches(system, dir);
+  const std::string gateway_log = read_file(system.out() + "/logs/gateway.log");
+  EXPECT_NE(gateway_log.find("controllers and mrac-record matched"), std::string::npos)
+      << gateway_log;
 }
 
 TEST(System, RealTime100HzHasAlmostNoLateCommandsAndEveryProcessExitsCleanly) {
