@@ -3,6 +3,7 @@
 /// per-joint RMS within 1 %, whatever the discovery took (secured, a late process).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -56,6 +57,24 @@ inline void expect_lockstep_rms_matches(SystemRun& system, const std::string& ex
                            "mrac", "--duration", "40", "--json", system.out() + "/report.json"},
                           60s, system.out() + "/report.log");
   ASSERT_EQ(report.exit_code, 0) << report.output;
+  // The start is unambiguous: the recording shows the drives being enabled (cycle seq0), and
+  // the planner's trajectory time runs from seq0 + 1, as in-process (docs/experiment.md).
+  double first_state = 1e18, first_enabled = 1e18, first_running = 1e18;
+  for (auto& r : read_csv(system.out() + "/recording/JointState.csv")) {
+    first_state = std::min(first_state, r["seq"]);
+    if ((static_cast<unsigned>(r["flags"]) & 2U) != 0) {
+      first_enabled = std::min(first_enabled, r["seq"]);
+    }
+  }
+  for (auto& r : read_csv(system.out() + "/recording/JointSetpoint.csv")) {
+    if ((static_cast<unsigned>(r["flags"]) & 1U) != 0) {
+      first_running = std::min(first_running, r["seq"]);
+    }
+  }
+  std::printf("recording from cycle %.0f, every drive enabled at %.0f, trajectory from %.0f\n",
+              first_state, first_enabled, first_running);
+  EXPECT_LT(first_state, first_enabled);
+  EXPECT_EQ(first_running, first_enabled + 1);
   const auto measured = rms_after(read_file(system.out() + "/report.json"), 0);
   ASSERT_EQ(expected.size(), 4u);
   ASSERT_EQ(measured.size(), 4u);
