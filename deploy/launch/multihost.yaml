@@ -71,6 +71,7 @@ processes:
     exec: mrac-gateway
     args: [--domain, "${domain}", --dds-profile, "${dds_profile}", --root, "${root}", --log-level, "${log_level}",
            --robot, "${robot}", --rate, "${rate_hz}", "${lockstep_flag}",
+           --lockstep-observer, mrac-record,
            --bus, "caneth:${can_port_gw}@127.0.0.1:${can_port_sim}",
            --stats-json, "${out}/gateway_stats.json"]
     cpu: [0]

@@ -309,7 +309,8 @@ TEST(Launcher, DryRunShowsTheShippedSystemWithOverrides) {
       20s, dir + "/launcher.stderr");
   EXPECT_EQ(result.exit_code, 0) << result.output;
   EXPECT_TRUE(contains(result.output, "--joint 3 --law tde_ntsm --rate 500")) << result.output;
-  EXPECT_TRUE(contains(result.output, "--rate 500 --lockstep --bus caneth:11899@127.0.0.1:11898"))
+  EXPECT_TRUE(contains(result.output, "--rate 500 --lockstep --lockstep-observer mrac-record "
+                                      "--bus caneth:11899@127.0.0.1:11898"))
       << result.output;
   EXPECT_TRUE(contains(result.output, "--out " + dir + "/out/recording")) << result.output;
   EXPECT_FALSE(contains(result.output, "--bus-log")) << "bus_log is off by default";
