@@ -20,3 +20,8 @@ mrac_add_test(multihost_deployment_cli_test SOURCES deployment_cli_test.cpp
 mrac_add_test(multihost_standby_test SOURCES standby_multihost_test.cpp
   DEPS mrac_multihost_test_support mrac_system_test_support mrac_common
   LABELS integration multihost standby TIMEOUT 300 RUN_SERIAL)
+# The 3-host deployment under DDS Security (docs/security.md): signed, every role its identity.
+mrac_add_test(multihost_secure_test SOURCES secure_multihost_test.cpp
+  DEPS mrac_multihost_test_support mrac_system_test_support mrac_common
+  LABELS integration multihost security TIMEOUT 300 RUN_SERIAL)
+target_include_directories(multihost_secure_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/integration/security)
