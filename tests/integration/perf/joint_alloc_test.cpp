@@ -86,7 +86,7 @@ TEST(JointAlloc, SamplePathAllocatesNothingAfterWarmUp) {
 
   msg::JointState state;
   state.joint_id(kJoint);
-  state.drive_state(4);  // Operation enabled
+  state.drive_state(4);  // Operation enabled (after the first 100 warm-up cycles)
   state.flags(2);        // every drive enabled: the law runs
   msg::JointSetpoint setpoint;
   setpoint.joint_id(kJoint);
@@ -107,11 +107,22 @@ TEST(JointAlloc, SamplePathAllocatesNothingAfterWarmUp) {
     state.sync_stamp_ns(state.stamp_ns());
     node.on_state(state, gateway);
   };
+  // Warm-up: 100 cycles 20 ms apart with the drive not yet enabled, so that the reader matches
+  // meanwhile (the node waits: a JointState gap of more than 10 periods on an enabled drive
+  // would make it resynchronise and stay silent for 1 s); then enabled, back to back.
   std::uint64_t seq = 0;
-  while (seq < kWarmUp) {  // warm-up, paced so that the reader matches meanwhile
+  state.drive_state(2);  // Ready to switch on
+  state.flags(0);
+  while (seq < 100) {
     cycle(++seq);
-    std::this_thread::sleep_for(std::chrono::milliseconds(seq < 100 ? 20 : 1));
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
+  state.drive_state(4);
+  state.flags(2);
+  while (seq < kWarmUp) {
+    cycle(++seq);
+  }
+  ASSERT_GT(node.counters().commands_sent, 0U) << "the node never commanded in the warm-up";
   const auto sent_before = node.counters().commands_sent;
 
   // Act: 200 more cycles (10 ControllerStatus writes among them) under the counter.
