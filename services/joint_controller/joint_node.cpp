@@ -135,6 +135,7 @@ void JointNode::on_state(const msg::JointState& s, const dds::SampleMeta& meta) 
   parked.received_ns = received;
   parked.position_rad = s.position_rad();
   parked.velocity_rad_s = s.velocity_rad_s();
+  parked.applied_voltage_v = s.applied_voltage_v();
   parked.drive_state = s.drive_state();
   parked.flags = s.flags();
   parked.valid = true;
@@ -254,6 +255,13 @@ void JointNode::answer_parked() noexcept {
     const control::JointSetpoint target{deg_from_rad(last_setpoint_.position_rad),
                                         deg_from_rad(last_setpoint_.velocity_rad_s),
                                         deg_from_rad(last_setpoint_.acceleration_rad_s2)};
+    if (active_cycles_ > 0 && active_cycles_ <= shadow_cycles_) {
+      // The last cycle was silent: the drive applied another controller's command, which
+      // JointState k reports (the gateway sends command k−1 before SYNC k, and the drive
+      // reports the voltage it applied up to that SYNC). The law's observer takes that one
+      // instead of its own, so that its d̂ converges to the joint's before the takeover.
+      law_.use_applied_voltage(st.applied_voltage_v);
+    }
     const std::int64_t t0 = monotonic_ns();
     const control::LawOutput out = law_.step(meas, target, period_s_);
     const std::int64_t step_ns = monotonic_ns() - t0;

@@ -71,6 +71,7 @@ class JointNode {
     std::uint64_t seq = 0;
     std::int64_t received_ns = 0;
     double position_rad = 0.0, velocity_rad_s = 0.0;
+    double applied_voltage_v = 0.0;  ///< the command applied over the period before this sample
     std::uint8_t drive_state = 255, flags = 0;
     bool valid = false;
   };

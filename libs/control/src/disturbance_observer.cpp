@@ -53,6 +53,14 @@ void DisturbanceObserver::record_command(double voltage_v) noexcept {
   commands_ = commands_ < 2 ? commands_ + 1 : 2;
 }
 
+void DisturbanceObserver::correct_last_command(double applied_voltage_v) noexcept {
+  if (commands_ == 0) {
+    record_command(applied_voltage_v);
+    return;
+  }
+  command_v_[0] = applied_voltage_v;
+}
+
 void DisturbanceObserver::set_bandwidth(double bandwidth_rad_s, double dt_s) noexcept {
   smoothing_ = 1.0 - std::exp(-bandwidth_rad_s * dt_s);
 }

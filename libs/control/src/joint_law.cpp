@@ -62,6 +62,16 @@ LawOutput JointLaw::step(const JointMeasurement& measurement, const JointSetpoin
   return std::visit([&](auto& law) { return law.step(measurement, setpoint, dt_s); }, law_);
 }
 
+void JointLaw::use_applied_voltage(double applied_voltage_v) noexcept {
+  std::visit(
+      [&](auto& law) {
+        if constexpr (requires { law.use_applied_voltage(applied_voltage_v); }) {
+          law.use_applied_voltage(applied_voltage_v);
+        }
+      },
+      law_);
+}
+
 void JointLaw::reset() noexcept {
   std::visit([](auto& law) { law.reset(); }, law_);
 }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <tuple>
 #include <vector>
@@ -186,6 +187,48 @@ TEST(MracDr, ResetEmptiesObserverAndRestoresGains) {
     EXPECT_DOUBLE_EQ(law->step(x, setpoint, kPeriod).voltage_v,
                      fresh->step(x, setpoint, kPeriod).voltage_v);
   }
+}
+
+// A silent controller (shadowing before a takeover, docs/safety.md) restarted from a stale
+// state: the joint's disturbance changed while it was away (1200 -> 1900 deg/s², 0.14 V), and
+// another law's commands drive the joint. Its observer must estimate from the applied voltage:
+// from its own, unapplied command d̂ never learns the change (d̂ − K0·u_own is all it sees, so any
+// offset of u_own stays), and the takeover steps u by that offset.
+double takeover_step_v(bool use_applied) {
+  auto active = MracDr::create(mrac_dr_params(), kPeriod);
+  auto silent = MracDr::create(mrac_dr_params(), kPeriod);
+  EXPECT_TRUE(active.has_value() && silent.has_value());
+  testing::LtiPlant plant(kGain, kDamping, kPeriod, kResolution);
+  const testing::SineSum trajectory{{{30.0, 0.1}}};
+  const auto run = [&](int from, int to, double disturbance_deg_s2, bool shadow) {
+    double du_v = 0.0;
+    for (int k = from; k < to; ++k) {
+      const JointMeasurement x = plant.measure();
+      const JointSetpoint setpoint = trajectory.at(k * kPeriod);
+      const LawOutput applied = active->step(x, setpoint, kPeriod);
+      if (shadow) {
+        du_v = std::abs(silent->step(x, setpoint, kPeriod).voltage_v - applied.voltage_v);
+      }
+      plant.advance(applied.voltage_v, disturbance_deg_s2);
+      if (shadow && use_applied) {
+        silent->use_applied_voltage(applied.voltage_v);  // what the next JointState reports
+      }
+    }
+    return du_v;
+  };
+  run(0, 300, 1200.0, false);
+  silent->restore(active->adapted_state());  // the state it kept; the link is cut now
+  run(300, 600, 1900.0, false);
+  return run(600, 700, 1900.0, true);  // the link is back: 1 s silent, then the takeover
+}
+
+TEST(MracDr, SilentLawEstimatingFromTheAppliedVoltageTakesOverBumplessly) {
+  const double with_applied_v = takeover_step_v(true);
+  const double with_own_v = takeover_step_v(false);
+  std::printf("takeover |du|: %.4f V from the applied voltage, %.4f V from its own command\n",
+              with_applied_v, with_own_v);
+  EXPECT_LE(with_applied_v, 0.01);
+  EXPECT_GE(with_own_v, 0.1);  // the cause of the multihost 0.18-0.24 V (docs/safety.md)
 }
 
 TEST(MracDr, RejectsBadParameters) {

@@ -31,6 +31,10 @@ class DisturbanceObserver {
   /// The command actually applied from this sample on (after the clamp).
   /// Real-time: no allocation, locks or I/O.
   void record_command(double voltage_v) noexcept;
+  /// The command the drive really applied over the last period, in place of the one recorded
+  /// last (which was not applied: a silent controller); recorded if none was.
+  /// Real-time: no allocation, locks or I/O.
+  void correct_last_command(double applied_voltage_v) noexcept;
   /// A new ωf from now on (ObserverBackoff). Real-time: no allocation, locks or I/O.
   void set_bandwidth(double bandwidth_rad_s, double dt_s) noexcept;
   /// Back to empty, at the configured ωf. Real-time: no allocation, locks or I/O.

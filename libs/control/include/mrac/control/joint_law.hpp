@@ -33,6 +33,11 @@ class JointLaw {
   /// Real-time: no allocation, locks or I/O.
   LawOutput step(const JointMeasurement& measurement, const JointSetpoint& setpoint,
                  double dt_s) noexcept;
+  /// While this law's output is not applied (a silent controller: shadowing before a
+  /// takeover), the voltage the drive applied over the last period, for the laws that estimate
+  /// from their own past command (mrac_dr's disturbance observer); the others ignore it. Call
+  /// before step(). Real-time: no allocation, locks or I/O.
+  void use_applied_voltage(double applied_voltage_v) noexcept;
   /// Real-time: no allocation, locks or I/O.
   void reset() noexcept;
   LawDiagnostics diagnostics() const noexcept;

@@ -71,6 +71,12 @@ class MracDr {
   /// Real-time: no allocation, locks or I/O.
   LawOutput step(const JointMeasurement& measurement, const JointSetpoint& setpoint,
                  double dt_s) noexcept;
+  /// While this law's output is not the one applied (a silent controller): the voltage the
+  /// drive applied over the last period, which the observer then uses in place of this law's
+  /// last command. Call before step(). Real-time: no allocation, locks or I/O.
+  void use_applied_voltage(double applied_voltage_v) noexcept {
+    observer_.correct_last_command(applied_voltage_v);
+  }
   /// Back to the initial gains with an empty observer.
   void reset() noexcept;
   /// disturbance_estimate is the observer's compensation −d̂/K0 [V].
