@@ -155,8 +155,9 @@ TEST_F(MultihostStandby, CuttingThePrimarysHostLinkHandsTheJointToTheBackupOnAno
   std::printf("FAULT_MEASURE multihost_standby du_at_takeover %.3f V\n", du_takeover);
   EXPECT_EQ(switches, 2.0) << "expected the failover and the takeover after the link came back";
   EXPECT_EQ(active_end, 1.0) << "the primary did not take its joint back";
-  // Not yet within the 0.1 V of a takeover (measured 0.19-0.24 V; docs/safety.md, "Hot
-  // standby"): printed, and the log must show that the primary resynchronised.
+  // The shadowing primary's observer estimates from the applied voltage (docs/mrac_dr.md);
+  // from its own command it stepped u by 0.18-0.24 V here.
+  EXPECT_LE(du_takeover, 0.1) << "the takeover after the link came back was not bumpless";
   EXPECT_NE(read_file(multi.out("joints12") + "/logs/joint2.log").find("1 resyncs"),
             std::string::npos)
       << "the reconnected primary did not restart its fast state";

@@ -99,7 +99,7 @@ LawParams robust_params() {
   return p;
 }
 
-TEST(Allocation, StepResetDiagnosticsAndStateRestoreAllocateNothing) {
+TEST(Allocation, StepResetDiagnosticsStateRestoreAndAppliedVoltageAllocateNothing) {
   for (int variant = 0; variant < 5; ++variant) {
     const LawId id = variant < 4 ? testing::kAllLaws[variant] : LawId::kMracDr;
     auto law =
@@ -117,6 +117,9 @@ TEST(Allocation, StepResetDiagnosticsAndStateRestoreAllocateNothing) {
         const LawOutput out =
             law->step(plant.measure(), setpoints[static_cast<std::size_t>(k)], 0.01);
         plant.advance(out.voltage_v, 200.0);
+        if (k >= 800 && k < 900) {
+          law->use_applied_voltage(out.voltage_v);  // the silent controller's path
+        }
         if (k == 500) {
           law->reset();
         }
