@@ -7,12 +7,34 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "system_run.hpp"
 
 namespace mrac::test {
+
+/// A copy of deploy/launch/sim.yaml at `path` in which `exec` (e.g. "mrac-record") starts
+/// `delay_s` seconds late, through /bin/sh. Empty if sim.yaml has no such entry.
+inline std::string sim_yaml_with_late(const std::string& exec, int delay_s,
+                                      const std::string& path) {
+  std::ifstream in(std::string(MRAC_SOURCE_DIR) + "/deploy/launch/sim.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  const std::string entry = "    exec: " + exec + "\n    args: [";
+  const auto at = yaml.find(entry);
+  if (at == std::string::npos) {
+    return {};
+  }
+  yaml.replace(at, entry.size(),
+               "    exec: /bin/sh\n    args: [-c, 'sleep " + std::to_string(delay_s) +
+                   "; exec \"$0\" \"$@\"', \"${bin}/" + exec + "\", ");
+  std::ofstream(path) << yaml;
+  return path;
+}
 
 /// The array after `"rms_deg": ` in a JSON text, from `from` on.
 inline std::vector<double> rms_after(const std::string& json, std::size_t from) {

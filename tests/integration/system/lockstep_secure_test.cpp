@@ -9,9 +9,6 @@
 // about six secured runs on a loaded machine ("no command for cycle 1 from joint(s) 2, 3").
 #include <gtest/gtest.h>
 
-#include <fstream>
-#include <sstream>
-
 #include "lockstep_rms.hpp"
 #include "security_pki.hpp"
 #include "system_run.hpp"
@@ -22,18 +19,8 @@ namespace {
 TEST(LockStepSecure, SecuredRunAgreesWithTheInProcessExperimentWithinOnePercent) {
   const std::string pki = security_pki();
   const std::string dir = scratch_dir("lockstep_secure_files");
-  std::ifstream in(std::string(MRAC_SOURCE_DIR) + "/deploy/launch/sim.yaml");
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string yaml = text.str();
-  const std::string gateway = "    exec: mrac-gateway\n    args: [";
-  const auto at = yaml.find(gateway);
-  ASSERT_NE(at, std::string::npos) << "sim.yaml's gateway entry changed";
-  yaml.replace(at, gateway.size(),
-               "    exec: /bin/sh\n    args: [-c, 'sleep 3; exec \"$0\" \"$@\"', "
-               "\"${bin}/mrac-gateway\", ");
-  const std::string path = dir + "/sim_late_gateway.yaml";
-  std::ofstream(path) << yaml;
+  const std::string path = sim_yaml_with_late("mrac-gateway", 3, dir + "/sim_late_gateway.yaml");
+  ASSERT_FALSE(path.empty()) << "sim.yaml's gateway entry changed";
 
   auto args = lockstep_paper_args();
   args.insert(args.end(), {"--secure", pki});

@@ -42,18 +42,8 @@ TEST(System, LockStepRunAgreesWithTheInProcessExperimentWithinOnePercent) {
 // cycle ~2160 on and the RMS was measured from there (joint 4: 2.43 instead of 3.01 deg).
 TEST(System, LockStepRunWithALateRecorderAgreesWithTheInProcessExperiment) {
   const std::string dir = scratch_dir("system_lockstep_late_recorder_files");
-  std::ifstream in(std::string(MRAC_SOURCE_DIR) + "/deploy/launch/sim.yaml");
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string yaml = text.str();
-  const std::string recorder = "    exec: mrac-record\n    args: [";
-  const auto at = yaml.find(recorder);
-  ASSERT_NE(at, std::string::npos) << "sim.yaml's recorder entry changed";
-  yaml.replace(at, recorder.size(),
-               "    exec: /bin/sh\n    args: [-c, 'sleep 2; exec \"$0\" \"$@\"', "
-               "\"${bin}/mrac-record\", ");
-  const std::string path = dir + "/sim_late_recorder.yaml";
-  std::ofstream(path) << yaml;
+  const std::string path = sim_yaml_with_late("mrac-record", 2, dir + "/sim_late_recorder.yaml");
+  ASSERT_FALSE(path.empty()) << "sim.yaml's recorder entry changed";
 
   SystemOptions options{"system_lockstep_late_recorder", lockstep_paper_args(), 5};
   options.launch_file = path;
