@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "lab_test.hpp"
+#include "lockstep_rms.hpp"
 #include "mrac/common/clock.hpp"
 #include "multihost_run.hpp"
 #include "system_run.hpp"
@@ -32,19 +33,7 @@ std::vector<double> report_rms(const std::string& out, const std::string& record
                       duration, "--json", out + "/report.json"},
                      60s, out + "/report.log");
   EXPECT_EQ(r.exit_code, 0) << r.output;
-  std::vector<double> rms;
-  const std::string json = read_file(out + "/report.json");
-  const auto pos = json.find("\"rms_deg\": [");
-  if (pos == std::string::npos) {
-    return rms;
-  }
-  const char* p = json.c_str() + pos + std::string("\"rms_deg\": [").size();
-  for (int i = 0; i < 4; ++i) {
-    char* end = nullptr;
-    rms.push_back(std::strtod(p, &end));
-    p = end + 1;
-  }
-  return rms;
+  return rms_after(read_file(out + "/report.json"), 0);
 }
 
 struct Loop {
