@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "fault_run.hpp"
+#include "tracking_error.hpp"
 #include "mrac/common/clock.hpp"
 
 namespace mrac::test {
@@ -22,7 +23,6 @@ namespace {
 using namespace std::chrono_literals;
 constexpr int kRunning = 2;
 constexpr double kPeriod_ns = 10e6;  // 100 Hz
-constexpr double kDegPerRad = 57.29577951308232;
 
 double first_running_ns(const FaultRun& run) {
   for (const auto& r : run.rows("SafetyState")) {
@@ -33,36 +33,13 @@ double first_running_ns(const FaultRun& run) {
   return NAN;
 }
 
-// Sum of squared |theta_d - theta| [deg^2] and count for joint `joint` over JointStates
-// received in [from, to], each against the latest JointSetpoint received before it.
-std::pair<double, int> squared_error(const FaultRun& run, int joint, double from_ns, double to_ns) {
-  const auto setpoints = of_joint(run.rows("JointSetpoint"), joint);
-  const auto states = of_joint(run.rows("JointState"), joint);
-  std::size_t s = 0;
-  double sum = 0;
-  int n = 0;
-  for (const auto& r : states) {
-    const double t = r.at("receive_ns");
-    while (s + 1 < setpoints.size() && setpoints[s + 1].at("receive_ns") <= t) {
-      ++s;
-    }
-    if (t < from_ns || t > to_ns || setpoints.empty() || setpoints[s].at("receive_ns") > t) {
-      continue;
-    }
-    const double e = (setpoints[s].at("position_rad") - r.at("position_rad")) * kDegPerRad;
-    sum += e * e;
-    ++n;
-  }
-  return {sum, n};
-}
-
 // The arm's RMS [deg] over the first 2 s of RUNNING, each joint's reported too.
 double first_two_seconds_rms(const FaultRun& run, const std::string& name) {
   const double running = first_running_ns(run);
   double sum = 0;
   int n = 0;
   for (int joint = 1; joint <= 4; ++joint) {
-    const auto [joint_sum, joint_n] = squared_error(run, joint, running, running + 2e9);
+    const auto [joint_sum, joint_n] = squared_tracking_error(run, joint, running, running + 2e9);
     report(name, "rms_first_2s_joint" + std::to_string(joint),
            joint_n == 0 ? NAN : std::sqrt(joint_sum / joint_n), "deg");
     sum += joint_sum;

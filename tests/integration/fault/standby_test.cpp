@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "fault_run.hpp"
+#include "tracking_error.hpp"
 #include "mrac/common/clock.hpp"
 
 namespace mrac::test {
@@ -23,7 +24,6 @@ using namespace std::chrono_literals;
 constexpr int kRunning = 2;
 constexpr int kJoint = 2;
 constexpr double kPeriod_ns = 10e6;  // 100 Hz
-constexpr double kDegPerRad = 57.29577951308232;
 const std::string kDrive = "drives_" + std::to_string(kJoint - 1) + "_";
 
 FaultRunOptions standby_options(const std::string& name, unsigned salt) {
@@ -37,23 +37,7 @@ FaultRunOptions standby_options(const std::string& name, unsigned salt) {
 // RMS of joint kJoint's |theta_d - theta| in degrees over JointStates received in [from, to]:
 // each JointState against the latest JointSetpoint received before it.
 double rms_deg(const FaultRun& run, double from_ns, double to_ns) {
-  const auto setpoints = of_joint(run.rows("JointSetpoint"), kJoint);
-  const auto states = of_joint(run.rows("JointState"), kJoint);
-  std::size_t s = 0;
-  double sum = 0;
-  int n = 0;
-  for (const auto& r : states) {
-    const double t = r.at("receive_ns");
-    while (s + 1 < setpoints.size() && setpoints[s + 1].at("receive_ns") <= t) {
-      ++s;
-    }
-    if (t < from_ns || t > to_ns || setpoints.empty() || setpoints[s].at("receive_ns") > t) {
-      continue;
-    }
-    const double e = (setpoints[s].at("position_rad") - r.at("position_rad")) * kDegPerRad;
-    sum += e * e;
-    ++n;
-  }
+  const auto [sum, n] = squared_tracking_error(run, kJoint, from_ns, to_ns);
   return n == 0 ? NAN : std::sqrt(sum / n);
 }
 
