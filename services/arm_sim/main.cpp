@@ -13,10 +13,9 @@
 #include "mrac/config/config_node.hpp"
 #include "mrac/config/drive_config.hpp"
 #include "mrac/service/cli_checks.hpp"
-#include "mrac/service/guarded_main.hpp"
-#include "mrac/service/options.hpp"
 #include "mrac/service/paths.hpp"
 #include "mrac/service/rt_cli.hpp"
+#include "mrac/service/run_main.hpp"
 #include "mrac/service/signals.hpp"
 
 namespace {
@@ -92,10 +91,8 @@ std::optional<can::FaultConfig> tx_fault_config(const TxFaultPercents& tx, std::
   return config;
 }
 
-int run(int argc, char** argv) {
-  CLI::App app{
-      "mrac-arm-sim: the reference arm behind four simulated CiA 402 drives (nodes 1-4) on a "
-      "CAN bus; one SYNC is one control period"};
+service::Outcome run(service::Main& main) {
+  CLI::App& app = main.app;
   std::string root;
   std::string robot = "deploy/robots/arm4.yaml";
   arm_sim::NodeConfig config;
@@ -103,7 +100,6 @@ int run(int argc, char** argv) {
   std::string log_file;
   std::string log_level = "info";
   unsigned domain = 0;
-  rt::RtOptions rt_options;
   TxFaultPercents tx;
   std::optional<double> emcy_at_s;
   std::optional<double> stop_after_s;
@@ -130,51 +126,44 @@ int run(int argc, char** argv) {
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
   app.add_option("--domain", domain, "Accepted for uniform launch files; the simulator uses no DDS")
       ->check(CLI::Range(0, 232));
-  service::add_rt_options(app, rt_options);
+  service::add_rt_options(app, main.rt);
   add_fault_options(app, config.faults, tx, emcy_at_s, stop_after_s, tamper_at_s,
                     other_master_at_s);
-  if (const int code = service::parse_cli(app, argc, argv, {{"--timeout", "--timeout-s"}});
-      code >= 0) {
-    return code;
+  if (const auto code = main.parse()) {
+    return *code;
   }
   if (auto ok = setup_logging(kProcess, log_file, log_level); !ok) {
     std::fprintf(stderr, "%s: %s\n", kProcess, ok.error().message.c_str());
-    return 2;
+    return service::kExitFailure;
   }
   auto project = service::project_root(root);
   if (!project) {
-    spdlog::error("{}", project.error().message);
-    return 2;
+    return service::bad_input(project.error());
   }
   const std::string robot_path = service::resolve(*project, robot).string();
   auto arm = config::load_arm_model_file(robot_path);
   if (!arm) {
-    spdlog::error("{}", arm.error().message);
-    return 1;
+    return service::bad_input(arm.error());
   }
   auto yaml = config::ConfigNode::load_file(robot_path);
   if (!yaml) {
-    spdlog::error("{}", yaml.error().message);
-    return 1;
+    return service::bad_input(yaml.error());
   }
   auto drives = config::load_drive_config(*yaml);
   if (!drives) {
-    spdlog::error("{}", drives.error().message);
-    return 1;
+    return service::bad_input(drives.error());
   }
   auto core = arm_sim::make_core_config(*arm, drives->drives, drives->bus.mapping, rate_hz);
   if (!core) {
-    spdlog::error("{}: {}", robot_path, core.error().message);
-    return 1;
+    return service::bad_input(robot_path + ": " + core.error().message);
   }
   config.core = *core;
   config.sync_timeout_ns = static_cast<std::int64_t>(drives->drives.sync_timeout_ms) * 1'000'000;
   if (static_cast<double>(config.sync_timeout_ns) <= 1e9 / rate_hz) {
-    spdlog::error(
-        "--rate {} Hz: the control period must be shorter than drives.sync_timeout_ms "
-        "({} ms) in {}",
-        rate_hz, drives->drives.sync_timeout_ms, robot_path);
-    return 2;
+    return service::bad_input(
+        fmt::format("--rate {} Hz: the control period must be shorter than "
+                    "drives.sync_timeout_ms ({} ms) in {}",
+                    rate_hz, drives->drives.sync_timeout_ms, robot_path));
   }
   config.faults.emcy_at_s = emcy_at_s;
   config.faults.stop_after_s = stop_after_s;
@@ -185,10 +174,9 @@ int run(int argc, char** argv) {
   service::install_stop_handlers();
   arm_sim::ArmSimNode node(std::move(config));
   if (auto ok = node.configure(); !ok) {
-    spdlog::error("{}", ok.error().message);
-    return 1;
+    return service::failure(ok.error());
   }
-  service::apply_and_log_rt_options(rt_options);
+  service::apply_and_log_rt_options(main.rt);
   spdlog::info("robot {}, mapping {}", robot_path,
                drives->bus.mapping == drive::Mapping::kPacked ? "packed" : "default");
   return node.run();
@@ -197,5 +185,13 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return mrac::service::guarded_main("mrac-arm-sim", argc, argv, run);
+  // Its own --root, --log-file, --log-level and --domain: the simulator uses no DDS.
+  return mrac::service::run_main(
+      {.program = kProcess,
+       .about = "mrac-arm-sim: the reference arm behind four simulated CiA 402 drives (nodes 1-4) "
+                "on a CAN bus; one SYNC is one control period",
+       .common_options = false,
+       .logging = mrac::service::Logging::kNone,
+       .aliases = {{"--timeout", "--timeout-s"}}},
+      argc, argv, run);
 }

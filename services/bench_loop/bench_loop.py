@@ -559,7 +559,7 @@ def main():
     args.launch = args.launch or os.path.join(args.root, "deploy/launch/sim.yaml")
     if not os.path.isfile(args.launch):
         print(f"mrac-bench-loop: cannot read launch file '{args.launch}'", file=sys.stderr)
-        return 1
+        return 2  # bad input (services/common/include/mrac/service/exit_codes.hpp)
     args.out = os.path.abspath(args.out)
     if not any(s.startswith("can_port_sim=") for s in args.set):
         args.set += ["can_port_sim=12898", "can_port_gw=12899"]

@@ -8,7 +8,8 @@
 //   common: [--control BASE.yaml] [--out FILE.yaml] [--json FILE.json] [--voltage-limit-v 2]
 //           [--window-deg 10] [--max-velocity-deg-s 60] [--excitation-s 20] [--simultaneous]
 //           [--seed 1]
-// Exit codes: 0 done, 1 an abort or a runtime failure, 2 bad usage.
+// Exit codes (mrac/service/exit_codes.hpp): 0 done, 1 an abort or a runtime failure, 2 bad
+// usage or a refused robot or control file.
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -23,11 +24,9 @@
 #include "mrac/experiment/commissioning.hpp"
 #include "mrac/service/cli_checks.hpp"
 #include "mrac/service/dds_setup.hpp"
-#include "mrac/service/guarded_main.hpp"
-#include "mrac/service/options.hpp"
 #include "mrac/service/paths.hpp"
+#include "mrac/service/run_main.hpp"
 #include "mrac/service/signals.hpp"
-#include "mrac/service/tool_log.hpp"
 #include "mrac/sim/nominal_joint_model.hpp"
 
 namespace {
@@ -165,7 +164,7 @@ int run_in_process(const Options& options, const fs::path& root) {
   auto arm = config::load_arm_model_file(service::resolve(root, options.robot).string());
   if (!arm) {
     std::fprintf(stderr, "mrac-commission: %s\n", arm.error().message.c_str());
-    return 1;
+    return service::kExitBadInput;
   }
   auto models = experiment::commission_in_process(*arm, options.spec);
   if (!models) {
@@ -181,7 +180,7 @@ int run_live(const Options& options, const service::CommonOptions& common, const
   auto ids = parse_joints(options.joints);
   if (!ids) {
     std::fprintf(stderr, "mrac-commission: %s\n", ids.error().message.c_str());
-    return 2;
+    return service::kExitBadInput;
   }
   experiment::CommissioningSpec spec = options.spec;
   spec.control_period_s = 1.0 / options.rate_hz;
@@ -194,7 +193,7 @@ int run_live(const Options& options, const service::CommonOptions& common, const
         id, experiment::joint_commissioning_params(spec, static_cast<int>(i)));
     if (!commissioner) {
       std::fprintf(stderr, "mrac-commission: %s\n", commissioner.error().message.c_str());
-      return 2;
+      return service::kExitBadInput;
     }
     auto participant = service::make_participant(common, service::joint_process_name(id));
     if (!participant) {
@@ -237,10 +236,9 @@ int run_live(const Options& options, const service::CommonOptions& common, const
   return write_outputs(options, root, models, "live, joints " + options.joints);
 }
 
-int run(int argc, char** argv) {
-  CLI::App app{"mrac-commission: identify each joint's model within bounds, write a control YAML"};
-  service::CommonOptions common;
-  service::add_common_options(app, common);
+service::Outcome run(service::Main& main) {
+  CLI::App& app = main.app;
+  const service::CommonOptions& common = main.common;
   Options options;
   ident::ExcitationBounds& bounds = options.spec.bounds;
   app.add_flag("--in-process", options.in_process, "Commission the simulated arm in this process");
@@ -266,25 +264,20 @@ int run(int argc, char** argv) {
   app.add_flag("--simultaneous", options.simultaneous,
                "Excite every joint at once (default: one after the other, the others held)");
   app.add_option("--seed", options.spec.seed, "Seed of the excitation's random sequence");
-  if (const int code = service::parse_cli(app, argc, argv); code >= 0) {
-    return code;
+  if (const auto code = main.start()) {
+    return *code;
   }
   options.spec.sequential = !options.simultaneous;
-  if (const int code = service::init_tool_logging("mrac-commission", common); code >= 0) {
-    return code;
-  }
   auto paths = service::resolve_paths(common);
   if (!paths) {
-    std::fprintf(stderr, "mrac-commission: %s\n", paths.error().message.c_str());
-    return 1;
+    return service::bad_input(paths.error());
   }
   if (!options.out.empty()) {
     // The base of --out is checked before anything moves, not after the excitation.
     auto base = config::load_control_config_file(
         service::resolve(paths->root, options.control).string());
     if (!base) {
-      std::fprintf(stderr, "mrac-commission: %s\n", base.error().message.c_str());
-      return 1;
+      return service::bad_input(base.error());
     }
   }
   return options.in_process ? run_in_process(options, paths->root)
@@ -294,5 +287,10 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return mrac::service::guarded_main("mrac-commission", argc, argv, run);
+  return mrac::service::run_main(
+      {.program = "mrac-commission",
+       .about = "mrac-commission: identify each joint's model within bounds, write a control YAML",
+       .logging = mrac::service::Logging::kTool,
+       .report = mrac::service::Report::kStderr},
+      argc, argv, run);
 }

@@ -18,10 +18,8 @@
 #include "mrac/experiment/run_loop.hpp"
 #include "mrac/experiment/zn_tuning.hpp"
 #include "mrac/service/cli_checks.hpp"
-#include "mrac/service/guarded_main.hpp"
-#include "mrac/service/options.hpp"
 #include "mrac/service/paths.hpp"
-#include "mrac/service/tool_log.hpp"
+#include "mrac/service/run_main.hpp"
 #include "mrac/sim/nominal_joint_model.hpp"
 #include "scenario.hpp"
 
@@ -267,8 +265,8 @@ sim::ArmModel fit(const sim::ArmModel& base, const JointLawParams& laws, int rou
   return with_fits(base, fits);
 }
 
-int run_calibrate(int argc, char** argv) {
-  CLI::App app{"mrac-calibrate: the simulated arm against the paper's lab arm (docs/arm.md)"};
+service::Outcome run_calibrate(service::Main& main) {
+  CLI::App& app = main.app;
   std::string robot = "deploy/robots/arm4.yaml";
   std::string control = "deploy/control/paper.yaml";
   std::string root;
@@ -279,29 +277,20 @@ int run_calibrate(int argc, char** argv) {
   app.add_option("--root", root, "Repository root (default: found from the executable)");
   app.add_flag("--fit", do_fit, "Search winding, gear drag, dead time and lag per joint first");
   app.add_option("--rounds", rounds, "Rounds of the coordinate search")->check(CLI::Range(1, 50));
-  std::string log_file;
-  service::add_log_file_option(app, log_file);
-  if (const int code = service::parse_cli(app, argc, argv); code >= 0) {
-    return code;
-  }
-  if (const int code = service::start_tool_log("mrac-calibrate", log_file); code >= 0) {
-    return code;
+  if (const auto code = main.start()) {
+    return *code;
   }
   auto project = service::project_root(root);
   if (!project) {
-    std::fprintf(stderr, "mrac-calibrate: %s\n", project.error().message.c_str());
-    return 1;
+    return service::bad_input(project.error());
   }
   auto model = config::load_arm_model_file(service::resolve(*project, robot).string());
   auto config = config::load_control_config_file(service::resolve(*project, control).string());
   if (!model || !config) {
-    std::fprintf(stderr, "mrac-calibrate: %s\n",
-                 (!model ? model.error() : config.error()).message.c_str());
-    return 1;
+    return service::bad_input(!model ? model.error() : config.error());
   }
   if (config->joints.size() != 4) {
-    std::fprintf(stderr, "mrac-calibrate: %s: 4 joints needed\n", control.c_str());
-    return 1;
+    return service::bad_input(control + ": 4 joints needed");
   }
   JointLawParams laws;
   for (std::size_t j = 0; j < 4; ++j) {
@@ -325,5 +314,12 @@ int run_calibrate(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return mrac::service::guarded_main("mrac-calibrate", argc, argv, run_calibrate);
+  return mrac::service::run_main(
+      {.program = "mrac-calibrate",
+       .about = "mrac-calibrate: the simulated arm against the paper's lab arm (docs/arm.md)",
+       .common_options = false,
+       .log_file_option = true,
+       .logging = mrac::service::Logging::kTool,
+       .report = mrac::service::Report::kStderr},
+      argc, argv, run_calibrate);
 }

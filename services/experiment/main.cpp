@@ -23,10 +23,8 @@
 #include "mrac/config/control_config.hpp"
 #include "mrac/experiment/run_format.hpp"
 #include "mrac/experiment/zn_tuning.hpp"
-#include "mrac/service/guarded_main.hpp"
-#include "mrac/service/options.hpp"
 #include "mrac/service/paths.hpp"
-#include "mrac/service/tool_log.hpp"
+#include "mrac/service/run_main.hpp"
 #include "adaptation_scenarios.hpp"
 #include "montecarlo.hpp"
 #include "mrac/sim/nominal_joint_model.hpp"
@@ -213,7 +211,8 @@ void plot(const fs::path& root, const fs::path& out_dir, const Scenario& scenari
 }
 
 /// What every scenario reads: the repository root, the arm and the laws; the output folder is
-/// created. On failure an exit code (2: no root, 1: bad file or folder) and the message printed.
+/// created. On failure an exit code (2: no root or a bad file, 1: no folder) and the message
+/// printed.
 struct Inputs {
   fs::path root;
   sim::ArmModel arm;
@@ -223,21 +222,21 @@ std::optional<int> load_inputs(const Options& options, Inputs& inputs) {
   auto root = service::project_root(options.root);
   if (!root) {
     std::fprintf(stderr, "mrac-experiment: %s\n", root.error().message.c_str());
-    return 2;
+    return service::kExitBadInput;
   }
   auto arm = config::load_arm_model_file(service::resolve(*root, options.robot).string());
   auto laws = load_laws(service::resolve(*root, options.control));
   if (!arm || !laws) {
     std::fprintf(stderr, "mrac-experiment: %s\n",
                  (!arm ? arm.error() : laws.error()).message.c_str());
-    return 1;
+    return service::kExitBadInput;
   }
   std::error_code ec;
   fs::create_directories(options.out_dir, ec);
   if (ec) {
     std::fprintf(stderr, "mrac-experiment: cannot create %s: %s\n", options.out_dir.c_str(),
                  ec.message().c_str());
-    return 1;
+    return service::kExitFailure;
   }
   inputs = {*root, *arm, *laws};
   return std::nullopt;
@@ -279,12 +278,12 @@ int run_experiment(const Options& options) {
   if (!scenario) {
     std::fprintf(stderr, "mrac-experiment: unknown scenario '%s' (paper, payload, rate1k)\n",
                  options.scenario.c_str());
-    return 2;
+    return service::kExitBadInput;
   }
   auto law_ids = parse_laws(options.laws);
   if (!law_ids) {
     std::fprintf(stderr, "mrac-experiment: %s\n", law_ids.error().message.c_str());
-    return 2;
+    return service::kExitBadInput;
   }
   Inputs in;
   if (const auto code = load_inputs(options, in)) {
@@ -398,8 +397,8 @@ int run_experiment(const Options& options) {
   return 0;
 }
 
-int run(int argc, char** argv) {
-  CLI::App app{"mrac-experiment: every control law on the simulated arm, beside the paper"};
+service::Outcome run(service::Main& main) {
+  CLI::App& app = main.app;
   Options options;
   app.add_option("--scenario", options.scenario,
                  "paper, payload (+0.5 kg at 20 s), rate1k, adapt_start, adapt_noise, "
@@ -425,13 +424,8 @@ int run(int argc, char** argv) {
   app.add_flag("--no-figures", options.no_figures, "Skip tools/plot_runs.py");
   app.add_flag("--commission", options.commission,
                "Commission the arm in process first; mrac_dr and mrac use the identified models");
-  std::string log_file;
-  service::add_log_file_option(app, log_file);
-  if (const int code = service::parse_cli(app, argc, argv); code >= 0) {
-    return code;
-  }
-  if (const int code = service::start_tool_log("mrac-experiment", log_file); code >= 0) {
-    return code;
+  if (const auto code = main.start()) {
+    return *code;
   }
   return run_experiment(options);
 }
@@ -439,5 +433,12 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return mrac::service::guarded_main("mrac-experiment", argc, argv, run);
+  return mrac::service::run_main(
+      {.program = "mrac-experiment",
+       .about = "mrac-experiment: every control law on the simulated arm, beside the paper",
+       .common_options = false,
+       .log_file_option = true,
+       .logging = mrac::service::Logging::kTool,
+       .report = mrac::service::Report::kStderr},
+      argc, argv, run);
 }

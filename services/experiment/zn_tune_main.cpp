@@ -7,16 +7,14 @@
 #include "mrac/control/pid.hpp"
 #include "mrac/experiment/zn_tuning.hpp"
 #include "mrac/service/cli_checks.hpp"
-#include "mrac/service/guarded_main.hpp"
-#include "mrac/service/options.hpp"
 #include "mrac/service/paths.hpp"
-#include "mrac/service/tool_log.hpp"
+#include "mrac/service/run_main.hpp"
 
 namespace {
 
-int run(int argc, char** argv) {
+mrac::service::Outcome run(mrac::service::Main& main) {
   using namespace mrac;
-  CLI::App app{"mrac-zn-tune: Ziegler-Nichols ultimate-gain experiment on the simulated arm"};
+  CLI::App& app = main.app;
   std::string robot = "deploy/robots/arm4.yaml";
   std::string root;
   experiment::OscillationTest test;
@@ -26,24 +24,17 @@ int run(int argc, char** argv) {
   app.add_option("--rate", rate_hz, "Control rate, Hz")->check(service::control_rate());
   app.add_option("--step-deg", test.step_deg, "Setpoint step, deg")
       ->check(service::finite_range(0.01, 30.0));
-  std::string log_file;
-  service::add_log_file_option(app, log_file);
-  if (const int code = service::parse_cli(app, argc, argv); code >= 0) {
-    return code;
-  }
-  if (const int code = service::start_tool_log("mrac-zn-tune", log_file); code >= 0) {
-    return code;
+  if (const auto code = main.start()) {
+    return *code;
   }
   test.control_period_s = 1.0 / rate_hz;
   auto project = service::project_root(root);
   if (!project) {
-    std::fprintf(stderr, "mrac-zn-tune: %s\n", project.error().message.c_str());
-    return 1;
+    return service::bad_input(project.error());
   }
   auto model = config::load_arm_model_file(service::resolve(*project, robot).string());
   if (!model) {
-    std::fprintf(stderr, "mrac-zn-tune: %s\n", model.error().message.c_str());
-    return 1;
+    return service::bad_input(model.error());
   }
   constexpr double kPaperKp[4] = {0.552, 0.17, 0.15, 0.122};
   constexpr double kPaperKd[4] = {0.006, 0.004, 0.0039, 0.0015};
@@ -64,11 +55,18 @@ int run(int argc, char** argv) {
                 ult.ku_v_per_deg, ult.tu_s, g.kp_v_per_deg, g.ki_v_per_deg_s, g.kd_v_s_per_deg,
                 kPaperKp[j], kPaperKd[j]);
   }
-  return failures == 0 ? 0 : 1;
+  return failures == 0 ? service::kExitOk : service::kExitFailure;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  return mrac::service::guarded_main("mrac-zn-tune", argc, argv, run);
+  return mrac::service::run_main(
+      {.program = "mrac-zn-tune",
+       .about = "mrac-zn-tune: Ziegler-Nichols ultimate-gain experiment on the simulated arm",
+       .common_options = false,
+       .log_file_option = true,
+       .logging = mrac::service::Logging::kTool,
+       .report = mrac::service::Report::kStderr},
+      argc, argv, run);
 }

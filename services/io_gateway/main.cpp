@@ -12,9 +12,9 @@
 #include "mrac/drive/bus_load.hpp"
 #include "mrac/service/cli_checks.hpp"
 #include "mrac/service/dds_setup.hpp"
-#include "mrac/service/guarded_main.hpp"
 #include "mrac/service/paths.hpp"
 #include "mrac/service/rt_cli.hpp"
+#include "mrac/service/run_main.hpp"
 #include "mrac/service/signals.hpp"
 
 namespace {
@@ -57,12 +57,8 @@ Result<void> check_bus_load(const drive::BusParams& bus, double rate_hz) {
   return {};
 }
 
-int run(int argc, char** argv) {
-  CLI::App app{"mrac-gateway: CANopen master and cycle master, bridging CAN and DDS"};
-  service::CommonOptions common;
-  service::add_common_options(app, common);
-  rt::RtOptions rt_options;
-  service::add_rt_options(app, rt_options);
+service::Outcome run(service::Main& main) {
+  CLI::App& app = main.app;
   gateway::GatewayConfig config;
   std::string robot = "deploy/robots/arm4.yaml";
   std::string bus_uri;
@@ -103,70 +99,63 @@ int run(int argc, char** argv) {
                  "Joints with a standby controller (participant mrac-joint-N-backup), e.g. 1,2,3,4")
       ->delimiter(',')
       ->check(CLI::Range(1, 4));
-  if (const int code = service::parse_cli(app, argc, argv); code >= 0) {
-    return code;
+  if (const auto code = main.start()) {
+    return *code;
   }
   for (const int joint : standby_joints) {
     config.standby[static_cast<std::size_t>(joint - 1)] = true;
   }
-  if (const int code = service::init_logging("mrac-gateway", common); code >= 0) {
-    return code;
-  }
-  auto paths = service::resolve_paths(common);
+  auto paths = service::resolve_paths(main.common);
   if (!paths) {
-    spdlog::error("{}", paths.error().message);
-    return 1;
+    return service::bad_input(paths.error());
   }
   const std::string robot_path = service::resolve(paths->root, robot).string();
   auto root = config::ConfigNode::load_file(robot_path);
   if (!root) {
-    spdlog::error("{}", root.error().message);
-    return 1;
+    return service::bad_input(root.error());
   }
   auto drive_config = config::load_drive_config(*root);
   if (!drive_config) {
-    spdlog::error("{}", drive_config.error().message);
-    return 1;
+    return service::bad_input(drive_config.error());
   }
   if (!bus_uri.empty()) {
     drive_config->bus.uri = bus_uri;
   }
   if (auto ok = check_bus_load(drive_config->bus, config.rate_hz); !ok) {
-    spdlog::error("{}", ok.error().message);
-    return 1;
+    return service::bad_input(ok.error());  // the robot file's bus at --rate
   }
   config.drive_heartbeat_timeout_s = drive_config->drives.drive_heartbeat_timeout_ms / 1000.0;
 
   service::install_stop_handlers();
   auto bus = open_bus(drive_config->bus.uri, bus_log);
   if (!bus) {
-    spdlog::error("{}", bus.error().message);
-    return 1;
+    return service::failure(bus.error());
   }
-  auto participant = service::make_participant(common, "mrac-gateway");
+  auto participant = service::make_participant(main.common, "mrac-gateway");
   if (!participant) {
-    spdlog::error("{}", participant.error().message);
-    return 1;
+    return service::failure(participant.error());
   }
   gateway::BusMaster master(std::move(*bus), drive_config->drives, drive_config->bus.mapping);
   gateway::GatewayNode node(**participant, master, config);
   if (auto ok = node.configure(); !ok) {
-    spdlog::error("{}", ok.error().message);
-    return 1;
+    return service::failure(ok.error());
   }
   spdlog::info("bringing up the drives on {}", drive_config->bus.uri);
   if (auto ok = master.bring_up(static_cast<std::int64_t>(bring_up_timeout_s * 1e9)); !ok) {
-    spdlog::error("bring-up failed: {}", ok.error().message);
-    return 1;
+    return service::failure("bring-up failed: " + ok.error().message);
   }
-  service::apply_and_log_rt_options(rt_options);
+  service::apply_and_log_rt_options(main.rt);
   spdlog::info("cycling at {} Hz{} on domain {}", config.rate_hz,
-               config.lockstep ? " (lock-step)" : "", common.domain_id);
-  return node.run();
+               config.lockstep ? " (lock-step)" : "", main.common.domain_id);
+  return node.run();  // service::kExitTimeout after a lock-step timeout
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  return mrac::service::guarded_main("mrac-gateway", argc, argv, run);
+  return mrac::service::run_main(
+      {.program = "mrac-gateway",
+       .about = "mrac-gateway: CANopen master and cycle master, bridging CAN and DDS",
+       .rt_options = true},
+      argc, argv, run);
 }

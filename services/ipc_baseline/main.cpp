@@ -13,8 +13,7 @@
 #include <sstream>
 
 #include "mrac/service/cli_checks.hpp"
-#include "mrac/service/guarded_main.hpp"
-#include "mrac/service/options.hpp"
+#include "mrac/service/run_main.hpp"
 #include "ping_pong.hpp"
 
 namespace {
@@ -72,13 +71,10 @@ mrac::Result<std::string> in_child(Run run) {
   return text;
 }
 
-int run(int argc, char** argv) {
+mrac::service::Outcome run(mrac::service::Main& main) {
   using namespace mrac;
-  CLI::App app{
-      "mrac-ipc-baseline: two-process ping-pong RTT over Unix datagram sockets and "
-      "Fast DDS (the project's profile), one JointState-sized payload per period"};
-  service::CommonOptions common;
-  service::add_common_options(app, common);
+  CLI::App& app = main.app;
+  const service::CommonOptions& common = main.common;
   ipc::PingPongConfig config;
   std::string transport = "all";
   std::string json_file;
@@ -97,11 +93,8 @@ int run(int argc, char** argv) {
                "DDS: ping-pong GatewayStatus (unkeyed, plain) instead of JointState");
   app.add_flag("--waitset", config.waitset,
                "DDS: the ping side waits on a WaitSet instead of a listener");
-  if (const int code = service::parse_cli(app, argc, argv); code >= 0) {
-    return code;
-  }
-  if (const int code = service::init_logging("mrac-ipc-baseline", common); code >= 0) {
-    return code;
+  if (const auto code = main.start()) {
+    return *code;
   }
   std::ostringstream json;
   json << "{\"rate_hz\": " << config.rate_hz << ", \"payload_bytes\": " << ipc::kPayloadBytes
@@ -132,11 +125,15 @@ int run(int argc, char** argv) {
   if (!json_file.empty()) {
     std::ofstream(json_file) << json.str();
   }
-  return ok ? 0 : 1;
+  return ok ? service::kExitOk : service::kExitFailure;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  return mrac::service::guarded_main("mrac-ipc-baseline", argc, argv, run);
+  return mrac::service::run_main(
+      {.program = "mrac-ipc-baseline",
+       .about = "mrac-ipc-baseline: two-process ping-pong RTT over Unix datagram sockets and "
+                "Fast DDS (the project's profile), one JointState-sized payload per period"},
+      argc, argv, run);
 }

@@ -12,20 +12,16 @@
 #include "mrac/config/warm_start.hpp"
 #include "mrac/service/cli_checks.hpp"
 #include "mrac/service/dds_setup.hpp"
-#include "mrac/service/guarded_main.hpp"
 #include "mrac/service/paths.hpp"
 #include "mrac/service/rt_cli.hpp"
+#include "mrac/service/run_main.hpp"
 #include "mrac/service/signals.hpp"
 
 namespace {
 
-int run(int argc, char** argv) {
+mrac::service::Outcome run(mrac::service::Main& main) {
   using namespace mrac;
-  CLI::App app{"mrac-joint: one joint's controller (MRAC, MRAC-DR, PID or TDE-NTSM)"};
-  service::CommonOptions common;
-  service::add_common_options(app, common);
-  rt::RtOptions rt_options;
-  service::add_rt_options(app, rt_options);
+  CLI::App& app = main.app;
   joint::JointNodeConfig config;
   std::string law_name = "mrac";
   std::string control_file = "deploy/control/paper.yaml";
@@ -67,24 +63,22 @@ int run(int argc, char** argv) {
                  "restarted primary shadows its backup, then takes over)")
       ->check(service::finite_range(0.0, 60.0))
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
-  if (const int code = service::parse_cli(app, argc, argv); code >= 0) {
-    return code;
+  if (const auto code = main.parse()) {
+    return *code;
   }
   const std::string process = backup ? service::joint_backup_process_name(config.joint_id)
                                      : service::joint_process_name(config.joint_id);
   config.ownership_strength = backup ? mrac::dds::kBackupStrength : mrac::dds::kPrimaryStrength;
-  if (const int code = service::init_logging(process, common); code >= 0) {
-    return code;
+  if (const auto code = main.start(process)) {
+    return *code;
   }
-  auto paths = service::resolve_paths(common);
+  auto paths = service::resolve_paths(main.common);
   if (!paths) {
-    spdlog::error("{}", paths.error().message);
-    return 1;
+    return service::bad_input(paths.error());
   }
   auto arm = config::load_arm_model_file(service::resolve(paths->root, robot).string());
   if (!arm) {
-    spdlog::error("{}", arm.error().message);
-    return 1;
+    return service::bad_input(arm.error());
   }
   static_assert(sim::kJointCount == 4, "--joint is checked against 1-4");
   const auto& limits = arm->joints[static_cast<std::size_t>(config.joint_id - 1)];
@@ -95,19 +89,17 @@ int run(int argc, char** argv) {
   auto gains =
       config::load_control_config_file(service::resolve(paths->root, control_file).string());
   if (!gains) {
-    spdlog::error("{}", gains.error().message);
-    return 1;
+    return service::bad_input(gains.error());
   }
   auto params = config::joint_params(*gains, config.joint_id);
   if (!params) {
-    spdlog::error("{}", params.error().message);
-    return 1;
+    return service::bad_input(params.error());
   }
   const auto law_id = control::parse_law_id(law_name);
   auto law = control::JointLaw::create(*law_id, *params, 1.0 / config.rate_hz);
   if (!law) {
-    spdlog::error("{}: joint {}: {}", control_file, config.joint_id, law.error().message);
-    return 1;
+    return service::bad_input(
+        fmt::format("{}: joint {}: {}", control_file, config.joint_id, law.error().message));
   }
 
   if (!warm_start.empty()) {
@@ -116,8 +108,7 @@ int run(int argc, char** argv) {
     Result<void> ok = record ? config::check_warm_start(*record, config.joint_id, *law, file)
                              : Result<void>(std::unexpected(record.error()));
     if (!ok && fallback != "cold") {
-      spdlog::error("--warm-start: {}", ok.error().message);
-      return 1;
+      return service::bad_input("--warm-start: " + ok.error().message);
     }
     if (!ok) {
       spdlog::warn("--warm-start: {}; starting cold (--warm-start-fallback cold)",
@@ -136,32 +127,33 @@ int run(int argc, char** argv) {
     std::error_code error;
     std::filesystem::create_directories(dir, error);
     if (error) {
-      spdlog::error("--state-dir {}: {}", dir.string(), error.message());
-      return 1;
+      return service::failure("--state-dir " + dir.string() + ": " + error.message());
     }
     config.state_file = (dir / (process + ".yaml")).string();
   }
 
   service::install_stop_handlers();
-  auto participant = service::make_participant(common, process);
+  auto participant = service::make_participant(main.common, process);
   if (!participant) {
-    spdlog::error("{}", participant.error().message);
-    return 1;
+    return service::failure(participant.error());
   }
   joint::JointNode node(**participant, config, std::move(*law));
   if (auto ok = node.configure(); !ok) {
-    spdlog::error("{}", ok.error().message);
-    return 1;
+    return service::failure(ok.error());
   }
-  service::apply_and_log_rt_options(rt_options);
+  service::apply_and_log_rt_options(main.rt);
   spdlog::info("joint {} running {} at {} Hz{}{} on domain {}", config.joint_id, law_name,
                config.rate_hz, config.lockstep ? " (lock-step)" : "",
-               backup ? " as the standby" : "", common.domain_id);
+               backup ? " as the standby" : "", main.common.domain_id);
   return node.run();
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  return mrac::service::guarded_main("mrac-joint", argc, argv, run);
+  return mrac::service::run_main(
+      {.program = "mrac-joint",
+       .about = "mrac-joint: one joint's controller (MRAC, MRAC-DR, PID or TDE-NTSM)",
+       .rt_options = true},
+      argc, argv, run);
 }

@@ -13,13 +13,18 @@
 #include "mrac/common/logging.hpp"
 #include "mrac/dds/shm_segments.hpp"
 #include "mrac/launch/operator_args.hpp"
-#include "mrac/service/guarded_main.hpp"
-#include "mrac/service/options.hpp"
+#include "mrac/service/run_main.hpp"
 #include "mrac/service/signals.hpp"
 
 namespace {
 
 using mrac::launcher::LauncherOptions;
+
+// The launcher's codes are the shared ones (mrac/service/exit_codes.hpp).
+static_assert(mrac::launcher::kExitOk == mrac::service::kExitOk);
+static_assert(mrac::launcher::kExitChildFailed == mrac::service::kExitFailure);
+static_assert(mrac::launcher::kExitBadConfig == mrac::service::kExitBadInput);
+static_assert(mrac::launcher::kExitTimeout == mrac::service::kExitTimeout);
 
 struct Cli {
   std::string law, trajectory, duration, rate, domain, out, log_level = "info";
@@ -101,8 +106,8 @@ void remove_dead_shm_segments(const char* when) {
   }
 }
 
-int run(int argc, char** argv) {
-  CLI::App app{"mrac-launch: starts the processes of a launch file as direct children"};
+mrac::service::Outcome run(mrac::service::Main& main) {
+  CLI::App& app = main.app;
   LauncherOptions options;
   Cli cli;
   app.add_option("launch_file", options.launch_file, "Launch YAML, e.g. deploy/launch/sim.yaml")
@@ -157,22 +162,16 @@ int run(int argc, char** argv) {
   app.footer(footer +
              "\nExit codes: 0 ok, 1 a process failed, 2 bad arguments or launch file, "
              "3 wall-clock bound reached.\n");
-  if (const int code = mrac::service::parse_cli(app, argc, argv,
-                                                {{"--duration", "--duration-s"},
-                                                 {"--timeout", "--timeout-s"},
-                                                 {"--stop-grace", "--stop-grace-s"}});
-      code >= 0) {
-    return code;
+  if (const auto code = main.parse()) {
+    return *code;
   }
   if (const std::string error = collect(app, cli, options); !error.empty()) {
-    std::fprintf(stderr, "mrac-launch: %s\n", error.c_str());
-    return mrac::launcher::kExitBadConfig;
+    return mrac::service::bad_input(error);
   }
-  options.argv.assign(argv, argv + argc);
+  options.argv = main.argv();
   auto launcher = mrac::launcher::Launcher::configure(options);
   if (!launcher) {
-    std::fprintf(stderr, "mrac-launch: %s\n", launcher.error().message.c_str());
-    return mrac::launcher::kExitBadConfig;
+    return mrac::service::bad_input(launcher.error());
   }
   if (!(*launcher)->hosts_plan().empty()) {
     std::fputs((*launcher)->hosts_plan().c_str(), stdout);
@@ -180,12 +179,10 @@ int run(int argc, char** argv) {
   }
   if (cli.profiles_only) {
     if (options.host.empty()) {
-      std::fprintf(stderr, "mrac-launch: --profiles-only needs --host\n");
-      return mrac::launcher::kExitBadConfig;
+      return mrac::service::bad_input("--profiles-only needs --host");
     }
     if (auto ok = (*launcher)->write_generated(); !ok) {
-      std::fprintf(stderr, "mrac-launch: %s\n", ok.error().message.c_str());
-      return mrac::launcher::kExitChildFailed;
+      return mrac::service::failure(ok.error());
     }
     std::printf("DDS profiles of host %s written to %s/dds\n", options.host.c_str(),
                 (*launcher)->out_dir().c_str());
@@ -196,13 +193,11 @@ int run(int argc, char** argv) {
     return mrac::launcher::kExitOk;
   }
   if (auto ok = (*launcher)->check_executables(); !ok) {
-    std::fprintf(stderr, "mrac-launch: %s\n", ok.error().message.c_str());
-    return mrac::launcher::kExitBadConfig;
+    return mrac::service::bad_input(ok.error());
   }
   const std::string log_file = (*launcher)->out_dir() + "/logs/launch.log";
   if (auto ok = mrac::setup_logging("mrac-launch", log_file, cli.log_level); !ok) {
-    std::fprintf(stderr, "mrac-launch: %s\n", ok.error().message.c_str());
-    return mrac::launcher::kExitChildFailed;
+    return mrac::service::failure(ok.error());
   }
   if (statistics) {
     // Fast DDS enables these statistics DataWriters in every participant created with this
@@ -219,5 +214,14 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return mrac::service::guarded_main("mrac-launch", argc, argv, run);
+  return mrac::service::run_main(
+      {.program = "mrac-launch",
+       .about = "mrac-launch: starts the processes of a launch file as direct children",
+       .common_options = false,
+       .logging = mrac::service::Logging::kNone,
+       .report = mrac::service::Report::kStderr,
+       .aliases = {{"--duration", "--duration-s"},
+                   {"--timeout", "--timeout-s"},
+                   {"--stop-grace", "--stop-grace-s"}}},
+      argc, argv, run);
 }

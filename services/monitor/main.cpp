@@ -5,18 +5,13 @@
 #include "monitor.hpp"
 #include "mrac/service/cli_checks.hpp"
 #include "mrac/service/dds_setup.hpp"
-#include "mrac/service/guarded_main.hpp"
-#include "mrac/service/options.hpp"
+#include "mrac/service/run_main.hpp"
 #include "mrac/service/signals.hpp"
-#include "mrac/service/tool_log.hpp"
 
 namespace {
 
-int run(int argc, char** argv) {
-  CLI::App app{"mrac-monitor: every joint, the safety state and the gateway, live"};
-  mrac::service::CommonOptions common;
-  common.log_level = "warn";  // the screen is the output
-  mrac::service::add_common_options(app, common);
+mrac::service::Outcome run(mrac::service::Main& main) {
+  CLI::App& app = main.app;
   mrac::monitor::MonitorOptions options;
   app.add_flag("--once", options.once, "Wait for discovery, print one snapshot and exit");
   app.add_option("--discovery-timeout-s", options.discovery_timeout_s,
@@ -26,24 +21,17 @@ int run(int argc, char** argv) {
                "One JSON object per snapshot, a line each (with --once: one line)");
   app.add_option("--refresh-hz", options.refresh_hz, "Live redraws per second (4)")
       ->check(mrac::service::finite_range(0.2, 30.0));
-  if (const int code = mrac::service::parse_cli(app, argc, argv,
-                                                {{"--discovery-timeout", "--discovery-timeout-s"}});
-      code >= 0) {
-    return code;
-  }
-  if (const int code = mrac::service::init_tool_logging("mrac-monitor", common); code >= 0) {
-    return code;
+  if (const auto code = main.start()) {
+    return *code;
   }
   mrac::service::install_stop_handlers();
-  auto participant = mrac::service::make_participant(common, "mrac-monitor");
+  auto participant = mrac::service::make_participant(main.common, "mrac-monitor");
   if (!participant) {
-    std::fprintf(stderr, "mrac-monitor: %s\n", participant.error().message.c_str());
-    return 1;
+    return mrac::service::failure(participant.error());
   }
   auto monitor = mrac::monitor::Monitor::create(**participant, options);
   if (!monitor) {
-    std::fprintf(stderr, "mrac-monitor: %s\n", monitor.error().message.c_str());
-    return 1;
+    return mrac::service::failure(monitor.error());
   }
   return (*monitor)->run(stdout);
 }
@@ -51,5 +39,12 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return mrac::service::guarded_main("mrac-monitor", argc, argv, run);
+  return mrac::service::run_main(
+      {.program = "mrac-monitor",
+       .about = "mrac-monitor: every joint, the safety state and the gateway, live",
+       .logging = mrac::service::Logging::kTool,
+       .report = mrac::service::Report::kStderr,
+       .log_level = "warn",  // the screen is the output
+       .aliases = {{"--discovery-timeout", "--discovery-timeout-s"}}},
+      argc, argv, run);
 }

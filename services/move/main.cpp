@@ -10,15 +10,12 @@
 #include "mrac/common/units.hpp"
 #include "mrac/launch/operator_args.hpp"
 #include "mrac/service/dds_setup.hpp"
-#include "mrac/service/guarded_main.hpp"
-#include "mrac/service/options.hpp"
-#include "mrac/service/tool_log.hpp"
+#include "mrac/service/run_main.hpp"
 
 namespace {
 
-constexpr int kExitNotDelivered = 1;
-constexpr int kExitBadArguments = 2;
-constexpr int kExitRejected = 1;  ///< the planner rejected or aborted the motion
+constexpr int kExitNotDelivered = mrac::service::kExitFailure;
+constexpr int kExitRejected = mrac::service::kExitFailure;  ///< rejected or aborted by the planner
 
 struct Cli {
   bool stop = false;
@@ -110,11 +107,9 @@ mrac::Result<mrac::move::Request> to_request(const CLI::App& app, const Cli& cli
   return sine;
 }
 
-int run(int argc, char** argv) {
-  CLI::App app{"mrac-move: stop, reset, or give the planner a new motion"};
-  mrac::service::CommonOptions common;
-  common.log_level = "warn";
-  mrac::service::add_common_options(app, common);
+mrac::service::Outcome run(mrac::service::Main& main) {
+  CLI::App& app = main.app;
+  const mrac::service::CommonOptions& common = main.common;
   Cli cli;
   app.add_flag("--stop", cli.stop, "Stop (SafetyCommand to the supervisor)");
   app.add_option("--category", cli.category, "Stop category 0, 1 or 2 (IEC 60204-1; default 1)")
@@ -136,34 +131,29 @@ int run(int argc, char** argv) {
   app.add_flag("--no-wait", no_wait,
                "Motion requests: exit once acknowledged, without waiting for the planner's "
                "MotionResult (accepted/rejected, then done/aborted)");
-  if (const int code = mrac::service::parse_cli(
-          app, argc, argv, {{"--duration", "--duration-s"}, {"--wait", "--wait-s"}});
-      code >= 0) {
-    return code;
+  if (const auto code = main.parse()) {
+    return *code;
   }
   auto request = to_request(app, cli);
   if (!request) {
-    std::fprintf(stderr, "mrac-move: %s\n", request.error().message.c_str());
-    return kExitBadArguments;
+    return mrac::service::bad_input(request.error());
   }
   std::chrono::milliseconds wait(5000);
   if (app.count("--wait-s") > 0) {
     auto wait_s = mrac::launch::parse_number(cli.wait);
     if (!wait_s || *wait_s < 0.1 || *wait_s > 60.0) {
-      std::fprintf(stderr, "mrac-move: --wait-s: %s\n",
-                   wait_s ? (cli.wait + " is out of range [0.1, 60] s").c_str()
-                          : wait_s.error().message.c_str());
-      return kExitBadArguments;
+      return mrac::service::bad_input(
+          "--wait-s: " +
+          (wait_s ? cli.wait + " is out of range [0.1, 60] s" : wait_s.error().message));
     }
     wait = std::chrono::milliseconds(static_cast<std::int64_t>(*wait_s * 1000.0));
   }
-  if (const int code = mrac::service::init_tool_logging("mrac-move", common); code >= 0) {
-    return code;
+  if (const auto code = main.start()) {
+    return *code;
   }
   auto participant = mrac::service::make_participant(common, "mrac-move");
   if (!participant) {
-    std::fprintf(stderr, "mrac-move: %s\n", participant.error().message.c_str());
-    return kExitNotDelivered;
+    return mrac::service::failure(participant.error());
   }
   const std::string what = mrac::move::describe(*request);
   const char* topic = mrac::move::topic_of(*request);
@@ -182,7 +172,7 @@ int run(int argc, char** argv) {
   if (std::string(topic) == "SafetyCommand" || no_wait) {
     std::printf("mrac-move: %s sent on %s (domain %u) and acknowledged\n", what.c_str(), topic,
                 common.domain_id);
-    return 0;
+    return mrac::service::kExitOk;
   }
   if (outcome->status == MotionResultStatus::kRejected ||
       outcome->status == MotionResultStatus::kAborted) {
@@ -192,11 +182,18 @@ int run(int argc, char** argv) {
   }
   std::printf("mrac-move: %s %s (domain %u): %s\n", what.c_str(),
               mrac::move::status_name(outcome->status), common.domain_id, outcome->reason.c_str());
-  return 0;
+  return mrac::service::kExitOk;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  return mrac::service::guarded_main("mrac-move", argc, argv, run);
+  return mrac::service::run_main(
+      {.program = "mrac-move",
+       .about = "mrac-move: stop, reset, or give the planner a new motion",
+       .logging = mrac::service::Logging::kTool,
+       .report = mrac::service::Report::kStderr,
+       .log_level = "warn",
+       .aliases = {{"--duration", "--duration-s"}, {"--wait", "--wait-s"}}},
+      argc, argv, run);
 }

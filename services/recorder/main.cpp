@@ -1,21 +1,17 @@
 // mrac-record --out DIR: writes every sample of every topic to DIR/<Topic>.csv.
 #include <CLI/CLI.hpp>
-#include <cstdio>
 #include <string>
 
 #include "mrac/service/cli_checks.hpp"
 #include "mrac/service/dds_setup.hpp"
-#include "mrac/service/guarded_main.hpp"
-#include "mrac/service/options.hpp"
+#include "mrac/service/run_main.hpp"
 #include "mrac/service/signals.hpp"
 #include "recorder.hpp"
 
 namespace {
 
-int run(int argc, char** argv) {
-  CLI::App app{"mrac-record: records every topic to one CSV file per topic"};
-  mrac::service::CommonOptions common;
-  mrac::service::add_common_options(app, common);
+mrac::service::Outcome run(mrac::service::Main& main) {
+  CLI::App& app = main.app;
   mrac::recorder::RecorderOptions options;
   std::string out_dir;
   app.add_option("--out", out_dir, "Folder for <Topic>.csv (created)")->required();
@@ -25,25 +21,18 @@ int run(int argc, char** argv) {
   app.add_option("--queue-limit", options.queue_limit,
                  "Samples per topic held between two flushes before any is dropped")
       ->check(CLI::Range(1000, 100000000));
-  if (const int code =
-          mrac::service::parse_cli(app, argc, argv, {{"--flush-interval", "--flush-interval-s"}});
-      code >= 0) {
-    return code;
-  }
-  if (const int code = mrac::service::init_logging("mrac-record", common); code >= 0) {
-    return code;
+  if (const auto code = main.start()) {
+    return *code;
   }
   options.out_dir = out_dir;
   mrac::service::install_stop_handlers();
-  auto participant = mrac::service::make_participant(common, "mrac-record");
+  auto participant = mrac::service::make_participant(main.common, "mrac-record");
   if (!participant) {
-    std::fprintf(stderr, "mrac-record: %s\n", participant.error().message.c_str());
-    return 1;
+    return mrac::service::failure(participant.error());
   }
   auto recorder = mrac::recorder::Recorder::create(**participant, options);
   if (!recorder) {
-    std::fprintf(stderr, "mrac-record: %s\n", recorder.error().message.c_str());
-    return 1;
+    return mrac::service::failure(recorder.error());
   }
   return (*recorder)->run();
 }
@@ -51,5 +40,10 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return mrac::service::guarded_main("mrac-record", argc, argv, run);
+  return mrac::service::run_main(
+      {.program = "mrac-record",
+       .about = "mrac-record: records every topic to one CSV file per topic",
+       .report = mrac::service::Report::kStderr,
+       .aliases = {{"--flush-interval", "--flush-interval-s"}}},
+      argc, argv, run);
 }

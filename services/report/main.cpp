@@ -6,10 +6,8 @@
 #include <string>
 
 #include "mrac/service/cli_checks.hpp"
-#include "mrac/service/guarded_main.hpp"
-#include "mrac/service/options.hpp"
 #include "mrac/service/paths.hpp"
-#include "mrac/service/tool_log.hpp"
+#include "mrac/service/run_main.hpp"
 #include "run_table.hpp"
 
 namespace {
@@ -24,9 +22,9 @@ std::string json_array(const std::array<double, mrac::report::kJoints>& v) {
   return out + "]";
 }
 
-int run(int argc, char** argv) {
+mrac::service::Outcome run(mrac::service::Main& main) {
   using namespace mrac;
-  CLI::App app{"mrac-report: RMS tracking error of a recorded distributed run"};
+  CLI::App& app = main.app;
   std::string out_dir;
   std::string root;
   double rate_hz = 100.0;
@@ -53,25 +51,17 @@ int run(int argc, char** argv) {
   app.add_option("--scenario", scenario, "Scenario label")->type_name("SCENARIO");
   app.add_option("--json", json_path, "Write the experiment JSON schema here");
   app.add_flag("--figures", figures, "Write <out>/run.png with tools/plot_runs.py");
-  std::string log_file;
-  service::add_log_file_option(app, log_file);
-  if (const int code = service::parse_cli(app, argc, argv, {{"--duration", "--duration-s"}});
-      code >= 0) {
-    return code;
-  }
-  if (const int code = service::start_tool_log("mrac-report", log_file); code >= 0) {
-    return code;
+  if (const auto code = main.start()) {
+    return *code;
   }
   auto rows = report::load_run(out_dir + "/recording", 1.0 / rate_hz, duration_s);
   if (!rows) {
-    std::fprintf(stderr, "mrac-report: %s\n", rows.error().message.c_str());
-    return 1;
+    return service::failure(rows.error());  // the run's data, not a configuration
   }
   const auto summary = report::summarise(*rows, window_start_s);
   const std::string csv = out_dir + "/run.csv";
   if (auto ok = report::write_run_csv(*rows, csv); !ok) {
-    std::fprintf(stderr, "mrac-report: %s\n", ok.error().message.c_str());
-    return 1;
+    return service::failure(ok.error());
   }
   std::printf("%-9s %-5s cycles %zu (incomplete %zu)  rms_deg %s  rms_full_deg %s  max|u| %s\n",
               law.c_str(), speed.c_str(), summary.cycles, summary.incomplete_cycles,
@@ -102,11 +92,19 @@ int run(int argc, char** argv) {
                    command.c_str());
     }
   }
-  return summary.cycles > 0 ? 0 : 1;
+  return summary.cycles > 0 ? service::kExitOk : service::kExitFailure;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  return mrac::service::guarded_main("mrac-report", argc, argv, run);
+  return mrac::service::run_main(
+      {.program = "mrac-report",
+       .about = "mrac-report: RMS tracking error of a recorded distributed run",
+       .common_options = false,
+       .log_file_option = true,
+       .logging = mrac::service::Logging::kTool,
+       .report = mrac::service::Report::kStderr,
+       .aliases = {{"--duration", "--duration-s"}}},
+      argc, argv, run);
 }

@@ -10,7 +10,6 @@
 #include <CLI/CLI.hpp>
 #include <array>
 #include <chrono>
-#include <cstdio>
 #include <mutex>
 #include <thread>
 
@@ -19,8 +18,7 @@
 #include "mrac/dds/subscriber.hpp"
 #include "mrac/service/cli_checks.hpp"
 #include "mrac/service/dds_setup.hpp"
-#include "mrac/service/guarded_main.hpp"
-#include "mrac/service/options.hpp"
+#include "mrac/service/run_main.hpp"
 #include "mrac/service/signals.hpp"
 
 namespace mrac::dds {
@@ -46,23 +44,16 @@ struct TopicTraits<mrac_msgs::msg::dds_::MotionRequest_> {
 
 namespace {
 
-int run(int argc, char** argv) {
-  CLI::App app{"mrac-ros2-bridge: our JointState as ROS 2 sensor_msgs/JointState on /joint_states"};
-  mrac::service::CommonOptions common;
-  mrac::service::add_common_options(app, common);
+mrac::service::Outcome run(mrac::service::Main& main) {
   double rate_hz = 50.0;
-  app.add_option("--rate-hz", rate_hz, "Publish rate of rt/joint_states, Hz (50)")
+  main.app.add_option("--rate-hz", rate_hz, "Publish rate of rt/joint_states, Hz (50)")
       ->check(mrac::service::finite_range(1.0, 1000.0));
-  if (const int code = mrac::service::parse_cli(app, argc, argv); code >= 0) {
-    return code;
+  if (const auto code = main.start()) {
+    return *code;
   }
-  if (const int code = mrac::service::init_logging("mrac-ros2-bridge", common); code >= 0) {
-    return code;
-  }
-  auto participant = mrac::service::make_participant(common, "mrac-ros2-bridge");
+  auto participant = mrac::service::make_participant(main.common, "mrac-ros2-bridge");
   if (!participant) {
-    std::fprintf(stderr, "mrac-ros2-bridge: %s\n", participant.error().message.c_str());
-    return 1;
+    return mrac::service::failure(participant.error());
   }
   std::mutex mutex;
   mrac::ros2_bridge::JointStateBridge bridge;
@@ -83,13 +74,10 @@ int run(int argc, char** argv) {
   auto requests = mrac::dds::Publisher<mrac::msg::MotionRequest>::create(
       **participant, {mrac::dds::QosPreset::kCommand, {}, {}, {}});
   if (!states || !out || !joints || !requests) {
-    std::fprintf(stderr, "mrac-ros2-bridge: %s\n",
-                 (!states   ? states.error()
-                  : !out    ? out.error()
-                  : !joints ? joints.error()
-                            : requests.error())
-                     .message.c_str());
-    return 1;
+    return mrac::service::failure(!states   ? states.error()
+                                  : !out    ? out.error()
+                                  : !joints ? joints.error()
+                                            : requests.error());
   }
   mrac::dds::SubscriberCallbacks<mrac_msgs::msg::dds_::MotionRequest_> on_request;
   on_request.on_sample = [&requests](const mrac_msgs::msg::dds_::MotionRequest_& r,
@@ -100,8 +88,7 @@ int run(int argc, char** argv) {
   auto ros_requests = mrac::dds::Subscriber<mrac_msgs::msg::dds_::MotionRequest_>::create(
       **participant, {mrac::dds::QosPreset::kCommand, {}, {}, {}}, on_request);
   if (!ros_requests) {
-    std::fprintf(stderr, "mrac-ros2-bridge: %s\n", ros_requests.error().message.c_str());
-    return 1;
+    return mrac::service::failure(ros_requests.error());
   }
   mrac::service::install_stop_handlers();
   spdlog::info("publishing rt/joint_states (sensor_msgs::msg::dds_::JointState_) at {} Hz",
@@ -140,5 +127,9 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return mrac::service::guarded_main("mrac-ros2-bridge", argc, argv, run);
+  return mrac::service::run_main(
+      {.program = "mrac-ros2-bridge",
+       .about = "mrac-ros2-bridge: our JointState as ROS 2 sensor_msgs/JointState on /joint_states",
+       .report = mrac::service::Report::kStderr},
+      argc, argv, run);
 }

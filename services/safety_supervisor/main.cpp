@@ -8,21 +8,17 @@
 #include "mrac/config/arm_config.hpp"
 #include "mrac/service/cli_checks.hpp"
 #include "mrac/service/dds_setup.hpp"
-#include "mrac/service/guarded_main.hpp"
 #include "mrac/service/paths.hpp"
 #include "mrac/service/rt_cli.hpp"
+#include "mrac/service/run_main.hpp"
 #include "mrac/service/signals.hpp"
 #include "supervisor_node.hpp"
 
 namespace {
 
-int run(int argc, char** argv) {
+mrac::service::Outcome run(mrac::service::Main& main) {
   using namespace mrac;
-  CLI::App app{"mrac-supervisor: watches every process and limit, publishes SafetyState"};
-  service::CommonOptions common;
-  service::add_common_options(app, common);
-  rt::RtOptions rt_options;
-  service::add_rt_options(app, rt_options);
+  CLI::App& app = main.app;
   std::string robot = "deploy/robots/arm4.yaml";
   double rate_hz = 100.0;
   double following_error_deg = 5.0;
@@ -48,21 +44,16 @@ int run(int argc, char** argv) {
                  "Joints with a standby controller (participant mrac-joint-N-backup), e.g. 1,2,3,4")
       ->delimiter(',')
       ->check(CLI::Range(1, 4));
-  if (const int code = service::parse_cli(app, argc, argv); code >= 0) {
-    return code;
+  if (const auto code = main.start()) {
+    return *code;
   }
-  if (const int code = service::init_logging("mrac-supervisor", common); code >= 0) {
-    return code;
-  }
-  auto paths = service::resolve_paths(common);
+  auto paths = service::resolve_paths(main.common);
   if (!paths) {
-    spdlog::error("{}", paths.error().message);
-    return 1;
+    return service::bad_input(paths.error());
   }
   auto arm = config::load_arm_model_file(service::resolve(paths->root, robot).string());
   if (!arm) {
-    spdlog::error("{}", arm.error().message);
-    return 1;
+    return service::bad_input(arm.error());
   }
   supervisor::NodeConfig config;
   config.rate_hz = rate_hz;
@@ -84,23 +75,25 @@ int run(int argc, char** argv) {
   config.safety.auto_run = !no_auto_run;
 
   service::install_stop_handlers();
-  auto participant = service::make_participant(common, "mrac-supervisor");
+  auto participant = service::make_participant(main.common, "mrac-supervisor");
   if (!participant) {
-    spdlog::error("{}", participant.error().message);
-    return 1;
+    return service::failure(participant.error());
   }
   supervisor::SupervisorNode node(**participant, config);
   if (auto ok = node.configure(); !ok) {
-    spdlog::error("{}", ok.error().message);
-    return 1;
+    return service::failure(ok.error());
   }
-  service::apply_and_log_rt_options(rt_options);
-  spdlog::info("supervising at {} Hz on domain {}", rate_hz, common.domain_id);
+  service::apply_and_log_rt_options(main.rt);
+  spdlog::info("supervising at {} Hz on domain {}", rate_hz, main.common.domain_id);
   return node.run();
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  return mrac::service::guarded_main("mrac-supervisor", argc, argv, run);
+  return mrac::service::run_main(
+      {.program = "mrac-supervisor",
+       .about = "mrac-supervisor: watches every process and limit, publishes SafetyState",
+       .rt_options = true},
+      argc, argv, run);
 }

@@ -12,9 +12,9 @@
 #include "mrac/config/arm_config.hpp"
 #include "mrac/service/cli_checks.hpp"
 #include "mrac/service/dds_setup.hpp"
-#include "mrac/service/guarded_main.hpp"
 #include "mrac/service/paths.hpp"
 #include "mrac/service/rt_cli.hpp"
+#include "mrac/service/run_main.hpp"
 #include "mrac/service/signals.hpp"
 #include "planner_node.hpp"
 
@@ -109,12 +109,8 @@ Result<planning::ArmLimits> make_limits(const sim::ArmModel& arm, const LimitOpt
   return limits;
 }
 
-int run(int argc, char** argv) {
-  CLI::App app{"mrac-planner: publishes each gateway cycle's JointSetpoint"};
-  service::CommonOptions common;
-  service::add_common_options(app, common);
-  rt::RtOptions rt_options;
-  service::add_rt_options(app, rt_options);
+service::Outcome run(service::Main& main) {
+  CLI::App& app = main.app;
   std::string robot = "deploy/robots/arm4.yaml";
   double rate_hz = 100.0;
   std::string trajectory = "sine:T=20,A=30";
@@ -136,34 +132,26 @@ int run(int argc, char** argv) {
   app.add_option("--jerk-limit-deg-s3", limit_options.jerk_deg_s3,
                  "Jerk limit of moves and stops, deg/s^3")
       ->check(service::finite_range(1.0, 1e7));
-  if (const int code = service::parse_cli(app, argc, argv, {{"--duration", "--duration-s"}});
-      code >= 0) {
-    return code;
+  if (const auto code = main.start()) {
+    return *code;
   }
-  if (const int code = service::init_logging("mrac-planner", common); code >= 0) {
-    return code;
-  }
-  // A missing root or a refused robot file is a runtime failure (exit 1), as in every service;
-  // the limits and the trajectory below are checks of the arguments (exit 2).
-  auto paths = service::resolve_paths(common);
+  // A missing root, a refused robot file, limits or a trajectory the robot cannot follow: bad
+  // input (exit 2), as in every service.
+  auto paths = service::resolve_paths(main.common);
   if (!paths) {
-    spdlog::error("{}", paths.error().message);
-    return 1;
+    return service::bad_input(paths.error());
   }
   auto arm = config::load_arm_model_file(service::resolve(paths->root, robot).string());
   if (!arm) {
-    spdlog::error("--robot: {}", arm.error().message);
-    return 1;
+    return service::bad_input("--robot: " + arm.error().message);
   }
   auto limits = make_limits(*arm, limit_options);
   if (!limits) {
-    spdlog::error("{}", limits.error().message);
-    return 2;
+    return service::bad_input(limits.error());
   }
   auto start = parse_trajectory(trajectory, *limits);
   if (!start) {
-    spdlog::error("{}", start.error().message);
-    return 2;
+    return service::bad_input(start.error());
   }
 
   planner::NodeConfig config;
@@ -173,23 +161,27 @@ int run(int argc, char** argv) {
   config.duration_s = duration_s;
 
   service::install_stop_handlers();
-  auto participant = service::make_participant(common, "mrac-planner");
+  auto participant = service::make_participant(main.common, "mrac-planner");
   if (!participant) {
-    spdlog::error("{}", participant.error().message);
-    return 1;
+    return service::failure(participant.error());
   }
   auto node = planner::PlannerNode::create(**participant, config);
   if (!node) {
-    spdlog::error("{}", node.error().message);
-    return 1;
+    return service::failure(node.error());
   }
-  service::apply_and_log_rt_options(rt_options);
-  spdlog::info("trajectory {}, duration {} s, domain {}", trajectory, duration_s, common.domain_id);
+  service::apply_and_log_rt_options(main.rt);
+  spdlog::info("trajectory {}, duration {} s, domain {}", trajectory, duration_s,
+               main.common.domain_id);
   return (*node)->run();
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  return mrac::service::guarded_main("mrac-planner", argc, argv, run);
+  return mrac::service::run_main(
+      {.program = "mrac-planner",
+       .about = "mrac-planner: publishes each gateway cycle's JointSetpoint",
+       .rt_options = true,
+       .aliases = {{"--duration", "--duration-s"}}},
+      argc, argv, run);
 }

@@ -1,7 +1,6 @@
 #pragma once
-/// The top of every executable: nothing escapes main() as an abort. Each main.cpp is
-///   int main(int argc, char** argv) { return service::guarded_main("mrac-joint", argc, argv, run);
-///   }
+/// Nothing escapes main() as an abort. Every main.cpp uses run_main() (run_main.hpp), which
+/// guards its body the same way; this is the guard alone, for a main without the skeleton.
 namespace mrac::service {
 
 /// Runs `body(argc, argv)` and returns its exit code. An exception escaping `body` (a
