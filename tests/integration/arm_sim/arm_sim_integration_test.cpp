@@ -403,7 +403,7 @@ TEST(ArmSimCli, BadRobotFileExitsOneNamingTheFileAndKey) {
   std::ofstream(robot) << yaml;
   const auto result =
       run({kSim, "--robot", robot, "--bus", test_ports().sim_bus()}, 20s, dir + "/sim.log");
-  EXPECT_EQ(result.exit_code, 1) << result.output;
+  EXPECT_EQ(result.exit_code, 2) << result.output;  // bad input (docs/operations.md)
   EXPECT_NE(result.output.find(robot), std::string::npos) << result.output;
   EXPECT_NE(result.output.find("gear_ratio"), std::string::npos) << result.output;
 }

@@ -8,7 +8,12 @@ mrac_add_test(bad_config_test SOURCES bad_config_test.cpp
 mrac_add_test(bad_input_test SOURCES bad_input_test.cpp
   DEPS mrac_test_support LABELS fault TIMEOUT 600 RUN_SERIAL)
 
-# One CLI convention (docs/operations.md, "Every executable"): --version, --help, exit 2 for usage errors naming the
-# program, exit 1 for runtime failures; every executable.
+# One CLI convention (docs/operations.md, "Every executable"): --version, one --rate range, old
+# option spellings, --log-file; every executable.
 mrac_add_test(cli_convention_test SOURCES cli_convention_test.cpp
-  DEPS mrac_test_support LABELS integration TIMEOUT 300)
+  DEPS mrac_test_support LABELS integration tools TIMEOUT 300)
+
+# The exit-code table (docs/operations.md, services/common exit_codes.hpp) for every executable:
+# an unknown option, a missing or refused configuration file, a --root without deploy/, --help.
+mrac_add_test(exit_code_test SOURCES exit_code_test.cpp
+  DEPS mrac_test_support mrac_service LABELS integration tools TIMEOUT 300)

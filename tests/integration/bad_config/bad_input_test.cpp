@@ -158,7 +158,7 @@ TEST(FewerJointsThanAsked, JointControllerNamesTheFileAndTheJoint) {
     SCOPED_TRACE(law);
     const auto r = run_case("three_joints_" + law, {"mrac-joint", "--joint", "4", "--law", law,
                                                     "--control", file, "--domain", "231"});
-    expect_refused(r, 1, {file + ": joints: the file has 3 joints, joint 4 asked"});
+    expect_refused(r, 2, {file + ": joints: the file has 3 joints, joint 4 asked"});
   }
 }
 
@@ -179,7 +179,7 @@ TEST(FewerJointsThanAsked, JointThreeOfThreeStillLoads) {
 struct ConfigUser {
   std::string name;
   std::vector<std::string> argv;  ///< "{file}" stands for the bad config
-  int exit_code;                  ///< each program keeps its convention for a bad file
+  int exit_code;                  ///< 2 in every program: bad input (docs/operations.md)
 };
 
 void PrintTo(const ConfigUser& c, std::ostream* os) { *os << c.name; }
@@ -236,24 +236,24 @@ TEST_P(BadConfigFileTest, DuplicateSectionIsRefused) {
 INSTANTIATE_TEST_SUITE_P(
     EveryConfigUser, BadConfigFileTest,
     ::testing::Values(
-        ConfigUser{"gateway_robot", {"mrac-gateway", "--robot", "{file}", "--domain", "231"}, 1},
+        ConfigUser{"gateway_robot", {"mrac-gateway", "--robot", "{file}", "--domain", "231"}, 2},
         ConfigUser{"joint_robot",
                    {"mrac-joint", "--joint", "1", "--robot", "{file}", "--domain", "231"},
-                   1},
+                   2},
         ConfigUser{"joint_control",
                    {"mrac-joint", "--joint", "1", "--control", "{file}", "--domain", "231"},
-                   1},
-        ConfigUser{"planner_robot", {"mrac-planner", "--robot", "{file}", "--domain", "231"}, 1},
+                   2},
+        ConfigUser{"planner_robot", {"mrac-planner", "--robot", "{file}", "--domain", "231"}, 2},
         ConfigUser{
-            "supervisor_robot", {"mrac-supervisor", "--robot", "{file}", "--domain", "231"}, 1},
-        ConfigUser{"arm_sim_robot", {"mrac-arm-sim", "--robot", "{file}"}, 1},
-        ConfigUser{"experiment_robot", {"mrac-experiment", "--robot", "{file}"}, 1},
-        ConfigUser{"experiment_control", {"mrac-experiment", "--control", "{file}"}, 1},
-        ConfigUser{"zn_tune_robot", {"mrac-zn-tune", "--robot", "{file}"}, 1},
-        ConfigUser{"commission_robot", {"mrac-commission", "--in-process", "--robot", "{file}"}, 1},
+            "supervisor_robot", {"mrac-supervisor", "--robot", "{file}", "--domain", "231"}, 2},
+        ConfigUser{"arm_sim_robot", {"mrac-arm-sim", "--robot", "{file}"}, 2},
+        ConfigUser{"experiment_robot", {"mrac-experiment", "--robot", "{file}"}, 2},
+        ConfigUser{"experiment_control", {"mrac-experiment", "--control", "{file}"}, 2},
+        ConfigUser{"zn_tune_robot", {"mrac-zn-tune", "--robot", "{file}"}, 2},
+        ConfigUser{"commission_robot", {"mrac-commission", "--in-process", "--robot", "{file}"}, 2},
         ConfigUser{"commission_control",
                    {"mrac-commission", "--in-process", "--control", "{file}", "--out", "/dev/null"},
-                   1},
+                   2},
         ConfigUser{"launch_file", {"mrac-launch", "{file}", "--dry-run"}, 2}),
     [](const ::testing::TestParamInfo<ConfigUser>& param_info) { return param_info.param.name; });
 

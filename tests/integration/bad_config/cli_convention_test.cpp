@@ -1,6 +1,7 @@
 // One CLI convention for every executable (docs/operations.md "Exit codes"): `--version`
-// prints the program and the build's git describe and exits 0; `--help` lists `--version`;
-// a usage error names the program and exits 2; a runtime failure exits 1.
+// prints the program and the build's git describe and exits 0; one rate range; old option
+// spellings; --log-file. The exit codes of an unknown option, a bad configuration file and
+// --help, for every executable, are exit_code_test's.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -40,12 +41,6 @@ TEST_P(CliConvention, VersionPrintsTheProgramAndTheGitDescribe) {
   EXPECT_EQ(version.find("unknown"), std::string::npos) << r.output;
 }
 
-TEST_P(CliConvention, HelpListsVersionAndExitsZero) {
-  const auto r = run_program(GetParam(), "help", {"--help"});
-  EXPECT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("--version"), std::string::npos) << r.output;
-}
-
 // What a program requires before it looks at the other options.
 std::vector<std::string> required_args(const std::string& program) {
   if (program == "mrac-joint") return {"--joint", "1"};
@@ -53,15 +48,6 @@ std::vector<std::string> required_args(const std::string& program) {
   if (program == "mrac-record") return {"--out", "/nonexistent-out"};
   if (program == "mrac-report") return {"/nonexistent-run"};
   return {};
-}
-
-TEST_P(CliConvention, AnUnknownOptionIsAUsageErrorNamingTheProgram) {
-  auto args = required_args(GetParam());
-  args.push_back("--no-such-option-x");
-  const auto r = run_program(GetParam(), "unknown", args);
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find(GetParam() + ": "), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("no-such-option-x"), std::string::npos) << r.output;
 }
 
 std::string test_name(const ::testing::TestParamInfo<std::string>& info) {
@@ -130,40 +116,10 @@ TEST(CliConventionRuntime, AMissingRunFolderIsARuntimeFailure) {
   EXPECT_NE(r.output.find("/nonexistent-run-folder"), std::string::npos) << r.output;
 }
 
-// A robot file that cannot be read, and a --root without deploy/, are runtime failures (exit 1)
-// in every program that takes them, naming the file or the folder.
-TEST(CliConventionRuntime, AMissingRobotFileOrRootIsARuntimeFailureInEveryService) {
-  const std::string robot = "/nonexistent/robot.yaml";
-  const std::vector<std::vector<std::string>> robot_users = {
-      {"mrac-gateway", "--robot", robot, "--domain", "231"},
-      {"mrac-joint", "--joint", "1", "--robot", robot, "--domain", "231"},
-      {"mrac-planner", "--robot", robot, "--domain", "231"},
-      {"mrac-supervisor", "--robot", robot, "--domain", "231"},
-      {"mrac-arm-sim", "--robot", robot},
-      {"mrac-experiment", "--robot", robot},
-      {"mrac-zn-tune", "--robot", robot},
-      {"mrac-commission", "--in-process", "--robot", robot}};
-  for (const auto& command : robot_users) {
-    const std::vector<std::string> args(command.begin() + 1, command.end());
-    const auto r = run_program(command[0], "robot", args);
-    EXPECT_EQ(r.exit_code, 1) << command[0] << ": " << r.output;
-    EXPECT_NE(r.output.find(robot), std::string::npos) << command[0] << ": " << r.output;
-  }
-  for (const std::string program :
-       {"mrac-gateway", "mrac-joint", "mrac-planner", "mrac-supervisor", "mrac-commission"}) {
-    std::vector<std::string> args = {"--root", "/nonexistent-root", "--domain", "231"};
-    if (program == "mrac-joint") {
-      args.insert(args.end(), {"--joint", "1"});
-    }
-    const auto r = run_program(program, "root", args);
-    EXPECT_EQ(r.exit_code, 1) << program << ": " << r.output;
-    EXPECT_NE(r.output.find("/nonexistent-root"), std::string::npos) << program << ": " << r.output;
-  }
-}
-
 // --log-file is one option with one meaning in every tool and service: what the program reports
 // on stderr also goes to the file (tools copy their stderr; services log through spdlog). Each
-// case is a runtime failure before any DDS traffic; its message must be in the file.
+// case fails before any DDS traffic (a missing recording: 1; a missing file or root: bad input,
+// 2); its message must be in the file.
 TEST(CliConventionLogFile, EveryToolAndServiceWritesItsMessagesToTheLogFile) {
   const std::string robot = "/nonexistent/robot.yaml";
   const std::vector<std::vector<std::string>> cases = {
@@ -183,7 +139,7 @@ TEST(CliConventionLogFile, EveryToolAndServiceWritesItsMessagesToTheLogFile) {
     std::vector<std::string> args(command.begin() + 1, command.end());
     args.insert(args.end(), {"--log-file", log_file});
     const auto r = run_program(program, "log_file", args);
-    EXPECT_EQ(r.exit_code, 1) << program << ": " << r.output;
+    EXPECT_EQ(r.exit_code, program == "mrac-report" ? 1 : 2) << program << ": " << r.output;
     const std::string wanted = *std::find_if(command.begin(), command.end(), [](const auto& a) {
       return a.starts_with("/nonexistent");
     });

@@ -162,7 +162,7 @@ TEST(WarmStart, BadFilesAreRefusedByNameUnlessAColdFallbackWasAsked) {
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     report_ms("warm_start_bad_" + c.name, "refused_after", ms);
-    EXPECT_EQ(r.exit_code, 1) << c.name << ": " << r.output;
+    EXPECT_EQ(r.exit_code, 2) << c.name << ": " << r.output;  // bad input
     EXPECT_NE(r.output.find(c.message), std::string::npos) << c.name << ": " << r.output;
     EXPECT_LT(ms, 5000.0) << c.name << ": validation must come before the bus";
   }

@@ -57,7 +57,7 @@ class BusBudget : public ::testing::Test {
 
 TEST_F(BusBudget, DefaultMappingAt1kHzOn1MbitIsRefused) {
   const auto result = run_gateway(robot_yaml(dir_, "default", "1000000"), "1000");
-  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_EQ(result.exit_code, 2);  // bad input: the robot file's bus at --rate
   EXPECT_NE(result.output.find("bus load of the default mapping at 1000"), std::string::npos)
       << result.output;
   EXPECT_NE(result.output.find(" is 143."), std::string::npos) << result.output;
@@ -89,7 +89,7 @@ TEST_F(BusBudget, PackedMappingAt500HzIsWithinBudget) {
 
 TEST_F(BusBudget, PackedMappingAt1kHzOn500kbitIsRefused) {
   const auto result = run_gateway(robot_yaml(dir_, "packed", "500000"), "1000");
-  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_EQ(result.exit_code, 2);  // bad input: the robot file's bus at --rate
   EXPECT_NE(result.output.find("does not fit"), std::string::npos) << result.output;
 }
 

@@ -14,7 +14,7 @@ foreach(pair IN LISTS tool_tests)
   list(GET pair 0 name)
   list(GET pair 1 tool)
   mrac_add_test(tools_${name}_test SOURCES ${name}_test.cpp
-    DEPS mrac_test_support mrac_service_dds LABELS integration TIMEOUT 120)
+    DEPS mrac_test_support mrac_service_dds LABELS integration tools TIMEOUT 120)
   add_dependencies(tools_${name}_test ${tool} tools_standin tools_topic_pub)
 endforeach()
 add_dependencies(tools_move_test mrac_recorder mrac_planner)
