@@ -268,10 +268,7 @@ service::Outcome run(service::Main& main) {
     return *code;
   }
   options.spec.sequential = !options.simultaneous;
-  auto paths = service::resolve_paths(common);
-  if (!paths) {
-    return service::bad_input(paths.error());
-  }
+  const service::ResolvedPaths* paths = &main.paths();  // checked by start()
   if (!options.out.empty()) {
     // The base of --out is checked before anything moves, not after the excitation.
     auto base = config::load_control_config_file(

@@ -105,10 +105,7 @@ service::Outcome run(service::Main& main) {
   for (const int joint : standby_joints) {
     config.standby[static_cast<std::size_t>(joint - 1)] = true;
   }
-  auto paths = service::resolve_paths(main.common);
-  if (!paths) {
-    return service::bad_input(paths.error());
-  }
+  const service::ResolvedPaths* paths = &main.paths();  // checked by start()
   const std::string robot_path = service::resolve(paths->root, robot).string();
   auto root = config::ConfigNode::load_file(robot_path);
   if (!root) {

@@ -72,10 +72,7 @@ mrac::service::Outcome run(mrac::service::Main& main) {
   if (const auto code = main.start(process)) {
     return *code;
   }
-  auto paths = service::resolve_paths(main.common);
-  if (!paths) {
-    return service::bad_input(paths.error());
-  }
+  const service::ResolvedPaths* paths = &main.paths();  // checked by start()
   auto arm = config::load_arm_model_file(service::resolve(paths->root, robot).string());
   if (!arm) {
     return service::bad_input(arm.error());

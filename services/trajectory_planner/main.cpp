@@ -137,10 +137,7 @@ service::Outcome run(service::Main& main) {
   }
   // A missing root, a refused robot file, limits or a trajectory the robot cannot follow: bad
   // input (exit 2), as in every service.
-  auto paths = service::resolve_paths(main.common);
-  if (!paths) {
-    return service::bad_input(paths.error());
-  }
+  const service::ResolvedPaths* paths = &main.paths();  // checked by start()
   auto arm = config::load_arm_model_file(service::resolve(paths->root, robot).string());
   if (!arm) {
     return service::bad_input("--robot: " + arm.error().message);

@@ -78,6 +78,7 @@ std::optional<int> Main::start(const std::string& process) {
     return report_exit(
         spec_, {kExitBadInput, "--dds-profile " + paths->dds_profile.string() + ": no such file"});
   }
+  paths_ = std::move(*paths);
   return std::nullopt;
 }
 

@@ -97,12 +97,15 @@ class Main {
   /// and the DDS profile: 2 (reported) when --root has no deploy/ or --dds-profile is no file.
   /// The exit code when main must return now, or nullopt.
   std::optional<int> start(const std::string& process = "");
+  /// The root and the DDS profile that start() checked (with the common options only).
+  const ResolvedPaths& paths() const { return *paths_; }
 
  private:
   MainSpec spec_;
   int argc_;
   char** argv_;
   bool parsed_ = false;
+  std::optional<ResolvedPaths> paths_;
 };
 
 /// Reports `exit` as `spec.report` says and returns its code.
