@@ -394,7 +394,7 @@ TEST(ArmSimCli, BadArgumentsExitTwoWithTheReason) {
   EXPECT_EQ(unknown.exit_code, 2) << unknown.output;
 }
 
-TEST(ArmSimCli, BadRobotFileExitsOneNamingTheFileAndKey) {
+TEST(ArmSimCli, BadRobotFileExitsTwoNamingTheFileAndKey) {
   const std::string dir = scratch_dir("arm_sim_bad_robot");
   const std::string robot = dir + "/robot.yaml";
   std::string yaml = read_file(kRobot);
