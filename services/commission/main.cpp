@@ -124,21 +124,21 @@ int write_outputs(const Options& options, const fs::path& root,
   if (!options.json.empty()) {
     if (auto ok = write_file(options.json, commission::commission_json(models)); !ok) {
       std::fprintf(stderr, "mrac-commission: %s\n", ok.error().message.c_str());
-      return 1;
+      return service::kExitFailure;
     }
   }
   if (!options.out.empty()) {
     auto text = control_yaml(service::resolve(root, options.control), models, note);
     if (!text) {
       std::fprintf(stderr, "mrac-commission: %s\n", text.error().message.c_str());
-      return 1;
+      return service::kExitFailure;
     }
     if (auto ok = write_file(options.out, *text); !ok) {
       std::fprintf(stderr, "mrac-commission: %s\n", ok.error().message.c_str());
-      return 1;
+      return service::kExitFailure;
     }
   }
-  return 0;
+  return service::kExitOk;
 }
 
 /// The check that only a simulation allows: the identified K and a against the simulator's
@@ -169,7 +169,7 @@ int run_in_process(const Options& options, const fs::path& root) {
   auto models = experiment::commission_in_process(*arm, options.spec);
   if (!models) {
     std::fprintf(stderr, "mrac-commission: %s\n", models.error().message.c_str());
-    return 1;
+    return service::kExitFailure;
   }
   const int code = write_outputs(options, root, *models, "in process on " + options.robot);
   print_truth_check(*arm, *models);
@@ -198,7 +198,7 @@ int run_live(const Options& options, const service::CommonOptions& common, const
     auto participant = service::make_participant(common, service::joint_process_name(id));
     if (!participant) {
       spdlog::error("{}", participant.error().message);
-      return 1;
+      return service::kExitFailure;
     }
     joints.push_back({id, participant->get()});
     commissioners.push_back(std::move(*commissioner));
@@ -209,7 +209,7 @@ int run_live(const Options& options, const service::CommonOptions& common, const
                                   options.start_timeout_s);
   if (auto ok = node.configure(); !ok) {
     spdlog::error("{}", ok.error().message);
-    return 1;
+    return service::kExitFailure;
   }
   spdlog::info("commissioning joints {} at {} Hz: +-{} V, +-{} deg, {} deg/s, {} s per joint",
                options.joints, options.rate_hz, spec.bounds.voltage_limit_v,
@@ -218,7 +218,7 @@ int run_live(const Options& options, const service::CommonOptions& common, const
   if (result.outcome != commission::LiveOutcome::kDone) {
     spdlog::error("commissioning {}: {}; every commanded joint was left at 0 V",
                   commission::to_string(result.outcome), result.message);
-    return 1;
+    return service::kExitFailure;
   }
   if (result.skipped_cycles > 0) {
     spdlog::warn("{} of {} cycles were missed while exciting; the fit assumes none",
@@ -229,7 +229,7 @@ int run_live(const Options& options, const service::CommonOptions& common, const
     auto model = commissioner.estimate();
     if (!model) {
       spdlog::error("{}", model.error().message);
-      return 1;
+      return service::kExitFailure;
     }
     models.push_back(*model);
   }

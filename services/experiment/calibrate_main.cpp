@@ -308,7 +308,7 @@ service::Outcome run_calibrate(service::Main& main) {
   int total = 0;
   print_table(measure(arm, laws, false), met, total);
   std::printf("%d of %d targets within their band\n", met, total);
-  return 0;
+  return service::kExitOk;
 }
 
 }  // namespace

@@ -293,7 +293,7 @@ int run_experiment(const Options& options) {
     auto commissioned = commission_step(in.arm, in.laws, scenario->control_period_s, stdout);
     if (!commissioned) {
       std::fprintf(stderr, "mrac-experiment: %s\n", commissioned.error().message.c_str());
-      return 1;
+      return service::kExitFailure;
     }
     in.laws = *commissioned;
   }
@@ -316,7 +316,7 @@ int run_experiment(const Options& options) {
       auto tuned = zn_laws(*arm, *laws, *scenario, context);
       if (!tuned) {
         std::fprintf(stderr, "mrac-experiment: %s\n", tuned.error().message.c_str());
-        return 1;
+        return service::kExitFailure;
       }
       zn = *tuned;
       break;
@@ -340,7 +340,7 @@ int run_experiment(const Options& options) {
       if (!summary) {
         std::fprintf(stderr, "mrac-experiment: %s %s: %s\n", law.name.c_str(), speed.name,
                      summary.error().message.c_str());
-        return 1;
+        return service::kExitFailure;
       }
       runs.push_back({.law = law.name,
                       .speed = speed.name,
@@ -363,7 +363,7 @@ int run_experiment(const Options& options) {
         if (!summary) {
           std::fprintf(stderr, "mrac-experiment: mrac_dr %s %s: %s\n",
                        variant_label(variant).c_str(), speed.name, summary.error().message.c_str());
-          return 1;
+          return service::kExitFailure;
         }
         extra_runs.push_back({.law = "mrac_dr",
                               .speed = speed.name,
@@ -389,12 +389,12 @@ int run_experiment(const Options& options) {
   json.close();
   if (!json) {
     std::fprintf(stderr, "mrac-experiment: cannot write %s\n", json_path.string().c_str());
-    return 1;
+    return service::kExitFailure;
   }
   if (!options.no_figures) {
     plot_bars(*root, json_path, out_dir / (scenario->name + "_rms_bars.png"));
   }
-  return 0;
+  return service::kExitOk;
 }
 
 service::Outcome run(service::Main& main) {

@@ -82,7 +82,7 @@ mrac::service::Outcome run(mrac::service::Main& main) {
     if (!project) {
       std::fprintf(stderr, "mrac-report: warning: no figures: %s\n",
                    project.error().message.c_str());
-      return 0;
+      return service::kExitOk;
     }
     const std::string command = "/usr/bin/python3 '" + (*project / "tools/plot_runs.py").string() +
                                 "' --title 'distributed " + law + " " + speed + "' --out '" +

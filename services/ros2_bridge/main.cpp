@@ -121,7 +121,7 @@ mrac::service::Outcome run(mrac::service::Main& main) {
   std::lock_guard lock(mutex);
   spdlog::info("stopped: {} messages published, {} JointState samples ignored", published,
                bridge.ignored());
-  return 0;
+  return mrac::service::kExitOk;
 }
 
 }  // namespace
