@@ -250,11 +250,11 @@ void JointNode::answer_parked() noexcept {
 
   double voltage_v = 0.0;
   if (active_) {
-    const control::JointMeasurement meas{deg_from_rad(st.position_rad),
-                                         deg_from_rad(st.velocity_rad_s)};
-    const control::JointSetpoint target{deg_from_rad(last_setpoint_.position_rad),
-                                        deg_from_rad(last_setpoint_.velocity_rad_s),
-                                        deg_from_rad(last_setpoint_.acceleration_rad_s2)};
+    const control::MeasurementDeg meas{deg_from_rad(st.position_rad),
+                                       deg_from_rad(st.velocity_rad_s)};
+    const control::SetpointDeg target{deg_from_rad(last_setpoint_.position_rad),
+                                      deg_from_rad(last_setpoint_.velocity_rad_s),
+                                      deg_from_rad(last_setpoint_.acceleration_rad_s2)};
     if (active_cycles_ > 0 && active_cycles_ <= shadow_cycles_) {
       // The last cycle was silent: the drive applied another controller's command, which
       // JointState k reports (the gateway sends command k−1 before SYNC k, and the drive

@@ -57,7 +57,7 @@ Result<JointLaw> JointLaw::create(LawId id, const LawParams& params, double peri
   return law;
 }
 
-LawOutput JointLaw::step(const JointMeasurement& measurement, const JointSetpoint& setpoint,
+LawOutput JointLaw::step(const MeasurementDeg& measurement, const SetpointDeg& setpoint,
                          double dt_s) noexcept {
   return std::visit([&](auto& law) { return law.step(measurement, setpoint, dt_s); }, law_);
 }

@@ -63,7 +63,7 @@ Result<Mrac> Mrac::create(const MracParams& params, double period_s) {
   return Mrac(params, *reference, *adaptation);
 }
 
-LawOutput Mrac::step(const JointMeasurement& measurement, const JointSetpoint& setpoint,
+LawOutput Mrac::step(const MeasurementDeg& measurement, const SetpointDeg& setpoint,
                      double dt_s) noexcept {
   const ReferenceModelParams& model = params_.reference_model;
   const double r =

@@ -125,7 +125,7 @@ Result<MracDr> MracDr::create(const MracDrParams& params, double period_s) {
   return MracDr(params, *reference, *adaptation, *observer, *dead_zone, *backoff, smoothing);
 }
 
-LawOutput MracDr::step(const JointMeasurement& measurement, const JointSetpoint& setpoint,
+LawOutput MracDr::step(const MeasurementDeg& measurement, const SetpointDeg& setpoint,
                        double dt_s) noexcept {
   const ReferenceModelParams& model = params_.mrac.reference_model;
   const double r =

@@ -43,7 +43,7 @@ Result<Pid> Pid::create(const PidParams& params, double period_s) {
   return pid;
 }
 
-LawOutput Pid::step(const JointMeasurement& measurement, const JointSetpoint& setpoint,
+LawOutput Pid::step(const MeasurementDeg& measurement, const SetpointDeg& setpoint,
                     double dt_s) noexcept {
   const double error_deg = setpoint.position_deg - measurement.position_deg;
   const double error_rate_deg_s = setpoint.velocity_deg_s - measurement.velocity_deg_s;

@@ -14,7 +14,7 @@ Result<void> validate(const ReferenceModelParams& params) {
   return detail::check_positive("damping_ratio", params.damping_ratio);
 }
 
-double inverse_reference_input(const JointSetpoint& setpoint, double natural_frequency_rad_s,
+double inverse_reference_input(const SetpointDeg& setpoint, double natural_frequency_rad_s,
                                double damping_ratio) noexcept {
   const double wn2 = natural_frequency_rad_s * natural_frequency_rad_s;
   return (setpoint.acceleration_deg_s2 +

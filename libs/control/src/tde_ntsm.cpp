@@ -52,7 +52,7 @@ Result<TdeNtsm> TdeNtsm::create(const TdeNtsmParams& params, double period_s) {
   return law;
 }
 
-LawOutput TdeNtsm::step(const JointMeasurement& measurement, const JointSetpoint& setpoint,
+LawOutput TdeNtsm::step(const MeasurementDeg& measurement, const SetpointDeg& setpoint,
                         double dt_s) noexcept {
   const TdeNtsmParams& p = params_;
   const double error_deg = setpoint.position_deg - measurement.position_deg;

@@ -8,8 +8,8 @@
 
 namespace mrac::experiment {
 
-control::JointSetpoint cycle_setpoint(const SineTrajectory& trajectory, std::int64_t cycle,
-                                      double period_s) noexcept {
+control::SetpointDeg cycle_setpoint(const SineTrajectory& trajectory, std::int64_t cycle,
+                                    double period_s) noexcept {
   if (cycle <= 0) {
     return {};  // the planner still holds q(0) = 0 at rest
   }
@@ -23,8 +23,8 @@ control::JointSetpoint cycle_setpoint(const SineTrajectory& trajectory, std::int
           .acceleration_deg_s2 = -a * omega_rad_s * omega_rad_s * std::sin(angle_rad)};
 }
 
-control::JointMeasurement quantised_measurement(std::int32_t counts, std::int32_t previous_counts,
-                                                double resolution_deg, double period_s) noexcept {
+control::MeasurementDeg quantised_measurement(std::int32_t counts, std::int32_t previous_counts,
+                                              double resolution_deg, double period_s) noexcept {
   const auto delta = static_cast<std::int64_t>(counts) - previous_counts;
   return {.position_deg = static_cast<double>(counts) * resolution_deg,
           .velocity_deg_s = static_cast<double>(delta) * resolution_deg / period_s};
@@ -90,11 +90,11 @@ Result<RunResult> run(const sim::ArmModel& arm_model, const JointLawParams& laws
   for (std::int64_t n = 0; n <= last_cycle; ++n) {
     CycleRecord& record = result.cycles.emplace_back();
     record.t_s = static_cast<double>(n) * period_s;
-    const control::JointSetpoint setpoint = cycle_setpoint(spec.trajectory, n, period_s);
+    const control::SetpointDeg setpoint = cycle_setpoint(spec.trajectory, n, period_s);
     for (int j = 0; j < kJointCount; ++j) {
       const auto i = static_cast<std::size_t>(j);
       const std::int32_t counts = arm.encoder_counts(j);
-      const control::JointMeasurement measurement = quantised_measurement(
+      const control::MeasurementDeg measurement = quantised_measurement(
           counts, previous_counts[i], arm_model.joints[i].encoder_resolution_deg, period_s);
       previous_counts[i] = counts;
       const double u_v =

@@ -28,8 +28,8 @@ double run_rms_deg(JointLaw& law, int cycles) {
   const testing::SineSum trajectory{{{30.0, 0.2}}};
   double sum = 0.0;
   for (int k = 0; k < cycles; ++k) {
-    const JointMeasurement x = plant.measure();
-    const JointSetpoint target = trajectory.at(k * kPeriod_s);
+    const MeasurementDeg x = plant.measure();
+    const SetpointDeg target = trajectory.at(k * kPeriod_s);
     const double e = target.position_deg - x.position_deg;
     sum += e * e;
     plant.advance(law.step(x, target, kPeriod_s).voltage_v, 300.0);

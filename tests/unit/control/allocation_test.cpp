@@ -107,7 +107,7 @@ TEST(Allocation, StepResetDiagnosticsStateRestoreAndAppliedVoltageAllocateNothin
     ASSERT_TRUE(law.has_value()) << law.error().message;
     testing::LtiPlant plant(5015.0, 30.6, 0.01, 0.0035);
     const testing::SineSum trajectory{{{30.0, 0.1}}};
-    std::vector<JointSetpoint> setpoints;
+    std::vector<SetpointDeg> setpoints;
     for (int k = 0; k < 1000; ++k) {
       setpoints.push_back(trajectory.at(k * 0.01));
     }

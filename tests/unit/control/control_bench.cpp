@@ -20,10 +20,10 @@ void law_step(benchmark::State& state, LawId id) {
   }
   // A precomputed closed-loop-like input sequence keeps the plant out of the timing.
   const testing::SineSum trajectory{{{30.0, 0.1}}};
-  std::vector<JointSetpoint> setpoints;
-  std::vector<JointMeasurement> measurements;
+  std::vector<SetpointDeg> setpoints;
+  std::vector<MeasurementDeg> measurements;
   for (int k = 0; k < 1024; ++k) {
-    const JointSetpoint s = trajectory.at(k * 0.01);
+    const SetpointDeg s = trajectory.at(k * 0.01);
     setpoints.push_back(s);
     measurements.push_back({s.position_deg - 0.05 * std::sin(0.3 * k), s.velocity_deg_s});
   }

@@ -39,8 +39,8 @@ void expect_same_as_concrete(LawId id, const Params& params) {
   testing::LtiPlant plant(5015.0, 30.6, 0.01, 0.0035);
   const testing::SineSum trajectory{{{30.0, 0.1}}};
   for (int k = 0; k < 200; ++k) {
-    const JointMeasurement x = plant.measure();
-    const JointSetpoint setpoint = trajectory.at(k * 0.01);
+    const MeasurementDeg x = plant.measure();
+    const SetpointDeg setpoint = trajectory.at(k * 0.01);
     const LawOutput out = law->step(x, setpoint, 0.01);
     ASSERT_DOUBLE_EQ(out.voltage_v, concrete->step(x, setpoint, 0.01).voltage_v);
     plant.advance(out.voltage_v, 300.0);

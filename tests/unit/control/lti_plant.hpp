@@ -42,7 +42,7 @@ class LtiPlant {
   }
 
   /// Position in whole counts when quantised; velocity as chosen in the constructor.
-  JointMeasurement measure() const {
+  MeasurementDeg measure() const {
     const double position_deg = measured_position_deg();
     const bool exact = steps_ == 0 || velocity_ == VelocitySignal::kExact;
     const double velocity_deg_s =
@@ -85,8 +85,8 @@ struct SineSum {
   };
   std::vector<Component> components;
 
-  JointSetpoint at(double t_s) const {
-    JointSetpoint setpoint{};
+  SetpointDeg at(double t_s) const {
+    SetpointDeg setpoint{};
     for (const Component& component : components) {
       const double w = 2.0 * std::numbers::pi * component.frequency_hz;
       const double a = component.amplitude_deg;

@@ -105,7 +105,7 @@ TrackingResult track(Law law, double gain_factor, double damping_factor, Disturb
   double max_abs_u = 0.0;
   for (int k = 0; k < 4000; ++k) {
     const double t = k * kPeriod;
-    const JointSetpoint setpoint = trajectory.at(t);
+    const SetpointDeg setpoint = trajectory.at(t);
     if (t > 2.0) {
       const double error = setpoint.position_deg - plant.position_deg();
       sum_squares += error * error;
@@ -182,8 +182,8 @@ TEST(MracDr, ResetEmptiesObserverAndRestoresGains) {
 
   EXPECT_DOUBLE_EQ(law->gains().k1_v_per_deg, fresh->gains().k1_v_per_deg);
   for (int k = 0; k < 3; ++k) {
-    const JointMeasurement x{1.0 + k, 2.0};
-    const JointSetpoint setpoint{2.0, 1.0, 0.0};
+    const MeasurementDeg x{1.0 + k, 2.0};
+    const SetpointDeg setpoint{2.0, 1.0, 0.0};
     EXPECT_DOUBLE_EQ(law->step(x, setpoint, kPeriod).voltage_v,
                      fresh->step(x, setpoint, kPeriod).voltage_v);
   }
@@ -203,8 +203,8 @@ double takeover_step_v(bool use_applied) {
   const auto run = [&](int from, int to, double disturbance_deg_s2, bool shadow) {
     double du_v = 0.0;
     for (int k = from; k < to; ++k) {
-      const JointMeasurement x = plant.measure();
-      const JointSetpoint setpoint = trajectory.at(k * kPeriod);
+      const MeasurementDeg x = plant.measure();
+      const SetpointDeg setpoint = trajectory.at(k * kPeriod);
       const LawOutput applied = active->step(x, setpoint, kPeriod);
       if (shadow) {
         du_v = std::abs(silent->step(x, setpoint, kPeriod).voltage_v - applied.voltage_v);

@@ -87,8 +87,8 @@ TEST(Mrac, StartsFromConfiguredInitialGains) {
 
 TEST(Mrac, FirstStepIsEquation9WithInitialGains) {
   Mrac law = make(params(), 0.01);
-  const JointMeasurement x{2.0, 3.0};
-  const JointSetpoint setpoint{5.0, 1.0, 0.5};
+  const MeasurementDeg x{2.0, 3.0};
+  const SetpointDeg setpoint{5.0, 1.0, 0.5};
 
   const LawOutput out = law.step(x, setpoint, 0.01);
 
@@ -107,8 +107,8 @@ TEST(Mrac, AdaptationIsForwardEulerOfEquation12) {
   law.step({0.0, 0.0}, {}, dt);  // reference model starts at rest at 0
   const AdaptiveGains before = law.gains();
 
-  const JointMeasurement x{1.0, 4.0};
-  const JointSetpoint setpoint{0.0, 0.0, 0.0};
+  const MeasurementDeg x{1.0, 4.0};
+  const SetpointDeg setpoint{0.0, 0.0, 0.0};
   law.step(x, setpoint, dt);
 
   // xm stays at 0 with r = 0, so e = x and s = p12·1 + p22·4.
@@ -286,8 +286,8 @@ TEST(Mrac, ResetReturnsToInitialGainsAndRestartsReferenceModel) {
 
   EXPECT_DOUBLE_EQ(law.gains().k1_v_per_deg, fresh.gains().k1_v_per_deg);
   EXPECT_DOUBLE_EQ(law.gains().phi_v_per_deg, fresh.gains().phi_v_per_deg);
-  const JointMeasurement x{3.0, -2.0};
-  const JointSetpoint setpoint{4.0, 1.0, 0.0};
+  const MeasurementDeg x{3.0, -2.0};
+  const SetpointDeg setpoint{4.0, 1.0, 0.0};
   EXPECT_DOUBLE_EQ(law.step(x, setpoint, dt).voltage_v, fresh.step(x, setpoint, dt).voltage_v);
 }
 

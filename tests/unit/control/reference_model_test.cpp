@@ -71,7 +71,7 @@ TEST(ReferenceModel, DiscreteMatricesMatchHandComputedExponential) {
 }
 
 TEST(ReferenceModel, InverseModelInputFollowsEquation16) {
-  const JointSetpoint setpoint{
+  const SetpointDeg setpoint{
       .position_deg = 10.0, .velocity_deg_s = 5.0, .acceleration_deg_s2 = -20.0};
 
   const double r = inverse_reference_input(setpoint, kOmega, kDamping);
@@ -89,12 +89,12 @@ TEST(ReferenceModel, InverseModelReproducesTrajectory) {
   double worst_foh = 0.0;
   for (InputHold hold : {InputHold::kZeroOrder, InputHold::kFirstOrder}) {
     ReferenceModel model = make(hold);
-    const JointSetpoint start = trajectory.at(0.0);
+    const SetpointDeg start = trajectory.at(0.0);
     model.reset({start.position_deg, start.velocity_deg_s},
                 inverse_reference_input(start, kOmega, kDamping));
     double worst = 0.0;
     for (int k = 1; k <= 2000; ++k) {
-      const JointSetpoint setpoint = trajectory.at(k * kPeriod);
+      const SetpointDeg setpoint = trajectory.at(k * kPeriod);
       const double theta = model.step(inverse_reference_input(setpoint, kOmega, kDamping))(0);
       worst = std::max(worst, std::abs(theta - setpoint.position_deg));
     }

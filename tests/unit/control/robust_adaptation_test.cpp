@@ -269,9 +269,9 @@ TEST(MracDrRobust, DeadZoneStopsTheNoiseDrivenDrift) {
     double previous_deg = 0.0;
     for (int k = 0; k < 6000; ++k) {
       const double position_deg = plant.measure().position_deg + noise(rng);
-      const JointMeasurement measured{position_deg, (position_deg - previous_deg) / kPeriod};
+      const MeasurementDeg measured{position_deg, (position_deg - previous_deg) / kPeriod};
       previous_deg = position_deg;
-      plant.advance(law->step(measured, JointSetpoint{}, kPeriod).voltage_v);
+      plant.advance(law->step(measured, SetpointDeg{}, kPeriod).voltage_v);
     }
     const AdaptiveGains start = initial_gains(p.mrac);
     return std::abs(law->gains().k2_v_s_per_deg - start.k2_v_s_per_deg);

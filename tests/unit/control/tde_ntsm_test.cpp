@@ -72,7 +72,7 @@ TEST(TdeNtsm, TracksOnAnLtiJointWithTable1Gains) {
   double worst_late_error = 0.0;
 
   for (int k = 0; k < 2000; ++k) {
-    const JointSetpoint setpoint = trajectory.at(k * 0.01);
+    const SetpointDeg setpoint = trajectory.at(k * 0.01);
     if (k > 500) {
       worst_late_error =
           std::max(worst_late_error, std::abs(setpoint.position_deg - plant.position_deg()));

@@ -47,7 +47,7 @@ RunSpec pd_spec(double duration_s) {
 }
 
 TEST(CycleSetpoint, HoldsAtCycleZero) {
-  const control::JointSetpoint s = cycle_setpoint({30.0, 20.0}, 0, 0.01);
+  const control::SetpointDeg s = cycle_setpoint({30.0, 20.0}, 0, 0.01);
 
   EXPECT_EQ(s.position_deg, 0.0);
   EXPECT_EQ(s.velocity_deg_s, 0.0);  // the sinusoid's would be 30·2π/20 = 9.42 deg/s
@@ -56,9 +56,9 @@ TEST(CycleSetpoint, HoldsAtCycleZero) {
 
 TEST(CycleSetpoint, FollowsTheSinusoidFromCycleOne) {
   // q = 30 sin(2π·0.01/20), q' = 30·(π/10) cos(...), q'' = −30·(π/10)² sin(...).
-  const control::JointSetpoint first = cycle_setpoint({30.0, 20.0}, 1, 0.01);
+  const control::SetpointDeg first = cycle_setpoint({30.0, 20.0}, 1, 0.01);
   // A quarter period of the fast trajectory: t = 2.5 s, T = 10 s.
-  const control::JointSetpoint quarter = cycle_setpoint({30.0, 10.0}, 250, 0.01);
+  const control::SetpointDeg quarter = cycle_setpoint({30.0, 10.0}, 250, 0.01);
 
   EXPECT_NEAR(first.position_deg, 0.09424762457638691, 1e-12);
   EXPECT_NEAR(first.velocity_deg_s, 9.424731451392612, 1e-12);
@@ -69,9 +69,9 @@ TEST(CycleSetpoint, FollowsTheSinusoidFromCycleOne) {
 }
 
 TEST(QuantisedMeasurement, IsCountsTimesResolutionAndDeltaCountsOverPeriod) {
-  const control::JointMeasurement m = quantised_measurement(1000, 997, 0.0035, 0.01);
-  const control::JointMeasurement back = quantised_measurement(-5, 2, 0.03, 0.001);
-  const control::JointMeasurement still = quantised_measurement(42, 42, 0.0055, 0.01);
+  const control::MeasurementDeg m = quantised_measurement(1000, 997, 0.0035, 0.01);
+  const control::MeasurementDeg back = quantised_measurement(-5, 2, 0.03, 0.001);
+  const control::MeasurementDeg still = quantised_measurement(42, 42, 0.0055, 0.01);
 
   EXPECT_NEAR(m.position_deg, 3.5, 1e-12);
   EXPECT_NEAR(m.velocity_deg_s, 1.05, 1e-12);  // 3 counts · 0.0035° / 10 ms
@@ -119,7 +119,7 @@ TEST(Run, LawsSeeWholeCountsDeltaCountVelocityAndCommandWholeMillivolts) {
   const auto& cycles = result->cycles;
   int moving_cycles = 0;
   for (std::size_t n = 1; n < cycles.size(); ++n) {
-    const control::JointSetpoint s =
+    const control::SetpointDeg s =
         cycle_setpoint({30.0, 20.0}, static_cast<std::int64_t>(n), period_s);
     for (std::size_t j = 0; j < kJointCount; ++j) {
       const double resolution_deg = arm.joints[j].encoder_resolution_deg;

@@ -31,7 +31,7 @@ class JointLaw {
   static Result<JointLaw> create(LawId id, const LawParams& params, double period_s);
 
   /// Real-time: no allocation, locks or I/O.
-  LawOutput step(const JointMeasurement& measurement, const JointSetpoint& setpoint,
+  LawOutput step(const MeasurementDeg& measurement, const SetpointDeg& setpoint,
                  double dt_s) noexcept;
   /// While this law's output is not applied (a silent controller: shadowing before a
   /// takeover), the voltage the drive applied over the last period, for the laws that estimate

@@ -30,7 +30,7 @@ class Mrac {
 
   /// One control cycle; `dt_s` (the period) scales the adaptation.
   /// Real-time: no allocation, locks or I/O.
-  LawOutput step(const JointMeasurement& measurement, const JointSetpoint& setpoint,
+  LawOutput step(const MeasurementDeg& measurement, const SetpointDeg& setpoint,
                  double dt_s) noexcept;
   /// Back to the initial gains; the reference model restarts on the next step.
   void reset() noexcept;

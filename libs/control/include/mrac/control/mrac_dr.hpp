@@ -69,7 +69,7 @@ class MracDr {
   static Result<MracDr> create(const MracDrParams& params, double period_s);
 
   /// Real-time: no allocation, locks or I/O.
-  LawOutput step(const JointMeasurement& measurement, const JointSetpoint& setpoint,
+  LawOutput step(const MeasurementDeg& measurement, const SetpointDeg& setpoint,
                  double dt_s) noexcept;
   /// While this law's output is not the one applied (a silent controller): the voltage the
   /// drive applied over the last period, which the observer then uses in place of this law's

@@ -34,7 +34,7 @@ class Pid {
   static Result<Pid> create(const PidParams& params, double period_s);
 
   /// Real-time: no allocation, locks or I/O.
-  LawOutput step(const JointMeasurement& measurement, const JointSetpoint& setpoint,
+  LawOutput step(const MeasurementDeg& measurement, const SetpointDeg& setpoint,
                  double dt_s) noexcept;
   /// Real-time: no allocation, locks or I/O.
   void reset() noexcept;

@@ -23,7 +23,7 @@ Result<void> validate(const ReferenceModelParams& params);
 
 /// eq. (16): r = (θ̈d + 2ξωn·θ̇d + ωn²·θd)/ωn² [deg]; the model's response to r is then θd.
 /// Real-time: no allocation, locks or I/O.
-double inverse_reference_input(const JointSetpoint& setpoint, double natural_frequency_rad_s,
+double inverse_reference_input(const SetpointDeg& setpoint, double natural_frequency_rad_s,
                                double damping_ratio) noexcept;
 
 /// ẋm = Am·xm + bm·r with xm = [θm, θ̇m] (deg, deg/s), Am = [0 1; −ωn² −2ξωn], bm = [0; ωn²],

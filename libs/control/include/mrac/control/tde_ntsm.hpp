@@ -30,7 +30,7 @@ class TdeNtsm {
   static Result<TdeNtsm> create(const TdeNtsmParams& params, double period_s);
 
   /// Real-time: no allocation, locks or I/O.
-  LawOutput step(const JointMeasurement& measurement, const JointSetpoint& setpoint,
+  LawOutput step(const MeasurementDeg& measurement, const SetpointDeg& setpoint,
                  double dt_s) noexcept;
   /// Real-time: no allocation, locks or I/O.
   void reset() noexcept;

@@ -12,13 +12,13 @@ namespace mrac::control {
 inline constexpr double kDefaultVoltageLimit_v = wire::kMaxVoltage_v;
 
 /// What the joint's encoder gives: position and velocity (Δcounts/period on the real arm).
-struct JointMeasurement {
+struct MeasurementDeg {
   double position_deg = 0.0;
   double velocity_deg_s = 0.0;
 };
 
 /// The desired motion θd, θ̇d, θ̈d from the trajectory planner.
-struct JointSetpoint {
+struct SetpointDeg {
   double position_deg = 0.0;
   double velocity_deg_s = 0.0;
   double acceleration_deg_s2 = 0.0;

@@ -26,13 +26,13 @@ struct SineTrajectory {
 
 /// The setpoint of cycle `cycle` at t = cycle·period_s: the planner's hold (q(0) at rest) at
 /// cycle 0, the sinusoid with its exact velocity and acceleration from cycle 1 on.
-control::JointSetpoint cycle_setpoint(const SineTrajectory& trajectory, std::int64_t cycle,
-                                      double period_s) noexcept;
+control::SetpointDeg cycle_setpoint(const SineTrajectory& trajectory, std::int64_t cycle,
+                                    double period_s) noexcept;
 
 /// What a law sees: position counts·resolution [deg] and velocity Δcounts·resolution/period
 /// [deg/s], the drive's velocity actual.
-control::JointMeasurement quantised_measurement(std::int32_t counts, std::int32_t previous_counts,
-                                                double resolution_deg, double period_s) noexcept;
+control::MeasurementDeg quantised_measurement(std::int32_t counts, std::int32_t previous_counts,
+                                              double resolution_deg, double period_s) noexcept;
 
 /// A command rounded to whole millivolts, as the wire carries it [V].
 double round_to_millivolts(double voltage_v) noexcept;
