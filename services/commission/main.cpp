@@ -28,7 +28,7 @@
 #include "mrac/service/paths.hpp"
 #include "mrac/service/signals.hpp"
 #include "mrac/service/tool_log.hpp"
-#include "mrac/sim/nominal_joint_model.hpp"
+#include "mrac/sim/linearised_joint_model.hpp"
 
 namespace {
 
@@ -153,7 +153,7 @@ void print_truth_check(const sim::ArmModel& arm, std::span<const ident::JointMod
     for (int k = 0; k < sim::kJointCount; ++k) {
       q(k) = rad_from_deg(arm.joints[static_cast<std::size_t>(k)].initial_position_deg);
     }
-    const sim::NominalJointModel truth = sim::nominal_joint_model(arm, j, q);
+    const sim::LinearisedJointModel truth = sim::linearised_joint_model(arm, j, q);
     std::printf("%5d  %8.1f  %+6.1f%%  %6.2f  %+6.1f%%\n", m.joint_id, truth.gain_deg_s2_per_v,
                 100.0 * (m.model.gain_deg_s2_per_v.value / truth.gain_deg_s2_per_v - 1.0),
                 truth.damping_per_s,

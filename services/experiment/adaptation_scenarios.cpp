@@ -10,7 +10,7 @@
 #include "adaptation_variants.hpp"
 #include "mrac/control/mrac_dr.hpp"
 #include "mrac/experiment/run_format.hpp"
-#include "mrac/sim/nominal_joint_model.hpp"
+#include "mrac/sim/linearised_joint_model.hpp"
 #include "parallel.hpp"
 #include "scenario.hpp"
 
@@ -205,7 +205,7 @@ std::string ideal_json(const sim::ArmModel& arm, const JointLawParams& laws, dou
   }
   std::string json = "[";
   for (int j = 0; j < kJointCount; ++j) {
-    const sim::NominalJointModel truth = sim::nominal_joint_model(loaded, j, q);
+    const sim::LinearisedJointModel truth = sim::linearised_joint_model(loaded, j, q);
     control::MracDrParams p = laws[static_cast<std::size_t>(j)].mrac_dr;
     p.mrac.nominal = {truth.gain_deg_s2_per_v, truth.damping_per_s,
                       truth.gravity_stiffness_per_s2};

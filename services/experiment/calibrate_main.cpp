@@ -22,7 +22,7 @@
 #include "mrac/service/options.hpp"
 #include "mrac/service/paths.hpp"
 #include "mrac/service/tool_log.hpp"
-#include "mrac/sim/nominal_joint_model.hpp"
+#include "mrac/sim/linearised_joint_model.hpp"
 #include "scenario.hpp"
 
 namespace {
@@ -115,7 +115,7 @@ void measure_joint(const sim::ArmModel& arm, int j, bool quick, JointReached& r)
   for (int k = 0; k < 4; ++k) {
     q0(k) = rad_from_deg(arm.joints[static_cast<std::size_t>(k)].initial_position_deg);
   }
-  r.k_deg_s2_per_v = sim::nominal_joint_model(arm, j, q0).gain_deg_s2_per_v;
+  r.k_deg_s2_per_v = sim::linearised_joint_model(arm, j, q0).gain_deg_s2_per_v;
 }
 
 std::array<JointReached, 4> measure(const sim::ArmModel& arm, const JointLawParams& laws,

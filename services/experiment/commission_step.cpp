@@ -1,7 +1,7 @@
 #include "commission_step.hpp"
 
 #include "mrac/common/units.hpp"
-#include "mrac/sim/nominal_joint_model.hpp"
+#include "mrac/sim/linearised_joint_model.hpp"
 
 namespace mrac::experiment {
 
@@ -27,7 +27,7 @@ Result<JointLawParams> commission_step(const sim::ArmModel& arm, const JointLawP
                "g_s    dead time [ms]\n");
   for (int j = 0; j < kJointCount; ++j) {
     const ident::JointModelEstimate& m = (*models)[static_cast<std::size_t>(j)].model;
-    const sim::NominalJointModel truth = sim::nominal_joint_model(arm, j, q);
+    const sim::LinearisedJointModel truth = sim::linearised_joint_model(arm, j, q);
     std::fprintf(out,
                  "  %5d  %8.1f +- %-7.1f %7.1f  %+5.0f%%  %6.2f +- %-5.2f  %6.2f %+5.0f%%  %5.1f  "
                  "%5.1f\n",

@@ -18,7 +18,9 @@
 #include <string>
 #include <vector>
 
+#include "adaptation_scenarios.hpp"
 #include "commission_step.hpp"
+#include "montecarlo.hpp"
 #include "mrac/config/arm_config.hpp"
 #include "mrac/config/control_config.hpp"
 #include "mrac/experiment/run_format.hpp"
@@ -27,9 +29,7 @@
 #include "mrac/service/options.hpp"
 #include "mrac/service/paths.hpp"
 #include "mrac/service/tool_log.hpp"
-#include "adaptation_scenarios.hpp"
-#include "montecarlo.hpp"
-#include "mrac/sim/nominal_joint_model.hpp"
+#include "mrac/sim/linearised_joint_model.hpp"
 #include "rms_table.hpp"
 #include "scenario.hpp"
 
@@ -167,7 +167,8 @@ void print_nominal_errors(const sim::ArmModel& arm, const JointLawParams& laws) 
       "  joint  K0 [deg/s^2/V]  K true   error   a0 [1/s]  a true   error   g_s0  g_s true\n");
   for (int j = 0; j < kJointCount; ++j) {
     const control::NominalJointModel& own = laws[static_cast<std::size_t>(j)].mrac_dr.mrac.nominal;
-    const sim::NominalJointModel truth = sim::nominal_joint_model(arm, j, initial_pose_rad(arm));
+    const sim::LinearisedJointModel truth =
+        sim::linearised_joint_model(arm, j, initial_pose_rad(arm));
     std::printf("  %5d  %14.1f  %7.1f  %+5.0f%%  %9.2f  %6.2f  %+5.0f%%  %5.1f  %7.1f\n", j + 1,
                 own.gain_deg_s2_per_v, truth.gain_deg_s2_per_v,
                 100.0 * (own.gain_deg_s2_per_v / truth.gain_deg_s2_per_v - 1.0), own.damping_per_s,

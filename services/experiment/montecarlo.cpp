@@ -18,7 +18,7 @@
 #include "mrac/experiment/commissioning.hpp"
 #include "mrac/experiment/zn_tuning.hpp"
 #include "mrac/sim/arm_dynamics.hpp"
-#include "mrac/sim/nominal_joint_model.hpp"
+#include "mrac/sim/linearised_joint_model.hpp"
 #include "parallel.hpp"
 #include "random_arm.hpp"
 #include "scenario.hpp"
@@ -141,9 +141,9 @@ PlantResult run_plant(const MonteCarloInput& input, int index) {
   for (double load : plant.gravity_load) {
     plant.feasible = plant.feasible && load <= 1.0;
   }
-  std::array<sim::NominalJointModel, kJointCount> truth{};
+  std::array<sim::LinearisedJointModel, kJointCount> truth{};
   for (std::size_t j = 0; j < kJointCount; ++j) {  // reported only; only --diagnose runs it
-    truth[j] = sim::nominal_joint_model(arm, static_cast<int>(j), q0);
+    truth[j] = sim::linearised_joint_model(arm, static_cast<int>(j), q0);
     plant.true_gain[j] = truth[j].gain_deg_s2_per_v;
     plant.true_damping[j] = truth[j].damping_per_s;
   }

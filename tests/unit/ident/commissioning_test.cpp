@@ -7,7 +7,7 @@
 
 #include "mrac/common/units.hpp"
 #include "mrac/config/arm_config.hpp"
-#include "mrac/sim/nominal_joint_model.hpp"
+#include "mrac/sim/linearised_joint_model.hpp"
 
 namespace mrac::experiment {
 namespace {
@@ -36,7 +36,8 @@ std::array<Errors, kJointCount> commission_and_compare(const sim::ArmModel& arm,
   for (int j = 0; j < kJointCount; ++j) {
     const auto i = static_cast<std::size_t>(j);
     const ident::JointModelEstimate& m = (*models)[i].model;
-    const sim::NominalJointModel truth = sim::nominal_joint_model(arm, j, sim::JointVector::Zero());
+    const sim::LinearisedJointModel truth =
+        sim::linearised_joint_model(arm, j, sim::JointVector::Zero());
     errors[i] = {m.gain_deg_s2_per_v.value / truth.gain_deg_s2_per_v - 1.0,
                  m.damping_per_s.value / truth.damping_per_s - 1.0};
     std::printf(

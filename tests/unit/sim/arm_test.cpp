@@ -8,7 +8,7 @@
 #include <random>
 
 #include "count_allocations.hpp"
-#include "mrac/sim/nominal_joint_model.hpp"
+#include "mrac/sim/linearised_joint_model.hpp"
 #include "reference_arm.hpp"
 
 namespace mrac::sim {
@@ -223,7 +223,7 @@ TEST(Arm, AdvanceKeepsTimeAndAllocatesNothing) {
   EXPECT_NEAR(arm.time_s(), 1.0, 1e-9);
 }
 
-TEST(NominalJointModel, MatchesHandCalculationForJointOneUpright) {
+TEST(LinearisedJointModel, MatchesHandCalculationForJointOneUpright) {
   // Upright, joint 1 carries the turret, its reflected rotor and the links' long-axis inertias.
   const ArmModel model = testing::reference_arm_model();
   const double inertia = 0.040 + 53.0 * 53.0 * 1.34e-5 + (4.0e-4 + 2.0e-4 + 1.0e-4);
@@ -231,31 +231,31 @@ TEST(NominalJointModel, MatchesHandCalculationForJointOneUpright) {
   const double gain_deg = kDegPerRad * torque_per_a * 4.8 / (1.16 * inertia);
   const double damping = (torque_per_a * 0.0603 * 53.0 / 1.16 + 0.10) / inertia;
 
-  const NominalJointModel nominal = nominal_joint_model(model, 0, JointVector::Zero());
+  const LinearisedJointModel nominal = linearised_joint_model(model, 0, JointVector::Zero());
 
   EXPECT_NEAR(nominal.gain_deg_s2_per_v, gain_deg, 1e-9 * gain_deg);
   EXPECT_NEAR(nominal.damping_per_s, damping, 1e-9 * damping);
 }
 
-TEST(NominalJointModel, GravityStiffnessMatchesHandCalculationForJointFourUpright) {
+TEST(LinearisedJointModel, GravityStiffnessMatchesHandCalculationForJointFourUpright) {
   // Joint 4 upright: G4 = -g m4 c4 sin(q4), so g_s = g m4 c4 / M44 with
   // M44 = m4 c4^2 + Iy4 + N^2 Jm = 0.2 * 0.04^2 + 3.0e-4 + 33^2 * 1.03e-6.
   const ArmModel model = testing::reference_arm_model();
   const double inertia = 0.2 * 0.04 * 0.04 + 3.0e-4 + 33.0 * 33.0 * 1.03e-6;
   const double stiffness = model.gravity_m_s2 * 0.2 * 0.04 / inertia;  // 45.05 /s^2
 
-  const NominalJointModel nominal = nominal_joint_model(model, 3, JointVector::Zero());
-  const NominalJointModel yaw = nominal_joint_model(model, 0, JointVector::Zero());
+  const LinearisedJointModel nominal = linearised_joint_model(model, 3, JointVector::Zero());
+  const LinearisedJointModel yaw = linearised_joint_model(model, 0, JointVector::Zero());
 
   EXPECT_NEAR(nominal.gravity_stiffness_per_s2, stiffness, 1e-6 * stiffness);
   EXPECT_NEAR(yaw.gravity_stiffness_per_s2, 0.0, 1e-12);
 }
 
-TEST(NominalJointModel, PredictsJointOneWhereThePlantIsLinear) {
+TEST(LinearisedJointModel, PredictsJointOneWhereThePlantIsLinear) {
   // Upright and without Coulomb friction, joint 1 is exactly theta'' = -a theta' + K u.
   ArmModel model = testing::reference_arm_model();
   model.joints[0].coulomb_friction_nm = 0.0;
-  const NominalJointModel nominal = nominal_joint_model(model, 0, JointVector::Zero());
+  const LinearisedJointModel nominal = linearised_joint_model(model, 0, JointVector::Zero());
   Arm arm(model);
   constexpr double kCommand_v = 0.2;  // well inside the current limit
   constexpr double kT_s = 0.05;

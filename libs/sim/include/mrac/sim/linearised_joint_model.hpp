@@ -1,12 +1,13 @@
 #pragma once
-/// The decoupled linear model of one joint that the controllers use as their nominal plant,
-/// eq. (4) with alpha2 = 0:  theta'' = -a theta' + g_s theta + K u  (theta in deg, u in V), the
-/// gravity term linearised at the pose.
+/// The simulator's own decoupled linear model of one joint, its linearised truth: a diagnostic
+/// that no law reads (a law's nominal plant is control::NominalJointModel). Eq. (4) with
+/// alpha2 = 0:  theta'' = -a theta' + g_s theta + K u  (theta in deg, u in V), the gravity term
+/// linearised at the pose.
 #include "mrac/sim/arm_model.hpp"
 
 namespace mrac::sim {
 
-struct NominalJointModel {
+struct LinearisedJointModel {
   /// K [deg/s^2 per V].
   double gain_deg_s2_per_v = 0.0;
   /// a [1/s]: back-EMF plus viscous damping over the joint's own inertia.
@@ -19,7 +20,7 @@ struct NominalJointModel {
 /// motor, gear, driver and viscous friction, and the gravity stiffness at q_rad (the joint
 /// alone displaced); Coulomb friction, coupling, compliance, the drive's lag and the current
 /// limit are left out. `joint_index` is 0..3.
-NominalJointModel nominal_joint_model(const ArmModel& model, int joint_index,
-                                      const JointVector& q_rad) noexcept;
+LinearisedJointModel linearised_joint_model(const ArmModel& model, int joint_index,
+                                            const JointVector& q_rad) noexcept;
 
 }  // namespace mrac::sim

@@ -1,12 +1,12 @@
-#include "mrac/sim/nominal_joint_model.hpp"
+#include "mrac/sim/linearised_joint_model.hpp"
 
 #include "mrac/sim/arm_dynamics.hpp"
 
 namespace mrac::sim {
 
 // M_ii theta'' = eta N kt (g_d u - kt N theta') / R - b theta'
-NominalJointModel nominal_joint_model(const ArmModel& model, int joint_index,
-                                      const JointVector& q_rad) noexcept {
+LinearisedJointModel linearised_joint_model(const ArmModel& model, int joint_index,
+                                            const JointVector& q_rad) noexcept {
   if (joint_index < 0 || joint_index >= kJointCount) {
     return {};
   }
