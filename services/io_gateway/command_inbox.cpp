@@ -47,10 +47,10 @@ CommandVerdict CommandInbox::offer(std::uint32_t joint_id, std::uint64_t seq, do
   slot.owner_seen_ns.store(now_ns, std::memory_order_relaxed);
   const std::uint64_t current = current_seq_.load(std::memory_order_acquire);
   if (seq < current) {
-    return reject(CommandVerdict::kStale);
+    return reject(CommandVerdict::kPastCycle);
   }
   if (seq > current) {
-    return reject(CommandVerdict::kFuture);
+    return reject(CommandVerdict::kFutureCycle);
   }
   const auto mv = static_cast<std::int16_t>(std::lround(voltage_v * 1000.0));
   slot.packed.store((seq << 16) | static_cast<std::uint16_t>(mv), std::memory_order_release);

@@ -23,10 +23,10 @@ enum class CommandVerdict : std::uint8_t {
   kBadJoint,
   kNonFinite,
   kOutOfRange,
-  kNotOwner,  ///< a second controller writer while the owner is alive
-  kStale,
-  kFuture,
-  kForeign,  ///< not from the joint's controller participant
+  kNotOwner,     ///< a second controller writer while the owner is alive
+  kPastCycle,    ///< for a cycle before the one awaited now (an answer that came too late)
+  kFutureCycle,  ///< for a cycle after the one awaited now
+  kForeign,      ///< not from the joint's controller participant
 };
 
 /// Which controller of a joint a JointCommand came from.
@@ -45,7 +45,7 @@ struct OwnerReport {
 
 struct InboxCounters {
   std::uint64_t accepted = 0, bad_joint = 0, non_finite = 0, out_of_range = 0, not_owner = 0,
-                stale = 0, future = 0, foreign = 0;
+                past_cycle = 0, future_cycle = 0, foreign = 0;
 };
 
 class CommandInbox {

@@ -378,7 +378,7 @@ void GatewayNode::publish_status(std::uint64_t seq) noexcept {
     d.tpdo_gaps(proxy.tpdo1_gap().missed + proxy.tpdo2_gap().missed);
     d.late_commands(joints_[k].late);
     d.substituted_commands(joints_[k].substituted);
-    d.rejected_commands(c.bad_joint + c.non_finite + c.out_of_range + c.not_owner + c.future +
+    d.rejected_commands(c.bad_joint + c.non_finite + c.out_of_range + c.not_owner + c.future_cycle +
                         c.foreign);
     d.foreign_commands(c.foreign);
     const OwnerReport owner = inbox_.owner_report(i);
