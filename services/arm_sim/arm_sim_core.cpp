@@ -131,7 +131,7 @@ void ArmSimCore::tick(std::int64_t now_ns) noexcept {
   }
 }
 
-std::array<drive::JointMeasurement, kDriveCount> ArmSimCore::step_physics() noexcept {
+std::array<drive::MotorSample, kDriveCount> ArmSimCore::step_physics() noexcept {
   for (int j = 0; j < kDriveCount; ++j) {
     const auto& d = drives_[static_cast<std::size_t>(j)];
     arm_.set_command_v(j, d.voltage_v());
@@ -139,7 +139,7 @@ std::array<drive::JointMeasurement, kDriveCount> ArmSimCore::step_physics() noex
   }
   arm_.advance(period_s_);
   const sim::JointVector current_a = arm_.current_a();
-  std::array<drive::JointMeasurement, kDriveCount> measurements{};
+  std::array<drive::MotorSample, kDriveCount> measurements{};
   for (int j = 0; j < kDriveCount; ++j) {
     const auto k = static_cast<std::size_t>(j);
     const std::int32_t counts = arm_.encoder_counts(j);

@@ -108,7 +108,7 @@ class ArmSimCore {
   ArmSimCore(const CoreConfig& config, std::vector<drive::SimulatedDrive> drives);
 
   /// Integrates one period and returns each joint's measurement.
-  std::array<drive::JointMeasurement, kDriveCount> step_physics() noexcept;
+  std::array<drive::MotorSample, kDriveCount> step_physics() noexcept;
 
   sim::Arm arm_;
   std::vector<drive::SimulatedDrive> drives_;  // kDriveCount, sized before the first cycle

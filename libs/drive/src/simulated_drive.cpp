@@ -360,7 +360,7 @@ void SimulatedDrive::tick(std::int64_t now_ns) noexcept {
   }
 }
 
-void SimulatedDrive::measure(const JointMeasurement& measurement, std::int64_t now_ns) noexcept {
+void SimulatedDrive::measure(const MotorSample& measurement, std::int64_t now_ns) noexcept {
   measurement_ = measurement;
   check_position(measurement.position_counts);
   check_current(measurement.current_a, now_ns);
@@ -393,7 +393,7 @@ void SimulatedDrive::check_current(double current_a, std::int64_t now_ns) noexce
   }
 }
 
-void SimulatedDrive::on_sync(const JointMeasurement& measurement, std::int64_t now_ns) noexcept {
+void SimulatedDrive::on_sync(const MotorSample& measurement, std::int64_t now_ns) noexcept {
   measure(measurement, now_ns);
   if (nmt_state_ != NmtState::kOperational) {
     return;

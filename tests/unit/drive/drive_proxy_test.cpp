@@ -39,7 +39,7 @@ class MasterLoop {
   std::uint16_t cycle(DriveRequest request, std::int16_t voltage_mv = 0) {
     now_ns_ += 10 * kMs;
     drive_.tick(now_ns_);
-    drive_.on_sync(JointMeasurement{}, now_ns_);
+    drive_.on_sync(MotorSample{}, now_ns_);
     deliver();
     proxy_.close_cycle();
     const std::uint16_t cw = proxy_.next_controlword(request);

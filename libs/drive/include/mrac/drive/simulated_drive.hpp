@@ -38,8 +38,8 @@ struct SimulatedDriveConfig {
   std::uint32_t serial_number = 0;
 };
 
-/// What the joint's sensors and motor show, sampled by the simulator.
-struct JointMeasurement {
+/// What the joint's encoder and motor show, sampled by the simulator.
+struct MotorSample {
   std::int32_t position_counts = 0;
   double velocity_counts_s = 0.0;
   double voltage_v = 0.0;  ///< applied at the motor terminals
@@ -68,11 +68,11 @@ class SimulatedDrive {
   /// Takes a new sample (for 0x6064 and the TPDOs) and checks the position limits and the
   /// over-current time.
   /// Real-time: no allocation, locks or I/O.
-  void measure(const JointMeasurement& measurement, std::int64_t now_ns) noexcept;
+  void measure(const MotorSample& measurement, std::int64_t now_ns) noexcept;
 
   /// measure(), then TPDO1 and TPDO2 (packed: one TPDO) when NMT operational.
   /// Real-time: no allocation, locks or I/O.
-  void on_sync(const JointMeasurement& measurement, std::int64_t now_ns) noexcept;
+  void on_sync(const MotorSample& measurement, std::int64_t now_ns) noexcept;
 
   /// Frames produced since clear_tx_frames(), in order.
   std::span<const CanFrame> tx_frames() const noexcept { return tx_.frames(); }
@@ -153,7 +153,7 @@ class SimulatedDrive {
   double quick_stop_start_v_ = 0.0;
 
   // Drive-side fault checks
-  JointMeasurement measurement_{};
+  MotorSample measurement_{};
   bool position_inside_ = true;
   std::int64_t at_current_limit_since_ns_ = -1;
 };
