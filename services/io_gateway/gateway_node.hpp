@@ -103,8 +103,8 @@ class GatewayNode {
   msg::GatewayStatus status_;
 
   // The supervisor's SafetyState and the resets, from the listener threads.
-  std::atomic<std::uint8_t> safety_state_{255};
-  std::atomic<std::uint8_t> safety_category_{255};
+  std::atomic<std::uint8_t> safety_state_{wire::kNoSafetyState};
+  std::atomic<std::uint8_t> safety_category_{static_cast<std::uint8_t>(wire::StopCategory::kNone)};
   std::atomic<std::int64_t> safety_seen_ns_{0};
   std::atomic<std::uint64_t> safety_writer_{0};
   std::atomic<std::uint64_t> foreign_safety_{0};

@@ -8,6 +8,7 @@
 #include "mrac/common/clock.hpp"
 #include "mrac/common/text.hpp"
 #include "mrac/common/units.hpp"
+#include "mrac/safety/safety_types.hpp"
 #include "mrac/service/signals.hpp"
 
 namespace mrac::planner {
@@ -25,30 +26,19 @@ constexpr double kMaxStartOffsetRad = rad_from_deg(kMaxStartOffsetDeg);
 /// SafetyState is published at >= 20 Hz; docs/topics.md gives readers a 200 ms deadline.
 constexpr auto kSafetyStateDeadline = std::chrono::milliseconds(200);
 
+// A stop state, or (once started) no SafetyState within its deadline.
 bool is_stop_state(std::uint8_t state, bool started) noexcept {
-  const auto id = static_cast<SafetyStateId>(state);
-  return id == SafetyStateId::kStopping || id == SafetyStateId::kStopped ||
-         id == SafetyStateId::kFault || (started && id == SafetyStateId::kUnknown);
+  if (state == wire::kNoSafetyState) {
+    return started;
+  }
+  return safety::is_stop_state(static_cast<wire::SafetyStateId>(state));
 }
 
 const char* safety_state_name(std::uint8_t state) {
-  switch (static_cast<SafetyStateId>(state)) {
-    case SafetyStateId::kInit:
-      return "INIT";
-    case SafetyStateId::kReady:
-      return "READY";
-    case SafetyStateId::kRunning:
-      return "RUNNING";
-    case SafetyStateId::kStopping:
-      return "STOPPING";
-    case SafetyStateId::kStopped:
-      return "STOPPED";
-    case SafetyStateId::kFault:
-      return "FAULT";
-    case SafetyStateId::kUnknown:
-      return "none (no SafetyState within its deadline)";
+  if (state == wire::kNoSafetyState) {
+    return "none (no SafetyState within its deadline)";
   }
-  return "unknown";
+  return safety::to_string(static_cast<wire::SafetyStateId>(state));
 }
 
 const char* request_kind_name(std::uint8_t kind) {
@@ -156,7 +146,7 @@ Result<std::unique_ptr<PlannerNode>> PlannerNode::create(dds::Participant& parti
   };
   on_safety.on_deadline_missed = [self] {
     self->safety_deadline_misses_.fetch_add(1, std::memory_order_relaxed);
-    self->safety_state_.store(static_cast<std::uint8_t>(SafetyStateId::kUnknown));
+    self->safety_state_.store(wire::kNoSafetyState);
   };
   dds::TopicQos state_qos;
   state_qos.preset = dds::QosPreset::kState;
@@ -264,7 +254,7 @@ void PlannerNode::act(const CycleInput& input) noexcept {
     report({Event::Kind::kHeldAfterStop, seq, 0, 0, safety, {}, 0.0, 0.0});
   }
 
-  const bool running = static_cast<SafetyStateId>(safety) == SafetyStateId::kRunning;
+  const bool running = static_cast<wire::SafetyStateId>(safety) == wire::SafetyStateId::kRunning;
   if (!started && !stopped_) {
     if (running && input.all_enabled) {
       start_trajectory(seq);
@@ -346,7 +336,7 @@ void PlannerNode::start_trajectory(std::uint64_t seq) noexcept {
           seq,
           0,
           0,
-          static_cast<std::uint8_t>(SafetyStateId::kRunning),
+          static_cast<std::uint8_t>(wire::SafetyStateId::kRunning),
           {},
           0.0,
           start_error_rad});

@@ -12,6 +12,7 @@
 
 #include "mrac/dds/publisher.hpp"
 #include "mrac/dds/subscriber.hpp"
+#include "mrac/msg/wire.hpp"
 #include "mrac/planning/planner.hpp"
 #include "spsc_queue.hpp"
 
@@ -28,17 +29,6 @@ struct NodeConfig {
   std::chrono::nanoseconds period{10'000'000};
   StartTrajectory start;
   double duration_s = 0.0;  ///< trajectory seconds, then hold and exit; 0 = until SIGTERM
-};
-
-/// SafetyState.state values (docs/topics.md).
-enum class SafetyStateId : std::uint8_t {
-  kInit = 0,
-  kReady = 1,
-  kRunning = 2,
-  kStopping = 3,
-  kStopped = 4,
-  kFault = 5,
-  kUnknown = 255,  ///< none received yet, or its deadline missed
 };
 
 class PlannerNode {
@@ -141,7 +131,8 @@ class PlannerNode {
   std::array<std::uint64_t, planning::kJointCount> writer_seq_{};  ///< per joint's writer
 
   // Between threads.
-  std::atomic<std::uint8_t> safety_state_{static_cast<std::uint8_t>(SafetyStateId::kUnknown)};
+  /// SafetyState.state (wire::SafetyStateId), or wire::kNoSafetyState.
+  std::atomic<std::uint8_t> safety_state_{wire::kNoSafetyState};
   SpscQueue<msg::MotionRequest, 16> requests_;
   SpscQueue<Event, 64> events_;
   std::atomic<bool> finished_{false};

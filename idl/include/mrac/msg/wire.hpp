@@ -49,6 +49,9 @@ enum class SafetyStateId : std::uint8_t {
   kStopped = 4,
   kFault = 5,
 };
+/// A reader's SafetyState.state while it has none: none received yet, or its deadline missed.
+/// Never on the wire and not a SafetyStateId, so switches over SafetyStateId stay exhaustive.
+inline constexpr std::uint8_t kNoSafetyState = 255;
 
 /// SafetyState.stop_category (IEC 60204-1); kNone while no stop is active.
 enum class StopCategory : std::uint8_t { kCat0 = 0, kCat1 = 1, kCat2 = 2, kNone = 255 };
