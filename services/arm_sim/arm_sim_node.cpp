@@ -11,6 +11,7 @@
 #include "mrac/can/bus_uri.hpp"
 #include "mrac/common/clock.hpp"
 #include "mrac/drive/cia402.hpp"
+#include "mrac/msg/wire.hpp"
 #include "mrac/service/signals.hpp"
 
 namespace mrac::arm_sim {
@@ -267,7 +268,8 @@ void ArmSimNode::inject_faults(std::int64_t now_ns) noexcept {
   if (f.other_master_at_s && !other_master_sent_ && elapsed_s >= *f.other_master_at_s) {
     other_master_sent_ = true;
     // On a shared bus every node sees it; here the simulator shows the gateway what it saw.
-    bus_->send(drive::encode_rpdo1(1, {.controlword = 0x000F, .target_voltage_mv = 5000}));
+    bus_->send(
+        drive::encode_rpdo1(1, {.controlword = 0x000F, .target_voltage_mv = wire::kMaxVoltage_mV}));
     spdlog::warn("fault injection: another master's RPDO to drive 1 at {:.3f} s", elapsed_s);
   }
   if (f.stop_after_s && !muted_ && elapsed_s >= *f.stop_after_s) {

@@ -12,6 +12,7 @@
 #include "mrac/config/arm_config.hpp"
 #include "mrac/config/config_node.hpp"
 #include "mrac/config/drive_config.hpp"
+#include "mrac/msg/wire.hpp"
 #include "mrac/service/cli_checks.hpp"
 #include "mrac/service/guarded_main.hpp"
 #include "mrac/service/options.hpp"
@@ -52,12 +53,13 @@ void add_fault_options(CLI::App& app, arm_sim::FaultInjection& f, TxFaultPercent
                  "Drive --emcy-node faults at this time (EMCY 0x8210 and Fault, as after a "
                  "malformed RPDO), once it is NMT operational")
       ->check(service::finite_range(0.0, 1e6));
-  app.add_option("--emcy-node", f.emcy_node, "Drive (1-4) of --emcy-at-s")->check(CLI::Range(1, 4));
+  app.add_option("--emcy-node", f.emcy_node, "Drive (1-4) of --emcy-at-s")
+      ->check(CLI::Range(1, wire::kJointCount));
   app.add_option("--tamper-at-s", tamper_at_s,
                  "Another SDO client sets drive --tamper-node's 0x6007 to 0 at this time")
       ->check(service::finite_range(0.0, 1e6));
   app.add_option("--tamper-node", f.tamper_node, "Drive (1-4) of --tamper-at-s")
-      ->check(CLI::Range(1, 4));
+      ->check(CLI::Range(1, wire::kJointCount));
   app.add_option("--other-master-at-s", other_master_at_s,
                  "Show the gateway an RPDO it did not send (another master) at this time")
       ->check(service::finite_range(0.0, 1e6));

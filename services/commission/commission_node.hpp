@@ -15,6 +15,7 @@
 #include "mrac/dds/publisher.hpp"
 #include "mrac/dds/subscriber.hpp"
 #include "mrac/ident/joint_commissioner.hpp"
+#include "mrac/msg/wire.hpp"
 #include "mrac/rt/seqlock.hpp"
 #include "mrac/rt/wake_signal.hpp"
 
@@ -58,10 +59,10 @@ class CommissionNode {
     std::uint64_t seq = 0;
     std::int64_t received_ns = 0;
     double position_rad = 0.0;
-    std::uint8_t drive_state = 255;
+    std::uint8_t drive_state = static_cast<std::uint8_t>(wire::DriveStateId::kUnknown);
     std::uint8_t flags = 0;
   };
-  static constexpr std::size_t kMaxJoints = 4;
+  static constexpr std::size_t kMaxJoints = wire::kJointCount;
 
   void on_state(std::size_t slot, const msg::JointState& state) noexcept;
   void publish(std::size_t slot, const Parked& state, double voltage_v) noexcept;
@@ -75,7 +76,7 @@ class CommissionNode {
   double start_timeout_s_;
   std::array<rt::Seqlock<Parked>, kMaxJoints> parked_{};
   rt::WakeSignal wake_;
-  std::atomic<std::uint8_t> safety_state_{255};
+  std::atomic<std::uint8_t> safety_state_{wire::kNoSafetyState};
   std::atomic<std::uint32_t> safety_reason_{0};
   std::array<msg::JointCommand, kMaxJoints> command_{};
   std::array<std::uint64_t, kMaxJoints> writer_seq_{};

@@ -21,6 +21,7 @@
 #include "mrac/config/arm_config.hpp"
 #include "mrac/config/control_config.hpp"
 #include "mrac/experiment/commissioning.hpp"
+#include "mrac/msg/wire.hpp"
 #include "mrac/service/cli_checks.hpp"
 #include "mrac/service/dds_setup.hpp"
 #include "mrac/service/guarded_main.hpp"
@@ -255,7 +256,7 @@ int run(int argc, char** argv) {
                  "Live: give up when RUNNING with every drive enabled does not come in this time")
       ->check(service::finite_range(0.1, 3600.0));
   app.add_option("--voltage-limit-v", bounds.voltage_limit_v, "Excitation voltage budget, V")
-      ->check(service::finite_range(0.01, 5.0));
+      ->check(service::finite_range(0.01, wire::kMaxVoltage_v));
   app.add_option("--window-deg", bounds.position_window_deg,
                  "Position window around the start pose, +-deg")
       ->check(service::finite_range(0.1, 90.0));

@@ -371,7 +371,8 @@ void GatewayNode::publish_status(std::uint64_t seq) noexcept {
     auto& d = drives[k];
     d.joint_id(static_cast<std::uint32_t>(i + 1));
     d.drive_state(states_[k].drive_state());
-    d.nmt_state(proxy.nmt_state() ? static_cast<std::uint8_t>(*proxy.nmt_state()) : 255);
+    d.nmt_state(proxy.nmt_state() ? static_cast<std::uint8_t>(*proxy.nmt_state())
+                                  : wire::kNmtStateUnknown);
     d.statusword(proxy.feedback().statusword);
     d.last_emcy_code(proxy.last_emcy_code());
     d.heartbeat_age_ns(proxy.heartbeat_age_ns(now).value_or(-1));

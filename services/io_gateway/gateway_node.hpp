@@ -18,6 +18,7 @@
 #include "mrac/dds/subscriber.hpp"
 #include "mrac/gateway/safety_gate.hpp"
 #include "mrac/gateway/stop_policy.hpp"
+#include "mrac/msg/wire.hpp"
 #include "mrac/rt/latency_stats.hpp"
 #include "mrac/rt/periodic_clock.hpp"
 
@@ -36,7 +37,8 @@ struct GatewayConfig {
   double still_velocity_rad_s = 0.01;
   std::uint64_t max_cycles = 0;  ///< 0 = until a signal
   std::string stats_json;        ///< write cycle statistics here at exit
-  int expected_controllers = 4;  ///< cycling starts once this many JointCommand writers matched
+  int expected_controllers =
+      wire::kJointCount;         ///< cycling starts once this many JointCommand writers matched
   double peer_timeout_s = 30.0;  ///< ... or after this long (a warning)
   /// Lock-step: cycle 1 waits, as for the controllers, until this participant's JointState
   /// readers matched too (e.g. "mrac-record"), so that what it records does not depend on how

@@ -10,6 +10,7 @@
 #include "mrac/can/can_bus.hpp"
 #include "mrac/config/drive_config.hpp"
 #include "mrac/drive/bus_load.hpp"
+#include "mrac/msg/wire.hpp"
 #include "mrac/service/cli_checks.hpp"
 #include "mrac/service/dds_setup.hpp"
 #include "mrac/service/guarded_main.hpp"
@@ -102,7 +103,7 @@ int run(int argc, char** argv) {
   app.add_option("--standby", standby_joints,
                  "Joints with a standby controller (participant mrac-joint-N-backup), e.g. 1,2,3,4")
       ->delimiter(',')
-      ->check(CLI::Range(1, 4));
+      ->check(CLI::Range(1, wire::kJointCount));
   if (const int code = service::parse_cli(app, argc, argv); code >= 0) {
     return code;
   }

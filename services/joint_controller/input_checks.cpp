@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "mrac/msg/wire.hpp"
+
 namespace mrac::joint {
 
 const char* to_string(Verdict verdict) noexcept {
@@ -29,7 +31,7 @@ const char* to_string(Verdict verdict) noexcept {
 }
 
 Verdict InputChecks::check_joint(std::uint32_t joint_id) const noexcept {
-  if (joint_id < 1 || joint_id > 4) {
+  if (joint_id < 1 || joint_id > static_cast<std::uint32_t>(wire::kJointCount)) {
     return Verdict::kWrongJoint;
   }
   return static_cast<int>(joint_id) == limits_.joint_id ? Verdict::kAccept : Verdict::kOtherJoint;

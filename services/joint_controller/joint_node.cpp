@@ -10,6 +10,7 @@
 #include "mrac/common/clock.hpp"
 #include "mrac/common/units.hpp"
 #include "mrac/config/warm_start.hpp"
+#include "mrac/msg/wire.hpp"
 #include "mrac/service/signals.hpp"
 #include "state_file.hpp"
 
@@ -17,11 +18,6 @@ namespace mrac::joint {
 namespace {
 
 constexpr auto kOperationEnabled = static_cast<std::uint8_t>(wire::DriveStateId::kOperationEnabled);
-constexpr std::uint8_t kAllEnabledFlag = 2;
-constexpr std::uint16_t kBitSaturated = 1U << 0;
-constexpr std::uint16_t kBitSetpointHeld = 1U << 1;
-constexpr std::uint16_t kBitStateRejected = 1U << 3;
-constexpr std::uint16_t kBitSetpointRejected = 1U << 4;
 
 double round_to_millivolt(double voltage_v) noexcept {
   return std::round(voltage_v * 1000.0) / 1000.0;
@@ -110,13 +106,13 @@ Result<void> JointNode::configure() {
 void JointNode::reject_state(Verdict verdict) noexcept {
   rejected_states_.fetch_add(1, std::memory_order_relaxed);
   last_state_verdict_.store(static_cast<std::uint8_t>(verdict), std::memory_order_relaxed);
-  input_flags_.fetch_or(kBitStateRejected, std::memory_order_relaxed);
+  input_flags_.fetch_or(wire::kBitStateRejected, std::memory_order_relaxed);
 }
 
 void JointNode::reject_setpoint(Verdict verdict) noexcept {
   rejected_setpoints_.fetch_add(1, std::memory_order_relaxed);
   last_setpoint_verdict_.store(static_cast<std::uint8_t>(verdict), std::memory_order_relaxed);
-  input_flags_.fetch_or(kBitSetpointRejected, std::memory_order_relaxed);
+  input_flags_.fetch_or(wire::kBitSetpointRejected, std::memory_order_relaxed);
 }
 
 void JointNode::on_state(const msg::JointState& s, const dds::SampleMeta& meta) noexcept {
@@ -209,7 +205,7 @@ void JointNode::answer_parked() noexcept {
   std::uint16_t bits = input_flags_.exchange(0, std::memory_order_relaxed);
   if (!exact) {
     missing_setpoints_.fetch_add(1, std::memory_order_relaxed);
-    bits |= kBitSetpointHeld;
+    bits |= wire::kBitSetpointHeld;
     if (sp.valid) {
       last_setpoint_ = sp;
     } else if (!last_setpoint_.valid) {
@@ -236,7 +232,7 @@ void JointNode::answer_parked() noexcept {
         config_.sync_cycles, static_cast<std::uint64_t>(std::llround(kResyncShadow_s / period_s_)));
   }
   last_received_ns_ = st.received_ns;
-  if (!active_ && own_enabled && (st.flags & kAllEnabledFlag) != 0) {
+  if (!active_ && own_enabled && (st.flags & wire::kFlagAllEnabled) != 0) {
     active_ = true;
     active_cycles_ = 0;
     shadow_cycles_ = config_.sync_cycles;
@@ -269,7 +265,7 @@ void JointNode::answer_parked() noexcept {
     store_max(step_time_max_ns_, step_ns);
     voltage_v = round_to_millivolt(out.voltage_v);
     if (out.saturated) {
-      bits |= kBitSaturated;
+      bits |= wire::kBitSaturated;
     }
     if (const auto adapted = law_.adapted_state()) {
       adapted_.store({*adapted, true});

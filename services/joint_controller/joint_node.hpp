@@ -13,6 +13,7 @@
 #include "mrac/control/joint_law.hpp"
 #include "mrac/dds/publisher.hpp"
 #include "mrac/dds/subscriber.hpp"
+#include "mrac/msg/wire.hpp"
 #include "mrac/rt/seqlock.hpp"
 
 namespace mrac::joint {
@@ -72,7 +73,7 @@ class JointNode {
     std::int64_t received_ns = 0;
     double position_rad = 0.0, velocity_rad_s = 0.0;
     double applied_voltage_v = 0.0;  ///< the command applied over the period before this sample
-    std::uint8_t drive_state = 255, flags = 0;
+    std::uint8_t drive_state = static_cast<std::uint8_t>(wire::DriveStateId::kUnknown), flags = 0;
     bool valid = false;
   };
   struct SetpointSlot {

@@ -10,6 +10,7 @@
 #include "mrac/config/arm_config.hpp"
 #include "mrac/config/control_config.hpp"
 #include "mrac/config/warm_start.hpp"
+#include "mrac/msg/wire.hpp"
 #include "mrac/service/cli_checks.hpp"
 #include "mrac/service/dds_setup.hpp"
 #include "mrac/service/guarded_main.hpp"
@@ -30,7 +31,9 @@ int run(int argc, char** argv) {
   std::string law_name = "mrac";
   std::string control_file = "deploy/control/paper.yaml";
   std::string robot = "deploy/robots/arm4.yaml";
-  app.add_option("--joint", config.joint_id, "Joint id, 1-4")->required()->check(CLI::Range(1, 4));
+  app.add_option("--joint", config.joint_id, "Joint id, 1-4")
+      ->required()
+      ->check(CLI::Range(1, wire::kJointCount));
   app.add_option("--law", law_name, "Control law")
       ->check(CLI::IsMember({"mrac", "mrac_dr", "pid", "tde_ntsm"}));
   app.add_option("--rate", config.rate_hz, "Control rate, Hz")->check(service::control_rate());
@@ -86,7 +89,6 @@ int run(int argc, char** argv) {
     spdlog::error("{}", arm.error().message);
     return 1;
   }
-  static_assert(sim::kJointCount == 4, "--joint is checked against 1-4");
   const auto& limits = arm->joints[static_cast<std::size_t>(config.joint_id - 1)];
   config.min_position_rad = rad_from_deg(limits.min_position_deg);
   config.max_position_rad = rad_from_deg(limits.max_position_deg);

@@ -13,6 +13,7 @@
 #include "mrac/common/units.hpp"
 #include "mrac/dds/publisher.hpp"
 #include "mrac/dds/subscriber.hpp"
+#include "mrac/msg/wire.hpp"
 
 namespace mrac::move {
 namespace {
@@ -161,7 +162,7 @@ msg::SafetyCommand to_safety_command(const Request& request, std::uint64_t reque
     command.stop_category(stop->category);
   } else {
     command.command(1);
-    command.stop_category(255);
+    command.stop_category(static_cast<std::uint8_t>(wire::StopCategory::kNone));
   }
   return command;
 }

@@ -10,9 +10,11 @@
 #include <cstdint>
 #include <optional>
 
+#include "mrac/msg/wire.hpp"
+
 namespace mrac::ros2_bridge {
 
-inline constexpr int kJointCount = 4;
+inline constexpr int kJointCount = wire::kJointCount;
 
 class JointStateBridge {
  public:

@@ -6,6 +6,7 @@
 
 #include "mrac/common/units.hpp"
 #include "mrac/config/arm_config.hpp"
+#include "mrac/msg/wire.hpp"
 #include "mrac/service/cli_checks.hpp"
 #include "mrac/service/dds_setup.hpp"
 #include "mrac/service/guarded_main.hpp"
@@ -47,7 +48,7 @@ int run(int argc, char** argv) {
   app.add_option("--standby", standby_joints,
                  "Joints with a standby controller (participant mrac-joint-N-backup), e.g. 1,2,3,4")
       ->delimiter(',')
-      ->check(CLI::Range(1, 4));
+      ->check(CLI::Range(1, wire::kJointCount));
   if (const int code = service::parse_cli(app, argc, argv); code >= 0) {
     return code;
   }

@@ -5,6 +5,7 @@
 #include <chrono>
 
 #include "mrac/common/clock.hpp"
+#include "mrac/msg/wire.hpp"
 #include "mrac/rt/periodic_clock.hpp"
 #include "mrac/service/dds_setup.hpp"
 #include "mrac/service/signals.hpp"
@@ -94,7 +95,7 @@ Result<void> SupervisorNode::configure() {
       return;
     }
     supervisor_.on_command(static_cast<int>(c.joint_id()), c.voltage_v(),
-                           (c.status_bits() & 1U) != 0, monotonic_ns());
+                           (c.status_bits() & wire::kBitSaturated) != 0, monotonic_ns());
   };
   dds::SubscriberCallbacks<msg::GatewayStatus> on_gateway;
   on_gateway.on_sample = [this](const msg::GatewayStatus& g, const dds::SampleMeta& meta) {

@@ -8,6 +8,7 @@
 #include "mrac/common/clock.hpp"
 #include "mrac/common/text.hpp"
 #include "mrac/common/units.hpp"
+#include "mrac/msg/wire.hpp"
 #include "mrac/safety/safety_types.hpp"
 #include "mrac/service/signals.hpp"
 
@@ -18,7 +19,6 @@ using planning::kJointCount;
 using planning::MotionMode;
 
 constexpr std::uint8_t kAllJoints = (1U << kJointCount) - 1U;
-constexpr std::uint16_t kTrajectoryTimeRunningFlag = 1U << 0;
 // The configured trajectory starts only with the arm this close to its q(0); farther away
 // (a planner restarted mid-run) the planner holds where the arm is.
 constexpr double kMaxStartOffsetDeg = 1.0;
@@ -422,7 +422,7 @@ void PlannerNode::publish(std::uint64_t seq) noexcept {
       setpoint_msg_.velocity_rad_s(cycle.joints[i].velocity_rad_s);
       setpoint_msg_.acceleration_rad_s2(cycle.joints[i].acceleration_rad_s2);
       setpoint_msg_.mode(static_cast<std::uint8_t>(cycle.mode));
-      setpoint_msg_.flags(time_running ? kTrajectoryTimeRunningFlag : std::uint16_t{0});
+      setpoint_msg_.flags(time_running ? wire::kSetpointFlagTimeRunning : std::uint16_t{0});
       setpoint_pubs_[i]->write(setpoint_msg_);
     }
     last_published_seq_ = s;

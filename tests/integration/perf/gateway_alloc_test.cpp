@@ -19,6 +19,7 @@
 #include "mrac/common/clock.hpp"
 #include "mrac/config/config_node.hpp"
 #include "mrac/config/drive_config.hpp"
+#include "mrac/msg/wire.hpp"
 #include "process.hpp"
 #include "udp_profile.hpp"
 
@@ -73,11 +74,11 @@ dds::ParticipantConfig participant_config(const char* name, unsigned domain,
   std::atomic<unsigned> enabled_mask{0};
   dds::SubscriberCallbacks<msg::JointState> on_state;
   on_state.on_sample = [&](const msg::JointState& s, const dds::SampleMeta&) {
-    if (s.joint_id() < 1 || s.joint_id() > 4) {
+    if (s.joint_id() < 1 || s.joint_id() > static_cast<std::uint32_t>(wire::kJointCount)) {
       return;
     }
     dds::Publisher<msg::JointCommand>* writer = commands[s.joint_id() - 1].get();
-    if (s.drive_state() == 4) {
+    if (s.drive_state() == static_cast<std::uint8_t>(wire::DriveStateId::kOperationEnabled)) {
       enabled_mask.fetch_or(1U << s.joint_id());
     }
     msg::JointCommand c;

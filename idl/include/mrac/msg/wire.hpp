@@ -36,8 +36,21 @@ inline constexpr std::uint8_t kFlagAllEnabled = 1U << 1;  ///< every drive is Op
 /// The gateway stopped this drive: its controller missed more than the allowed commands.
 inline constexpr std::uint8_t kFlagControllerLost = 1U << 2;
 
-/// JointCommand.status_bits / ControllerStatus.status_bits: the writer is a joint's standby
-/// controller (mrac-joint-N-backup); bits 0-4 are the controller's own (docs/topics.md).
+/// JointSetpoint.flags bits: trajectory time is running (t >= 0).
+inline constexpr std::uint16_t kSetpointFlagTimeRunning = 1U << 0;
+
+/// JointCommand.status_bits / ControllerStatus.status_bits (docs/topics.md; bit 2, adaptation
+/// frozen, is reserved).
+/// The command was clamped to +-kMaxVoltage_v.
+inline constexpr std::uint16_t kBitSaturated = 1U << 0;
+/// No setpoint for this cycle: the last one was used.
+inline constexpr std::uint16_t kBitSetpointHeld = 1U << 1;
+/// The last JointState was rejected (non-finite, wrong joint, stale stamp, duplicate or
+/// backwards seq).
+inline constexpr std::uint16_t kBitStateRejected = 1U << 3;
+/// The last JointSetpoint was rejected.
+inline constexpr std::uint16_t kBitSetpointRejected = 1U << 4;
+/// The writer is a joint's standby controller (mrac-joint-N-backup).
 inline constexpr std::uint16_t kBitStandby = 1U << 5;
 
 /// SafetyState.state.
@@ -55,6 +68,9 @@ inline constexpr std::uint8_t kNoSafetyState = 255;
 
 /// SafetyState.stop_category (IEC 60204-1); kNone while no stop is active.
 enum class StopCategory : std::uint8_t { kCat0 = 0, kCat1 = 1, kCat2 = 2, kNone = 255 };
+
+/// GatewayStatus.drives[].nmt_state while the gateway has no heartbeat of the drive.
+inline constexpr std::uint8_t kNmtStateUnknown = 255;
 
 /// SafetyCommand.command.
 inline constexpr std::uint8_t kCommandStop = 0;

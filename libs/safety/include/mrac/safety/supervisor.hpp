@@ -41,7 +41,8 @@ struct JointStateInput {
   int joint_id = 0;  ///< 1-4
   std::uint64_t seq = 0;
   double position_rad = 0, velocity_rad_s = 0, voltage_v = 0;
-  std::uint8_t drive_state = 255;  ///< CiA 402 state number (docs/topics.md), 7 = fault
+  /// JointState.drive_state (wire::DriveStateId).
+  std::uint8_t drive_state = static_cast<std::uint8_t>(wire::DriveStateId::kUnknown);
   bool all_enabled = false;
   /// The gateway stopped this drive itself: its controller missed more commands than allowed
   /// (JointState flags bit 2).

@@ -6,10 +6,11 @@
 #include <cstdint>
 
 #include "mrac/common/units.hpp"
+#include "mrac/msg/wire.hpp"
 
 namespace mrac::sim {
 
-inline constexpr int kJointCount = 4;
+inline constexpr int kJointCount = wire::kJointCount;
 /// Links 2, 3 and 4 (carried by joints 2, 3 and 4); `links[0]` is link 2.
 inline constexpr int kLinkCount = 3;
 
@@ -87,7 +88,7 @@ struct ArmModel {
   /// Motor voltage per volt of command (voltage-mode driver).
   double driver_gain_v_per_v = 1.0;
   /// The drive input is clamped to +-command_limit_v.
-  double command_limit_v = 5.0;
+  double command_limit_v = wire::kMaxVoltage_v;
   /// Largest internal RK4 step.
   double max_step_s = 0.5e-3;
   /// Point mass at the tool point at start-up.
