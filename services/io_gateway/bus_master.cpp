@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "mrac/common/clock.hpp"
+#include "mrac/common/units.hpp"
 #include "mrac/drive/cia301.hpp"
 #include "mrac/drive/sdo_client.hpp"
 
@@ -35,7 +36,7 @@ BusMaster::BusMaster(std::unique_ptr<can::CanBus> bus, const drive::DriveParams&
     : bus_(std::move(bus)),
       params_(drives),
       mapping_(mapping),
-      audit_(kAuditInterval_ns, static_cast<std::int64_t>(drives.sdo_timeout_ms) * 1'000'000) {
+      audit_(kAuditInterval_ns, ns_from_ms(drives.sdo_timeout_ms)) {
   proxies_.reserve(kDriveCount);
   for (int i = 0; i < kDriveCount; ++i) {
     proxies_.emplace_back(node_of(i), mapping);
@@ -60,8 +61,7 @@ void BusMaster::heartbeat_if_due(std::int64_t now_ns) noexcept {
     return;
   }
   batch_[batch_size_++] = drive::encode_heartbeat(kMasterNodeId, drive::NmtState::kOperational);
-  next_heartbeat_ns_ =
-      now_ns + static_cast<std::int64_t>(params_.master_heartbeat_producer_ms) * 1'000'000;
+  next_heartbeat_ns_ = now_ns + ns_from_ms(params_.master_heartbeat_producer_ms);
 }
 
 void BusMaster::find(const BusFinding& finding) noexcept {
@@ -243,8 +243,7 @@ std::int64_t BusMaster::send_commands(const std::array<std::uint16_t, kDriveCoun
 Result<std::uint32_t> BusMaster::sdo_transfer(int index, bool write, std::uint16_t object,
                                               std::uint8_t sub, std::uint32_t value,
                                               std::uint8_t size) {
-  drive::SdoClient client(node_of(index),
-                          static_cast<std::int64_t>(params_.sdo_timeout_ms) * 1'000'000);
+  drive::SdoClient client(node_of(index), ns_from_ms(params_.sdo_timeout_ms));
   for (int attempt = 1; attempt <= kSdoAttempts; ++attempt) {
     const std::int64_t now = monotonic_ns();
     auto request =

@@ -51,6 +51,8 @@ struct InboxCounters {
 class CommandInbox {
  public:
   static constexpr int kJoints = wire::kJointCount;
+  /// Until set_owner_timeout_ns().
+  static constexpr std::int64_t kDefaultOwnerTimeout_ns = 100'000'000;
 
   /// The cycle whose commands are awaited now.
   void open_cycle(std::uint64_t seq) noexcept {
@@ -104,7 +106,7 @@ class CommandInbox {
 
   std::array<Slot, kJoints> slots_{};
   std::atomic<std::uint64_t> current_seq_{0};
-  std::int64_t owner_timeout_ns_ = 100'000'000;
+  std::int64_t owner_timeout_ns_ = kDefaultOwnerTimeout_ns;
   rt::WakeSignal signal_;
 };
 

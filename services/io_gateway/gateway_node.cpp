@@ -36,6 +36,10 @@ constexpr std::int64_t kLockstepResendPeriod_ns = 100'000'000;
 constexpr double kRxWindowFraction = 0.5;
 // The longest single wait for a command, so that a missed wake-up costs at most this.
 constexpr std::int64_t kCommandWaitSlice_ns = 50'000'000;
+// A joint's command writer silent this many cycles, and at least kMinOwnerTimeout_ns, may be
+// replaced by another (a restarted controller).
+constexpr std::int64_t kOwnerTimeoutCycles = 10;
+constexpr std::int64_t kMinOwnerTimeout_ns = 100'000'000;
 
 std::int64_t thread_cpu_ns() noexcept { return clock_ns(CLOCK_THREAD_CPUTIME_ID); }
 
@@ -46,9 +50,9 @@ GatewayNode::GatewayNode(dds::Participant& participant, BusMaster& bus, const Ga
       bus_(bus),
       config_(config),
       period_ns_(static_cast<std::int64_t>(1e9 / config.rate_hz)),
-      gate_({.safety_timeout_ns = static_cast<std::int64_t>(config.safety_timeout_s * 1e9)}),
+      gate_({.safety_timeout_ns = ns_from_s(config.safety_timeout_s)}),
       policy_({.max_late_cycles = config.max_late_cycles,
-               .stop_timeout_ns = static_cast<std::int64_t>(config.stop_timeout_s * 1e9),
+               .stop_timeout_ns = ns_from_s(config.stop_timeout_s),
                .still_velocity_rad_s = config.still_velocity_rad_s}) {
   for (int i = 0; i < kDriveCount; ++i) {
     auto& name = config_.controller_names[static_cast<std::size_t>(i)];
@@ -62,7 +66,7 @@ GatewayNode::GatewayNode(dds::Participant& participant, BusMaster& bus, const Ga
   for (int i = 0; i < kDriveCount; ++i) {
     states_[static_cast<std::size_t>(i)].joint_id(static_cast<std::uint32_t>(i + 1));
   }
-  inbox_.set_owner_timeout_ns(std::max<std::int64_t>(10 * period_ns_, 100'000'000));
+  inbox_.set_owner_timeout_ns(std::max(kOwnerTimeoutCycles * period_ns_, kMinOwnerTimeout_ns));
 }
 
 Result<void> GatewayNode::configure() {
@@ -134,7 +138,7 @@ Result<void> GatewayNode::configure() {
     const std::uint64_t writer = safety_writer_.load(std::memory_order_relaxed);
     if (writer != meta.writer_id) {
       const std::int64_t seen = safety_seen_ns_.load(std::memory_order_relaxed);
-      if (writer != 0 && now - seen <= static_cast<std::int64_t>(config_.safety_timeout_s * 1e9)) {
+      if (writer != 0 && now - seen <= ns_from_s(config_.safety_timeout_s)) {
         foreign_safety_.fetch_add(1, std::memory_order_relaxed);
         return;
       }
@@ -155,7 +159,7 @@ Result<void> GatewayNode::configure() {
   dds::SubscriberCallbacks<msg::SafetyCommand> on_reset;
   on_reset.on_sample = [this](const msg::SafetyCommand& c, const dds::SampleMeta&) {
     const std::int64_t age_ns = realtime_ns() - c.stamp_ns();
-    const auto max_age_ns = static_cast<std::int64_t>(config_.reset_max_age_s * 1e9);
+    const auto max_age_ns = ns_from_s(config_.reset_max_age_s);
     if (c.command() != wire::kCommandReset || c.request_id() == 0 || age_ns > max_age_ns ||
         age_ns < -max_age_ns) {
       return;
@@ -176,7 +180,7 @@ bool GatewayNode::drive_lost(int index, std::int64_t now_ns) const noexcept {
   const auto& proxy = bus_.proxy(index);
   return gateway::drive_lost(proxy.state().has_value(), proxy.gap_cycles(), config_.tpdo_gap_cycles,
                              proxy.heartbeat_age_ns(now_ns),
-                             static_cast<std::int64_t>(config_.drive_heartbeat_timeout_s * 1e9));
+                             ns_from_s(config_.drive_heartbeat_timeout_s));
 }
 
 void GatewayNode::publish_states(std::uint64_t seq, std::int64_t sync_stamp_ns) noexcept {
@@ -217,8 +221,7 @@ void GatewayNode::publish_states(std::uint64_t seq, std::int64_t sync_stamp_ns) 
 void GatewayNode::wait_for_peers() {
   // A best-effort JointState published before a controller matched is lost for good; in
   // lock-step that would stall the first cycle.
-  const std::int64_t deadline =
-      monotonic_ns() + static_cast<std::int64_t>(config_.peer_timeout_s * 1e9);
+  const std::int64_t deadline = monotonic_ns() + ns_from_s(config_.peer_timeout_s);
   const auto state_readers = [this] {
     int joints = 0;
     for (std::size_t i = 0; i < state_pubs_.size(); ++i) {
@@ -454,7 +457,7 @@ bool GatewayNode::cycle() {
   const std::int64_t cpu_before_wait = thread_cpu_ns();
 
   const std::int64_t deadline =
-      config_.lockstep ? sync_mono + static_cast<std::int64_t>(config_.lockstep_timeout_s * 1e9)
+      config_.lockstep ? sync_mono + ns_from_s(config_.lockstep_timeout_s)
                        : sync_mono + static_cast<std::int64_t>(config_.budget_fraction *
                                                                static_cast<double>(period_ns_));
   const bool complete = wait_for_commands(seq, deadline);

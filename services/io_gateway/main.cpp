@@ -8,6 +8,7 @@
 #include "mrac/can/bus_log.hpp"
 #include "mrac/can/bus_uri.hpp"
 #include "mrac/can/can_bus.hpp"
+#include "mrac/common/units.hpp"
 #include "mrac/config/drive_config.hpp"
 #include "mrac/drive/bus_load.hpp"
 #include "mrac/msg/wire.hpp"
@@ -156,7 +157,7 @@ int run(int argc, char** argv) {
     return 1;
   }
   spdlog::info("bringing up the drives on {}", drive_config->bus.uri);
-  if (auto ok = master.bring_up(static_cast<std::int64_t>(bring_up_timeout_s * 1e9)); !ok) {
+  if (auto ok = master.bring_up(ns_from_s(bring_up_timeout_s)); !ok) {
     spdlog::error("bring-up failed: {}", ok.error().message);
     return 1;
   }
