@@ -63,32 +63,44 @@ Result<Mrac> Mrac::create(const MracParams& params, double period_s) {
   return Mrac(params, *reference, *adaptation);
 }
 
-LawOutput Mrac::step(const MeasurementDeg& measurement, const SetpointDeg& setpoint,
-                     double dt_s) noexcept {
+Mrac::Tracking Mrac::track(const MeasurementDeg& measurement,
+                           const SetpointDeg& setpoint) noexcept {
   const ReferenceModelParams& model = params_.reference_model;
   const double r =
       inverse_reference_input(setpoint, model.natural_frequency_rad_s, model.damping_ratio);
   const Eigen::Vector2d x{measurement.position_deg, measurement.velocity_deg_s};
-  if (!started_) {
+  const bool restarted = !started_;
+  if (restarted) {
     reference_.reset(x, r);
     started_ = true;
   } else {
     reference_.step(r);
   }
-  const Eigen::Vector2d error = x - reference_.state();  // eq. (10)
-  const Eigen::Vector3d regressor{x(0), x(1), r};
-  const LawOutput output =
-      clamp_voltage(adaptation_.command_v(regressor), params_.voltage_limit_v);  // eq. (9)
-  adaptation_.adapt(adaptation_.sliding_error(error), regressor, dt_s, output.saturated);
+  return {.x = x,
+          .r = r,
+          .error = x - reference_.state(),  // eq. (10)
+          .regressor = Eigen::Vector3d{x(0), x(1), r},
+          .restarted = restarted};
+}
 
+void Mrac::record(const MeasurementDeg& measurement, const SetpointDeg& setpoint,
+                  double disturbance_estimate_v) noexcept {
   const AdaptiveGains gains = adaptation_.gains();
   diagnostics_ = {.k1 = gains.k1_v_per_deg,
                   .k2 = gains.k2_v_s_per_deg,
                   .phi = gains.phi_v_per_deg,
-                  .disturbance_estimate = 0.0,
+                  .disturbance_estimate = disturbance_estimate_v,
                   .reference_position_deg = reference_.state()(0),
                   .reference_velocity_deg_s = reference_.state()(1),
                   .tracking_error_deg = setpoint.position_deg - measurement.position_deg};
+}
+
+LawOutput Mrac::step(const MeasurementDeg& measurement, const SetpointDeg& setpoint,
+                     double dt_s) noexcept {
+  const Tracking tracking = track(measurement, setpoint);
+  const LawOutput output = clamp_voltage(command_v(tracking), params_.voltage_limit_v);  // eq. (9)
+  adapt(sliding_error(tracking.error), tracking.regressor, dt_s, output.saturated);
+  record(measurement, setpoint, 0.0);
   return output;
 }
 

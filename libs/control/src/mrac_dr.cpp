@@ -122,26 +122,21 @@ Result<MracDr> MracDr::create(const MracDrParams& params, double period_s) {
   if (!backoff) {
     return std::unexpected(backoff.error());
   }
-  return MracDr(params, *reference, *adaptation, *observer, *dead_zone, *backoff, smoothing);
+  return MracDr(params, Mrac::from_parts(params.mrac, *reference, *adaptation), *observer,
+                *dead_zone, *backoff, smoothing);
 }
 
 LawOutput MracDr::step(const MeasurementDeg& measurement, const SetpointDeg& setpoint,
                        double dt_s) noexcept {
-  const ReferenceModelParams& model = params_.mrac.reference_model;
-  const double r =
-      inverse_reference_input(setpoint, model.natural_frequency_rad_s, model.damping_ratio);
-  const Eigen::Vector2d x{measurement.position_deg, measurement.velocity_deg_s};
-  if (!started_) {
-    reference_.reset(x, r);
+  const Mrac::Tracking tracking = mrac_.track(measurement, setpoint);  // r, xm, e = x − xm
+  const Eigen::Vector2d& x = tracking.x;
+  if (tracking.restarted) {
     filtered_velocity_deg_s_ = x(1);
     filtered_velocity_error_deg_s_ = 0.0;
-    started_ = true;
-  } else {
-    reference_.step(r);
   }
-  const Eigen::Vector2d error = x - reference_.state();  // eq. (10)
   filtered_velocity_deg_s_ += filter_smoothing_ * (x(1) - filtered_velocity_deg_s_);
-  filtered_velocity_error_deg_s_ += filter_smoothing_ * (error(1) - filtered_velocity_error_deg_s_);
+  filtered_velocity_error_deg_s_ +=
+      filter_smoothing_ * (tracking.error(1) - filtered_velocity_error_deg_s_);
 
   const double disturbance_deg_s2 = observer_.update(measurement.velocity_deg_s, dt_s);
   const double limit_v = params_.disturbance_limit_v;
@@ -150,48 +145,37 @@ LawOutput MracDr::step(const MeasurementDeg& measurement, const SetpointDeg& set
   if (params_.observer_backoff_limit_v > 0.0) {
     observer_.set_bandwidth(backoff_.update(rejection_v), dt_s);
   }
-  const Eigen::Vector3d regressor{x(0), x(1), r};
-  const LawOutput output = clamp_voltage(adaptation_.command_v(regressor) + rejection_v,
+  const LawOutput output = clamp_voltage(mrac_.command_v(tracking) + rejection_v,
                                          params_.mrac.voltage_limit_v);  // eq. (9) + rejection
   observer_.record_command(output.voltage_v);
 
   dead_zone_.observe(measurement.position_deg);
   const double sliding_error = dead_zone_.apply(
-      adaptation_.sliding_error(Eigen::Vector2d{error(0), filtered_velocity_error_deg_s_}));
+      mrac_.sliding_error(Eigen::Vector2d{tracking.error(0), filtered_velocity_error_deg_s_}));
   if (params_.dead_zone_sigmas <= 0.0 || sliding_error != 0.0) {
-    adaptation_.adapt(sliding_error, Eigen::Vector3d{x(0), filtered_velocity_deg_s_, r}, dt_s,
-                      output.saturated);  // eq. (12) on filtered velocities
+    mrac_.adapt(sliding_error, Eigen::Vector3d{x(0), filtered_velocity_deg_s_, tracking.r}, dt_s,
+                output.saturated);  // eq. (12) on filtered velocities
   }
-
-  const AdaptiveGains gains = adaptation_.gains();
-  diagnostics_ = {.k1 = gains.k1_v_per_deg,
-                  .k2 = gains.k2_v_s_per_deg,
-                  .phi = gains.phi_v_per_deg,
-                  .disturbance_estimate = rejection_v,
-                  .reference_position_deg = reference_.state()(0),
-                  .reference_velocity_deg_s = reference_.state()(1),
-                  .tracking_error_deg = setpoint.position_deg - measurement.position_deg};
+  mrac_.record(measurement, setpoint, rejection_v);
   return output;
 }
 
 void MracDr::reset() noexcept {
-  adaptation_.reset();
+  mrac_.reset();
   observer_.reset();
   dead_zone_.reset();
   backoff_.reset();
-  started_ = false;
-  diagnostics_ = {};
 }
 
 AdaptedState MracDr::adapted_state() const noexcept {
-  return {.gains = adaptation_.gains(),
+  return {.gains = mrac_.gains(),
           .disturbance_estimate_deg_s2 = observer_.estimate_deg_s2(),
           .model = params_.mrac.nominal};
 }
 
 void MracDr::restore(const AdaptedState& state) noexcept {
   reset();
-  adaptation_.set_gains(state.gains);
+  mrac_.restore(state);  // the gains, projected onto the box
   observer_.set_estimate(state.disturbance_estimate_deg_s2);
 }
 

@@ -80,8 +80,8 @@ class MracDr {
   /// Back to the initial gains with an empty observer.
   void reset() noexcept;
   /// disturbance_estimate is the observer's compensation −d̂/K0 [V].
-  LawDiagnostics diagnostics() const noexcept { return diagnostics_; }
-  AdaptiveGains gains() const noexcept { return adaptation_.gains(); }
+  LawDiagnostics diagnostics() const noexcept { return mrac_.diagnostics(); }
+  AdaptiveGains gains() const noexcept { return mrac_.gains(); }
   /// The learned state (adapted_state.hpp). Real-time: no allocation, locks or I/O.
   AdaptedState adapted_state() const noexcept;
   /// reset(), then continues from `state`'s gains (and d̂ for mrac_dr), projected onto the
@@ -91,37 +91,29 @@ class MracDr {
   /// The nominal model the gains adapt against (adapted_model() for mrac_dr).
   NominalJointModel adapted_against() const noexcept;
   /// The projection box in use; nullopt = none.
-  const std::optional<GainBounds>& projection() const noexcept {
-    return adaptation_.params().projection;
-  }
+  const std::optional<GainBounds>& projection() const noexcept { return mrac_.projection(); }
   /// The observer's bandwidth now (ωf unless the back-off lowered it) [rad/s].
   double observer_bandwidth_rad_s() const noexcept { return backoff_.bandwidth_rad_s(); }
   const MracDrParams& params() const noexcept { return params_; }
 
  private:
-  MracDr(const MracDrParams& params, const ReferenceModel& reference,
-         const GainAdaptation& adaptation, const DisturbanceObserver& observer,
-         const NoiseDeadZone& dead_zone, const ObserverBackoff& backoff,
-         double filter_smoothing)
+  MracDr(const MracDrParams& params, const Mrac& mrac, const DisturbanceObserver& observer,
+         const NoiseDeadZone& dead_zone, const ObserverBackoff& backoff, double filter_smoothing)
       : params_(params),
-        reference_(reference),
-        adaptation_(adaptation),
+        mrac_(mrac),
         observer_(observer),
         dead_zone_(dead_zone),
         backoff_(backoff),
         filter_smoothing_(filter_smoothing) {}
 
   MracDrParams params_;
-  ReferenceModel reference_;
-  GainAdaptation adaptation_;
+  Mrac mrac_;  // the reference model, the gains and their eq. (12) step
   DisturbanceObserver observer_;
   NoiseDeadZone dead_zone_;
   ObserverBackoff backoff_;
   double filter_smoothing_;  // 1 − exp(−T/τ), 1 when unfiltered
   double filtered_velocity_deg_s_ = 0.0;
   double filtered_velocity_error_deg_s_ = 0.0;
-  bool started_ = false;
-  LawDiagnostics diagnostics_{};
 };
 
 }  // namespace mrac::control
