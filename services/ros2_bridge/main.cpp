@@ -118,7 +118,7 @@ int run(int argc, char** argv) {
     {
       std::lock_guard lock(mutex);
       message = bridge.message();
-      for (int j = 1; j <= kJointCount; ++j) {
+      for (int j = 1; j <= mrac::ros2_bridge::kJointCount; ++j) {
         per_joint[static_cast<std::size_t>(j - 1)] = bridge.joint(j);
       }
     }
