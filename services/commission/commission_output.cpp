@@ -6,16 +6,11 @@
 #include <sstream>
 #include <vector>
 
+#include "mrac/common/text.hpp"
 #include "mrac/experiment/commissioning.hpp"
 
 namespace mrac::commission {
 namespace {
-
-std::string number(double value) {
-  char text[64];
-  std::snprintf(text, sizeof text, "%.6g", value);
-  return text;
-}
 
 std::size_t indent_of(const std::string& line) {
   const auto first = line.find_first_not_of(' ');
@@ -97,7 +92,7 @@ Result<std::string> commissioned_control_yaml(const std::string& base,
       };
       const double lo = pick(box.min);
       const double hi = pick(box.max);
-      out << match[1] << key << ": [" << number(lo) << ", " << number(hi)
+      out << match[1] << key << ": [" << number_text(lo, 6) << ", " << number_text(hi, 6)
           << "]    # recentred on the commissioned model\n";
       continue;
     }
@@ -114,14 +109,15 @@ Result<std::string> commissioned_control_yaml(const std::string& base,
     const ident::Estimate& value = key == "nominal_gain_deg_s2_per_v" ? m.gain_deg_s2_per_v
                                    : key == "nominal_damping_per_s"   ? m.damping_per_s
                                                                       : m.gravity_stiffness_per_s2;
-    out << match[1] << key << ": " << number(value.value) << "    # commissioned, stderr "
-        << number(value.standard_error) << "\n";
+    out << match[1] << key << ": " << number_text(value.value, 6) << "    # commissioned, stderr "
+        << number_text(value.standard_error, 6) << "\n";
     if (under_mrac_dr && stderr_keys == StderrKeys::kAsKeys &&
         key != "nominal_gravity_stiffness_per_s2") {
       const std::string pad(match[1].str().size(), ' ');
       const bool gain = key == "nominal_gain_deg_s2_per_v";
       out << pad << (gain ? "nominal_gain_stderr_deg_s2_per_v: " : "nominal_damping_stderr_per_s: ")
-          << number(gain ? m.gain_deg_s2_per_v.standard_error : m.damping_per_s.standard_error)
+          << number_text(gain ? m.gain_deg_s2_per_v.standard_error : m.damping_per_s.standard_error,
+                         6)
           << "\n";
     }
   }
@@ -142,29 +138,31 @@ std::string commission_json(std::span<const ident::JointModel> models) {
     const ident::JointModelEstimate& m = j.model;
     const ident::ExcitationBounds& b = j.excitation_params.bounds;
     out << (i == 0 ? "\n" : ",\n") << "  {\"id\": " << j.joint_id
-        << ", \"gain_deg_s2_per_v\": " << number(m.gain_deg_s2_per_v.value)
-        << ", \"gain_stderr\": " << number(m.gain_deg_s2_per_v.standard_error)
-        << ", \"damping_per_s\": " << number(m.damping_per_s.value)
-        << ", \"damping_stderr\": " << number(m.damping_per_s.standard_error)
-        << ", \"gravity_stiffness_per_s2\": " << number(m.gravity_stiffness_per_s2.value)
-        << ", \"gravity_stiffness_stderr\": " << number(m.gravity_stiffness_per_s2.standard_error)
-        << ", \"gravity_offset_v\": " << number(m.gravity_offset_v.value)
-        << ", \"gravity_offset_stderr\": " << number(m.gravity_offset_v.standard_error)
-        << ", \"coulomb_v\": " << number(m.coulomb_v.value)
-        << ", \"coulomb_stderr\": " << number(m.coulomb_v.standard_error)
-        << ", \"dead_time_s\": " << number(m.dead_time_s.value)
-        << ", \"dead_time_stderr\": " << number(m.dead_time_s.standard_error)
-        << ", \"residual_rms_deg\": " << number(m.residual_rms_deg)
+        << ", \"gain_deg_s2_per_v\": " << number_text(m.gain_deg_s2_per_v.value, 6)
+        << ", \"gain_stderr\": " << number_text(m.gain_deg_s2_per_v.standard_error, 6)
+        << ", \"damping_per_s\": " << number_text(m.damping_per_s.value, 6)
+        << ", \"damping_stderr\": " << number_text(m.damping_per_s.standard_error, 6)
+        << ", \"gravity_stiffness_per_s2\": " << number_text(m.gravity_stiffness_per_s2.value, 6)
+        << ", \"gravity_stiffness_stderr\": "
+        << number_text(m.gravity_stiffness_per_s2.standard_error, 6)
+        << ", \"gravity_offset_v\": " << number_text(m.gravity_offset_v.value, 6)
+        << ", \"gravity_offset_stderr\": " << number_text(m.gravity_offset_v.standard_error, 6)
+        << ", \"coulomb_v\": " << number_text(m.coulomb_v.value, 6)
+        << ", \"coulomb_stderr\": " << number_text(m.coulomb_v.standard_error, 6)
+        << ", \"dead_time_s\": " << number_text(m.dead_time_s.value, 6)
+        << ", \"dead_time_stderr\": " << number_text(m.dead_time_s.standard_error, 6)
+        << ", \"residual_rms_deg\": " << number_text(m.residual_rms_deg, 6)
         << ", \"samples\": " << m.samples
-        << ",\n   \"excitation\": {\"voltage_limit_v\": " << number(b.voltage_limit_v)
-        << ", \"position_window_deg\": " << number(b.position_window_deg)
-        << ", \"max_velocity_deg_s\": " << number(b.max_velocity_deg_s)
-        << ", \"duration_s\": " << number(j.excitation_params.duration_s)
-        << ", \"start_position_deg\": " << number(j.excitation.start_position_deg)
-        << ", \"final_amplitude_v\": " << number(j.excitation.final_amplitude_v)
-        << ", \"peak_voltage_v\": " << number(j.excitation.peak_voltage_v)
-        << ", \"peak_excursion_deg\": " << number(j.excitation.peak_excursion_deg)
-        << ", \"peak_velocity_deg_s\": " << number(j.excitation.peak_velocity_deg_s) << "}}";
+        << ",\n   \"excitation\": {\"voltage_limit_v\": " << number_text(b.voltage_limit_v, 6)
+        << ", \"position_window_deg\": " << number_text(b.position_window_deg, 6)
+        << ", \"max_velocity_deg_s\": " << number_text(b.max_velocity_deg_s, 6)
+        << ", \"duration_s\": " << number_text(j.excitation_params.duration_s, 6)
+        << ", \"start_position_deg\": " << number_text(j.excitation.start_position_deg, 6)
+        << ", \"final_amplitude_v\": " << number_text(j.excitation.final_amplitude_v, 6)
+        << ", \"peak_voltage_v\": " << number_text(j.excitation.peak_voltage_v, 6)
+        << ", \"peak_excursion_deg\": " << number_text(j.excitation.peak_excursion_deg, 6)
+        << ", \"peak_velocity_deg_s\": " << number_text(j.excitation.peak_velocity_deg_s, 6)
+        << "}}";
   }
   out << "\n]}\n";
   return out.str();

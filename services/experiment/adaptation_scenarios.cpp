@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "adaptation_variants.hpp"
+#include "mrac/common/text.hpp"
 #include "mrac/control/mrac_dr.hpp"
 #include "mrac/experiment/run_format.hpp"
 #include "mrac/sim/linearised_joint_model.hpp"
@@ -57,8 +58,6 @@ fs::path json_path(const AdaptationScenarioInput& input, const std::string& scen
   return input.json_path.empty() ? input.out_dir / (scenario + "_summary.json")
                                  : fs::path(input.json_path);
 }
-
-std::string quoted(const std::string& text) { return "\"" + text + "\""; }
 
 void print_row(const char* label, const JointValues& values) {
   std::printf("  %-34s", label);
@@ -122,11 +121,13 @@ int adapt_start(const AdaptationScenarioInput& input) {
     print_row(label.c_str(), rms);
     print_row(pass ? "    ratio (ok)" : "    ratio (MISSED)", ratio);
     print_row("    max |e| over the run", worst);
-    json += std::string(i > 0 ? ", " : "") + "{\"variant\": " + quoted(variant_name(job.variant)) +
-            ", \"start\": " + quoted(job.start.name) + ", \"speed\": " + quoted(job.speed->name) +
-            ", \"rms_deg\": " + json_values(rms) + ", \"ratio_to_converged\": " +
-            json_values(ratio) + ", \"max_abs_error_deg\": " + json_values(worst) +
-            ", \"within_1_5\": " + (pass ? "true" : "false") + "}";
+    json +=
+        std::string(i > 0 ? ", " : "") + "{\"variant\": " + json_string(variant_name(job.variant)) +
+        ", \"start\": " + json_string(job.start.name) +
+        ", \"speed\": " + json_string(job.speed->name) + ", \"rms_deg\": " + json_array(rms, 6) +
+        ", \"ratio_to_converged\": " + json_array(ratio, 6) +
+        ", \"max_abs_error_deg\": " + json_array(worst, 6) +
+        ", \"within_1_5\": " + (pass ? "true" : "false") + "}";
   }
   json += "]}\n";
   std::printf("adapt_start: %d of %zu runs miss the 1.5x target\n", failures, jobs.size());
@@ -181,13 +182,15 @@ int adapt_noise(const AdaptationScenarioInput& input) {
     print_row("    max |e|", worst);
     print_row(inside ? "    time on a bound (inside)" : "    time on a bound (OUTSIDE)",
               bounds.time_on_bound);
-    json += std::string(i > 0 ? ", " : "") + "{\"variant\": " + quoted(variant_name(job.variant)) +
-            ", \"speed\": " + quoted(job.speed->name) + ", \"rms_60_120_deg\": " +
-            json_values(early) + ", \"rms_540_600_deg\": " + json_values(late) +
-            ", \"ratio\": " + json_values(ratio) + ", \"max_abs_error_deg\": " +
-            json_values(worst) + ", \"gains_inside_bounds\": " + (inside ? "true" : "false") +
-            ", \"time_on_bound\": " + json_values(bounds.time_on_bound) +
-            ", \"pass\": " + (pass ? "true" : "false") + "}";
+    json +=
+        std::string(i > 0 ? ", " : "") + "{\"variant\": " + json_string(variant_name(job.variant)) +
+        ", \"speed\": " + json_string(job.speed->name) +
+        ", \"rms_60_120_deg\": " + json_array(early, 6) +
+        ", \"rms_540_600_deg\": " + json_array(late, 6) + ", \"ratio\": " + json_array(ratio, 6) +
+        ", \"max_abs_error_deg\": " + json_array(worst, 6) +
+        ", \"gains_inside_bounds\": " + (inside ? "true" : "false") +
+        ", \"time_on_bound\": " + json_array(bounds.time_on_bound, 6) +
+        ", \"pass\": " + (pass ? "true" : "false") + "}";
   }
   json += "]}\n";
   return write_text(json_path(input, "adapt_noise"), json) ? 0 : 1;
@@ -213,10 +216,9 @@ std::string ideal_json(const sim::ArmModel& arm, const JointLawParams& laws, dou
     const control::AdaptiveGains g =
         control::ideal_gains(model.nominal, model.reference_model.natural_frequency_rad_s,
                              model.reference_model.damping_ratio);
-    std::array<char, 128> text{};
-    std::snprintf(text.data(), text.size(), "%s{\"k1\": %.6g, \"k2\": %.6g, \"phi\": %.6g}",
-                  j > 0 ? ", " : "", g.k1_v_per_deg, g.k2_v_s_per_deg, g.phi_v_per_deg);
-    json += text.data();
+    json += std::string(j > 0 ? ", " : "") + "{\"k1\": " + json_number(g.k1_v_per_deg, 6) +
+            ", \"k2\": " + json_number(g.k2_v_s_per_deg, 6) +
+            ", \"phi\": " + json_number(g.phi_v_per_deg, 6) + "}";
   }
   return json + "]";
 }
@@ -265,10 +267,12 @@ int adapt_payload(const AdaptationScenarioInput& input) {
     std::ofstream file(csv);
     write_csv(file, cycles);
     csvs.push_back(csv);
-    json += std::string(i > 0 ? ", " : "") + "{\"variant\": " + quoted(variant_name(job.variant)) +
-            ", \"speed\": " + quoted(job.speed->name) + ", \"rms_deg\": " + json_values(rms) +
-            ", \"gamma0_over_this\": " + json_values(gain) + ", \"max_abs_error_deg\": " +
-            json_values(worst) + ", \"csv\": " + quoted(csv.string()) + "}";
+    json +=
+        std::string(i > 0 ? ", " : "") + "{\"variant\": " + json_string(variant_name(job.variant)) +
+        ", \"speed\": " + json_string(job.speed->name) + ", \"rms_deg\": " + json_array(rms, 6) +
+        ", \"gamma0_over_this\": " + json_array(gain, 6) +
+        ", \"max_abs_error_deg\": " + json_array(worst, 6) +
+        ", \"csv\": " + json_string(csv.string()) + "}";
   }
   json += "]}\n";
   const fs::path summary = json_path(input, "adapt_payload");

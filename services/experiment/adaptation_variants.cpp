@@ -151,19 +151,4 @@ std::array<std::optional<control::GainBounds>, kJointCount> mrac_dr_bounds(
   return bounds;
 }
 
-std::string json_values(const JointValues& values) {
-  std::string text = "[";
-  for (std::size_t j = 0; j < kJointCount; ++j) {
-    std::array<char, 32> number{};
-    const double v = values[j];
-    if (std::isfinite(v)) {
-      std::snprintf(number.data(), number.size(), "%.6g", v);
-    } else {
-      std::snprintf(number.data(), number.size(), "null");
-    }
-    text += (j > 0 ? ", " : "") + std::string(number.data());
-  }
-  return text + "]";
-}
-
 }  // namespace mrac::experiment

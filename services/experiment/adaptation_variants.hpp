@@ -66,7 +66,4 @@ GainBoundCheck check_gain_bounds(const std::vector<CycleRecord>& cycles,
 std::array<std::optional<control::GainBounds>, kJointCount> mrac_dr_bounds(
     const JointLawParams& laws);
 
-/// "[0.1, 0.2, 0.3, 0.4]" with %.6g.
-std::string json_values(const JointValues& values);
-
 }  // namespace mrac::experiment

@@ -14,6 +14,7 @@
 
 #include "adaptation_variants.hpp"
 #include "montecarlo_results.hpp"
+#include "mrac/common/text.hpp"
 #include "mrac/control/mrac_dr.hpp"
 #include "mrac/experiment/commissioning.hpp"
 #include "mrac/experiment/zn_tuning.hpp"
@@ -230,7 +231,7 @@ int run_montecarlo(const MonteCarloInput& input) {
   for (const PlantResult& p : plants) {
     if (!p.feasible) {
       std::printf("  arm %d cannot: gravity load / motor torque %s\n", p.index,
-                  json_values(p.gravity_load).c_str());
+                  json_array(p.gravity_load, 6).c_str());
     }
   }
   print_report(plants, true);

@@ -7,6 +7,7 @@
 
 #include "adaptation_variants.hpp"
 #include "montecarlo_results.hpp"
+#include "mrac/common/text.hpp"
 
 namespace mrac::experiment {
 
@@ -64,57 +65,48 @@ std::string summary_json(const std::vector<PlantResult>& plants, bool feasible_o
     json += std::string(l > 0 ? ", " : "") + "\"" + kLaws[l].name + "\": {";
     for (std::size_t s = 0; s < kSpeedCount; ++s) {
       const Stats st = stats(plants, l, s, feasible_only);
-      json += std::string(s > 0 ? ", " : "") + "\"" + kSpeeds[s].name + "\": {\"median_deg\": " +
-              json_values(st.median) + ", \"p90_deg\": " + json_values(st.p90) +
-              ", \"max_deg\": " + json_values(st.max) + ", \"diverged\": " +
-              std::to_string(st.diverged) + ", \"runs\": " + std::to_string(st.runs) + "}";
+      json += std::string(s > 0 ? ", " : "") + "\"" + kSpeeds[s].name +
+              "\": {\"median_deg\": " + json_array(st.median, 6) +
+              ", \"p90_deg\": " + json_array(st.p90, 6) +
+              ", \"max_deg\": " + json_array(st.max, 6) +
+              ", \"diverged\": " + std::to_string(st.diverged) +
+              ", \"runs\": " + std::to_string(st.runs) + "}";
     }
     json += "}";
   }
   return json + "}";
 }
 
-namespace {
-
-std::string text_of(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-    }
-    out += c == '\n' ? ' ' : c;
-  }
-  return out + "\"";
-}
-
-}  // namespace
-
 std::string plant_json(const PlantResult& p) {
-  std::string json = "{\"index\": " + std::to_string(p.index) + ", \"draw\": " +
-                     draw_json(p.draw) + ", \"nominal_source\": " +
-                     text_of(p.commissioned ? "commissioned" : "datasheet (commissioning failed)") +
-                     ", \"commissioning_error\": " + text_of(p.commissioning_error);
+  std::string json =
+      "{\"index\": " + std::to_string(p.index) + ", \"draw\": " + draw_json(p.draw) +
+      ", \"nominal_source\": " +
+      json_string(p.commissioned ? "commissioned" : "datasheet (commissioning failed)") +
+      ", \"commissioning_error\": " + json_string(p.commissioning_error);
   if (p.commissioned) {
-    json += ", \"commissioned\": {\"gain_deg_s2_per_v\": " + json_values(p.gain) +
-            ", \"gain_stderr\": " + json_values(p.gain_stderr) + ", \"damping_per_s\": " +
-            json_values(p.damping) + ", \"damping_stderr\": " + json_values(p.damping_stderr) +
-            ", \"gravity_stiffness_per_s2\": " + json_values(p.gravity) + "}";
+    json += ", \"commissioned\": {\"gain_deg_s2_per_v\": " + json_array(p.gain, 6) +
+            ", \"gain_stderr\": " + json_array(p.gain_stderr, 6) +
+            ", \"damping_per_s\": " + json_array(p.damping, 6) +
+            ", \"damping_stderr\": " + json_array(p.damping_stderr, 6) +
+            ", \"gravity_stiffness_per_s2\": " + json_array(p.gravity, 6) + "}";
   }
-  json += ", \"true_linearised\": {\"gain_deg_s2_per_v\": " + json_values(p.true_gain) +
-          ", \"damping_per_s\": " + json_values(p.true_damping) + "}";
-  json += ", \"gravity_load\": " + json_values(p.gravity_load) + ", \"feasible\": " +
-          (p.feasible ? "true" : "false");
-  json += ", \"zn\": {\"ku_v_per_deg\": " + json_values(p.zn_ku) + ", \"tu_s\": " +
-          json_values(p.zn_tu) + ", \"error\": " + text_of(p.zn_error) + "}, \"runs\": {";
+  json += ", \"true_linearised\": {\"gain_deg_s2_per_v\": " + json_array(p.true_gain, 6) +
+          ", \"damping_per_s\": " + json_array(p.true_damping, 6) + "}";
+  json += ", \"gravity_load\": " + json_array(p.gravity_load, 6) +
+          ", \"feasible\": " + (p.feasible ? "true" : "false");
+  json += ", \"zn\": {\"ku_v_per_deg\": " + json_array(p.zn_ku, 6) +
+          ", \"tu_s\": " + json_array(p.zn_tu, 6) + ", \"error\": " + json_string(p.zn_error) +
+          "}, \"runs\": {";
   for (std::size_t l = 0; l < kLawCount; ++l) {
     json += std::string(l > 0 ? ", " : "") + "\"" + kLaws[l].name + "\": {";
     for (std::size_t s = 0; s < kSpeedCount; ++s) {
       const LawRun& r = p.runs[l][s];
-      json += std::string(s > 0 ? ", " : "") + "\"" + kSpeeds[s].name + "\": {\"ran\": " +
-              (r.ran ? "true" : "false") + ", \"rms_deg\": " + json_values(r.rms_deg) +
-              ", \"max_abs_error_deg\": " + json_values(r.max_abs_error_deg) +
+      json += std::string(s > 0 ? ", " : "") + "\"" + kSpeeds[s].name +
+              "\": {\"ran\": " + (r.ran ? "true" : "false") +
+              ", \"rms_deg\": " + json_array(r.rms_deg, 6) +
+              ", \"max_abs_error_deg\": " + json_array(r.max_abs_error_deg, 6) +
               ", \"diverged\": " + (r.diverged ? "true" : "false") +
-              ", \"error\": " + text_of(r.error) + "}";
+              ", \"error\": " + json_string(r.error) + "}";
     }
     json += "}";
   }
@@ -237,7 +229,7 @@ void print_report(const std::vector<PlantResult>& plants, bool feasible_only) {
       const LawRun& r = p.runs[dr][s];
       if (r.ran && r.diverged && (p.feasible || !feasible_only)) {
         std::printf("      arm %d %s: max |e| %s\n", p.index, kSpeeds[s].name,
-                    json_values(r.max_abs_error_deg).c_str());
+                    json_array(r.max_abs_error_deg, 6).c_str());
       }
     }
   }
@@ -303,7 +295,7 @@ void print_diagnosis(const std::vector<PlantResult>& plants) {
     std::printf("%s | model %s | g0 %s | true %s | zn %s\n", line.c_str(),
                 row(p.runs[0][0]).c_str(), row(p.frozen_runs[0]).c_str(),
                 row(p.oracle_runs[0]).c_str(), row(p.runs[1][0]).c_str());
-    std::printf("         gravity load %s\n", json_values(p.gravity_load).c_str());
+    std::printf("         gravity load %s\n", json_array(p.gravity_load, 6).c_str());
     for (const auto& [name, r] : {std::pair{"model", &p.runs[0][0]}, {"true ", &p.oracle_runs[0]}}) {
       for (std::size_t j = 0; j < kJointCount; ++j) {
         if (r->ran && std::isfinite(r->diverged_at_s[j])) {

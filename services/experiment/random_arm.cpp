@@ -5,6 +5,7 @@
 #include <random>
 
 #include "adaptation_variants.hpp"
+#include "mrac/common/text.hpp"
 
 namespace mrac::experiment {
 
@@ -57,16 +58,15 @@ sim::ArmModel apply_draw(const sim::ArmModel& base, const ArmDraw& draw) {
 }
 
 std::string draw_json(const ArmDraw& draw) {
-  std::array<char, 96> tail{};
-  std::snprintf(tail.data(), tail.size(), "\"payload_kg\": %.4g, \"payload_step\": %s",
-                draw.payload_kg, draw.payload_step ? "true" : "false");
-  return "{\"link_mass_scale\": " + json_values(draw.link_mass_scale) +
-         ", \"link_inertia_scale\": " + json_values(draw.link_inertia_scale) +
-         ", \"friction_scale\": " + json_values(draw.friction_scale) +
-         ", \"motor_gain_scale\": " + json_values(draw.motor_gain_scale) +
-         ", \"lag_scale\": " + json_values(draw.lag_scale) +
-         ", \"dead_time_scale\": " + json_values(draw.dead_time_scale) +
-         ", \"noise_deg\": " + json_values(draw.noise_deg) + ", " + tail.data() + "}";
+  return "{\"link_mass_scale\": " + json_array(draw.link_mass_scale, 6) +
+         ", \"link_inertia_scale\": " + json_array(draw.link_inertia_scale, 6) +
+         ", \"friction_scale\": " + json_array(draw.friction_scale, 6) +
+         ", \"motor_gain_scale\": " + json_array(draw.motor_gain_scale, 6) +
+         ", \"lag_scale\": " + json_array(draw.lag_scale, 6) +
+         ", \"dead_time_scale\": " + json_array(draw.dead_time_scale, 6) +
+         ", \"noise_deg\": " + json_array(draw.noise_deg, 6) +
+         ", \"payload_kg\": " + json_number(draw.payload_kg, 4) +
+         ", \"payload_step\": " + (draw.payload_step ? "true" : "false") + "}";
 }
 
 }  // namespace mrac::experiment

@@ -14,11 +14,7 @@
 namespace mrac::recorder {
 namespace {
 
-std::string ms(std::int64_t ns) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.3f", static_cast<double>(ns) * 1e-6);
-  return buffer;
-}
+std::string ms(std::int64_t ns) { return fixed_text(static_cast<double>(ns) * 1e-6, 3); }
 
 std::string field(const char* name, std::uint64_t value) {
   return std::string("\"") + name + "\": " + std::to_string(value);
@@ -140,20 +136,18 @@ std::string to_json(const RecordingSummary& s) {
     dds_lost += t.dds_lost;
     queue_dropped += t.queue_dropped;
   }
-  char interval[32];
-  std::snprintf(interval, sizeof interval, "%g", s.flush_interval_s);
   std::string out =
       "{\n  \"parent\": {" + field("pid", s.parent.pid) + ", " +
       field("start_ticks", s.parent.start_ticks) + "},\n  " +
       field("starts", static_cast<std::int64_t>(s.starts)) +
-      ", \"complete\": " + (s.complete ? "true" : "false") + ", \"flush_interval_s\": " + interval +
-      ",\n  \"totals\": {" + field("recorded", recorded) + ", " + field("missing", all.missing) +
-      ", " + field("gaps", all.gaps) + ", " +
-      field("missing_across_restart", all.missing_across_restart) + ", " +
-      field("sequence_missing", all.sequence_missing) + ", " + field("dds_lost", dds_lost) + ", " +
-      field("queue_dropped", queue_dropped) + ", " + field("silent_writers", silent_writers) +
-      ", " + field("estimated_missing_while_silent", estimated_missing_silent) +
-      "},\n  \"topics\": [\n";
+      ", \"complete\": " + (s.complete ? "true" : "false") +
+      ", \"flush_interval_s\": " + number_text(s.flush_interval_s, 6) + ",\n  \"totals\": {" +
+      field("recorded", recorded) + ", " + field("missing", all.missing) + ", " +
+      field("gaps", all.gaps) + ", " + field("missing_across_restart", all.missing_across_restart) +
+      ", " + field("sequence_missing", all.sequence_missing) + ", " + field("dds_lost", dds_lost) +
+      ", " + field("queue_dropped", queue_dropped) + ", " +
+      field("silent_writers", silent_writers) + ", " +
+      field("estimated_missing_while_silent", estimated_missing_silent) + "},\n  \"topics\": [\n";
   for (std::size_t i = 0; i < s.topics.size(); ++i) {
     out += topic_json(s.topics[i]) + (i + 1 < s.topics.size() ? ",\n" : "\n");
   }

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <string>
 
+#include "mrac/common/text.hpp"
 #include "mrac/service/cli_checks.hpp"
 #include "mrac/service/guarded_main.hpp"
 #include "mrac/service/options.hpp"
@@ -79,8 +80,9 @@ int run(int argc, char** argv) {
               json_array(summary.max_abs_u_v).c_str());
   if (!json_path.empty()) {
     std::ofstream json(json_path);
-    json << "{\"scenario\": \"" << scenario << "\", \"runs\": [{\"law\": \"" << law
-         << "\", \"speed\": \"" << speed << "\", \"period_s\": " << trajectory_period_s
+    json << "{\"scenario\": " << json_string(scenario)
+         << ", \"runs\": [{\"law\": " << json_string(law) << ", \"speed\": " << json_string(speed)
+         << ", \"period_s\": " << number_text(trajectory_period_s, 6)
          << ", \"rms_deg\": " << json_array(summary.rms_deg)
          << ", \"rms_full_deg\": " << json_array(summary.rms_full_deg)
          << ", \"max_abs_u_v\": " << json_array(summary.max_abs_u_v)

@@ -1,18 +1,9 @@
 #include "mrac/launch/run_summary.hpp"
 
-#include <cstdio>
+#include "mrac/common/text.hpp"
 
 namespace mrac::launch {
 namespace {
-
-template <class T, class F>
-std::string json_array(const std::vector<T>& items, F&& element) {
-  std::string out = "[";
-  for (std::size_t i = 0; i < items.size(); ++i) {
-    out += (i == 0 ? "" : ", ") + element(items[i]);
-  }
-  return out + "]";
-}
 
 std::string exit_json(const ProcessExit& e) {
   return "{\"pid\": " + std::to_string(e.pid) +
@@ -26,11 +17,11 @@ std::string process_json(const ProcessRun& p) {
   const auto number = [](int v) { return std::to_string(v); };
   const auto shell = [](const ProcessExit& e) { return std::to_string(e.shell_code()); };
   return "    {\"name\": " + json_string(p.name) + ",\n     \"exec\": " + json_string(p.exec) +
-         ",\n     \"args\": " + json_array(p.args, quote) +
-         ",\n     \"pids\": " + json_array(p.pids, number) +
+         ",\n     \"args\": " + json_list(p.args, quote) +
+         ",\n     \"pids\": " + json_list(p.pids, number) +
          ",\n     \"restarts\": " + std::to_string(p.restarts) +
-         ",\n     \"exit_codes\": " + json_array(p.exits, shell) +
-         ",\n     \"exits\": " + json_array(p.exits, exit_json) +
+         ",\n     \"exit_codes\": " + json_list(p.exits, shell) +
+         ",\n     \"exits\": " + json_list(p.exits, exit_json) +
          ",\n     \"failed\": " + (p.failure.empty() ? "false" : "true") +
          ",\n     \"failure\": " + (p.failure.empty() ? "null" : json_string(p.failure)) + "}";
 }
@@ -38,8 +29,6 @@ std::string process_json(const ProcessRun& p) {
 }  // namespace
 
 std::string to_json(const RunSummary& summary) {
-  char wall[32];
-  std::snprintf(wall, sizeof wall, "%.3f", summary.wall_time_s);
   std::string failed;
   for (const auto& p : summary.processes) {
     if (!p.failure.empty()) {
@@ -54,8 +43,8 @@ std::string to_json(const RunSummary& summary) {
          ",\n  \"out_dir\": " + json_string(summary.out_dir) +
          ",\n  \"end_reason\": " + json_string(summary.end_reason) +
          ",\n  \"exit_code\": " + std::to_string(summary.exit_code) +
-         ",\n  \"wall_time_s\": " + wall + ",\n  \"failed\": [" + failed +
-         "],\n  \"processes\": [\n" + processes + "\n  ]\n}\n";
+         ",\n  \"wall_time_s\": " + fixed_text(summary.wall_time_s, 3) + ",\n  \"failed\": [" +
+         failed + "],\n  \"processes\": [\n" + processes + "\n  ]\n}\n";
 }
 
 }  // namespace mrac::launch

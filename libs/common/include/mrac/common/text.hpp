@@ -23,6 +23,15 @@ inline std::string number_text(double value, int significant_digits = 0) {
   return ec == std::errc{} ? std::string(text.data(), end) : std::string();
 }
 
+/// `value` with `decimals` digits after the point: printf's `%.<decimals>f`.
+inline std::string fixed_text(double value, int decimals) {
+  std::array<char, 64> text{};
+  const int n = std::snprintf(text.data(), text.size(), "%.*f", decimals, value);
+  return n > 0 && static_cast<std::size_t>(n) < text.size()
+             ? std::string(text.data(), static_cast<std::size_t>(n))
+             : std::string();
+}
+
 /// A JSON number: number_text(), and null for NaN and infinity (JSON has neither).
 inline std::string json_number(double value, int significant_digits = 0) {
   if (!std::isfinite(value)) {
@@ -39,6 +48,18 @@ std::string json_array(const Values& values, int significant_digits = 0) {
   bool first = true;
   for (const double value : values) {
     out += (first ? "" : ", ") + json_number(value, significant_digits);
+    first = false;
+  }
+  return out + "]";
+}
+
+/// A JSON array of `items`, each written by `element` (item -> std::string): "[a, b]".
+template <class Items, class Element>
+std::string json_list(const Items& items, Element&& element) {
+  std::string out = "[";
+  bool first = true;
+  for (const auto& item : items) {
+    out += (first ? "" : ", ") + element(item);
     first = false;
   }
   return out + "]";
