@@ -27,7 +27,7 @@ endif()
 # Folders follow the data flow (see docs/architecture.md); each one is one idea.
 foreach(dir IN ITEMS
     idl
-    libs/common libs/control libs/sim libs/ident libs/can libs/drive libs/config libs/experiment
+    libs/common libs/control libs/sim libs/ident libs/can libs/drive libs/drive_sim libs/config libs/experiment
     libs/rt libs/dds libs/planning libs/safety libs/gateway libs/launch
     services)
   add_subdirectory(${dir})

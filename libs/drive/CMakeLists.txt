@@ -1,4 +1,5 @@
-# CiA 301/402 codecs, state machines and the simulated drive logic. Pure: no sockets, no clocks.
+# The bus master's side of CANopen (DriveProxy, SdoClient) and the CiA 301/402 codecs and state
+# machine that the simulated drive (libs/drive_sim) uses too. Pure: no sockets, no clocks.
 mrac_add_library(drive
   SOURCES
     src/bus_load.cpp
@@ -9,6 +10,4 @@ mrac_add_library(drive
     src/pdo.cpp
     src/sdo.cpp
     src/sdo_client.cpp
-    src/simulated_drive.cpp
-    src/simulated_drive_sdo.cpp
   DEPS mrac_common mrac_can_frame mrac_wire)

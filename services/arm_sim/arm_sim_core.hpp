@@ -10,7 +10,7 @@
 
 #include "mrac/common/error.hpp"
 #include "mrac/drive/drive_params.hpp"
-#include "mrac/drive/simulated_drive.hpp"
+#include "mrac/drive_sim/simulated_drive.hpp"
 #include "mrac/sim/arm.hpp"
 #include "mrac/sim/arm_model.hpp"
 

@@ -19,7 +19,7 @@
 #include "mrac/drive/drive_proxy.hpp"
 #include "mrac/drive/pdo.hpp"
 #include "mrac/drive/sdo.hpp"
-#include "mrac/drive/simulated_drive.hpp"
+#include "mrac/drive_sim/simulated_drive.hpp"
 
 namespace mrac::fuzz {
 

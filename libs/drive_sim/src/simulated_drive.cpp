@@ -1,4 +1,4 @@
-#include "mrac/drive/simulated_drive.hpp"
+#include "mrac/drive_sim/simulated_drive.hpp"
 
 #include <cmath>
 #include <string>

@@ -1,7 +1,7 @@
 // The object dictionary a simulated drive serves over expedited SDO.
 #include <array>
 
-#include "mrac/drive/simulated_drive.hpp"
+#include "mrac/drive_sim/simulated_drive.hpp"
 
 namespace mrac::drive {
 namespace {

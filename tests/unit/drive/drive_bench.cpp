@@ -6,7 +6,7 @@
 #include <optional>
 
 #include "mrac/drive/drive_proxy.hpp"
-#include "mrac/drive/simulated_drive.hpp"
+#include "mrac/drive_sim/simulated_drive.hpp"
 
 namespace mrac::drive {
 namespace {

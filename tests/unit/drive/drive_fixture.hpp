@@ -5,7 +5,7 @@
 #include <optional>
 #include <vector>
 
-#include "mrac/drive/simulated_drive.hpp"
+#include "mrac/drive_sim/simulated_drive.hpp"
 
 namespace mrac::drive::test {
 

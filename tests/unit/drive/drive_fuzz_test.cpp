@@ -11,7 +11,7 @@
 #include "mrac/drive/pdo.hpp"
 #include "mrac/drive/sdo.hpp"
 #include "mrac/drive/sdo_client.hpp"
-#include "mrac/drive/simulated_drive.hpp"
+#include "mrac/drive_sim/simulated_drive.hpp"
 
 namespace mrac::drive {
 namespace {

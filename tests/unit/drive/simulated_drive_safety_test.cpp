@@ -3,7 +3,7 @@
 
 #include "drive_fixture.hpp"
 #include "frame_helpers.hpp"
-#include "mrac/drive/simulated_drive.hpp"
+#include "mrac/drive_sim/simulated_drive.hpp"
 
 namespace mrac::drive {
 namespace {

@@ -1,5 +1,5 @@
 // SimulatedDrive: NMT, heartbeat producer, SDO server and PDOs.
-#include "mrac/drive/simulated_drive.hpp"
+#include "mrac/drive_sim/simulated_drive.hpp"
 
 #include <gtest/gtest.h>
 

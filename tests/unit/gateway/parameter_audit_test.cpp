@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "mrac/drive/simulated_drive.hpp"
+#include "mrac/drive_sim/simulated_drive.hpp"
 
 namespace mrac::gateway {
 namespace {

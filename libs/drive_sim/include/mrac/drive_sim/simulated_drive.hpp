@@ -3,6 +3,7 @@
 /// heartbeat producer and consumer, expedited SDO server, PDOs, EMCY, the CiA 402 state machine,
 /// the quick-stop ramp, the holding brake and the drive's own fault checks.
 /// Pure: no sockets and no clocks; time comes in as `now_ns` (any monotonic origin).
+/// In namespace mrac::drive, with the codecs and the CiA 402 state machine it is built on.
 ///
 /// Per control period the caller (services/arm_sim) does:
 ///   handle() every received frame (SYNC is the caller's: it starts the period),
@@ -17,10 +18,10 @@
 #include "mrac/drive/cia301.hpp"
 #include "mrac/drive/cia402.hpp"
 #include "mrac/drive/drive_params.hpp"
-#include "mrac/drive/frame_buffer.hpp"
 #include "mrac/drive/pdo.hpp"
 #include "mrac/drive/rx_counters.hpp"
 #include "mrac/drive/sdo.hpp"
+#include "mrac/drive_sim/frame_buffer.hpp"
 
 namespace mrac::drive {
 
