@@ -22,12 +22,13 @@
 #include "mrac/config/arm_config.hpp"
 #include "mrac/config/control_config.hpp"
 #include "mrac/experiment/commissioning.hpp"
+#include "mrac/msg/wire.hpp"
 #include "mrac/service/cli_checks.hpp"
 #include "mrac/service/dds_setup.hpp"
 #include "mrac/service/paths.hpp"
 #include "mrac/service/run_main.hpp"
 #include "mrac/service/signals.hpp"
-#include "mrac/sim/nominal_joint_model.hpp"
+#include "mrac/sim/linearised_joint_model.hpp"
 
 namespace {
 
@@ -152,7 +153,7 @@ void print_truth_check(const sim::ArmModel& arm, std::span<const ident::JointMod
     for (int k = 0; k < sim::kJointCount; ++k) {
       q(k) = rad_from_deg(arm.joints[static_cast<std::size_t>(k)].initial_position_deg);
     }
-    const sim::NominalJointModel truth = sim::nominal_joint_model(arm, j, q);
+    const sim::LinearisedJointModel truth = sim::linearised_joint_model(arm, j, q);
     std::printf("%5d  %8.1f  %+6.1f%%  %6.2f  %+6.1f%%\n", m.joint_id, truth.gain_deg_s2_per_v,
                 100.0 * (m.model.gain_deg_s2_per_v.value / truth.gain_deg_s2_per_v - 1.0),
                 truth.damping_per_s,
@@ -253,7 +254,7 @@ service::Outcome run(service::Main& main) {
                  "Live: give up when RUNNING with every drive enabled does not come in this time")
       ->check(service::finite_range(0.1, 3600.0));
   app.add_option("--voltage-limit-v", bounds.voltage_limit_v, "Excitation voltage budget, V")
-      ->check(service::finite_range(0.01, 5.0));
+      ->check(service::finite_range(0.01, wire::kMaxVoltage_v));
   app.add_option("--window-deg", bounds.position_window_deg,
                  "Position window around the start pose, +-deg")
       ->check(service::finite_range(0.1, 90.0));

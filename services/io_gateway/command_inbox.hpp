@@ -23,10 +23,10 @@ enum class CommandVerdict : std::uint8_t {
   kBadJoint,
   kNonFinite,
   kOutOfRange,
-  kNotOwner,  ///< a second controller writer while the owner is alive
-  kStale,
-  kFuture,
-  kForeign,  ///< not from the joint's controller participant
+  kNotOwner,     ///< a second controller writer while the owner is alive
+  kPastCycle,    ///< for a cycle before the one awaited now (an answer that came too late)
+  kFutureCycle,  ///< for a cycle after the one awaited now
+  kForeign,      ///< not from the joint's controller participant
 };
 
 /// Which controller of a joint a JointCommand came from.
@@ -45,12 +45,14 @@ struct OwnerReport {
 
 struct InboxCounters {
   std::uint64_t accepted = 0, bad_joint = 0, non_finite = 0, out_of_range = 0, not_owner = 0,
-                stale = 0, future = 0, foreign = 0;
+                past_cycle = 0, future_cycle = 0, foreign = 0;
 };
 
 class CommandInbox {
  public:
   static constexpr int kJoints = wire::kJointCount;
+  /// Until set_owner_timeout_ns().
+  static constexpr std::int64_t kDefaultOwnerTimeout_ns = 100'000'000;
 
   /// The cycle whose commands are awaited now.
   void open_cycle(std::uint64_t seq) noexcept {
@@ -104,7 +106,7 @@ class CommandInbox {
 
   std::array<Slot, kJoints> slots_{};
   std::atomic<std::uint64_t> current_seq_{0};
-  std::int64_t owner_timeout_ns_ = 100'000'000;
+  std::int64_t owner_timeout_ns_ = kDefaultOwnerTimeout_ns;
   rt::WakeSignal signal_;
 };
 

@@ -8,8 +8,10 @@
 #include "mrac/can/bus_log.hpp"
 #include "mrac/can/bus_uri.hpp"
 #include "mrac/can/can_bus.hpp"
+#include "mrac/common/units.hpp"
 #include "mrac/config/drive_config.hpp"
 #include "mrac/drive/bus_load.hpp"
+#include "mrac/msg/wire.hpp"
 #include "mrac/service/cli_checks.hpp"
 #include "mrac/service/dds_setup.hpp"
 #include "mrac/service/paths.hpp"
@@ -98,7 +100,7 @@ service::Outcome run(service::Main& main) {
   app.add_option("--standby", standby_joints,
                  "Joints with a standby controller (participant mrac-joint-N-backup), e.g. 1,2,3,4")
       ->delimiter(',')
-      ->check(CLI::Range(1, 4));
+      ->check(CLI::Range(1, wire::kJointCount));
   if (const auto code = main.start()) {
     return *code;
   }
@@ -138,7 +140,7 @@ service::Outcome run(service::Main& main) {
     return service::failure(ok.error());
   }
   spdlog::info("bringing up the drives on {}", drive_config->bus.uri);
-  if (auto ok = master.bring_up(static_cast<std::int64_t>(bring_up_timeout_s * 1e9)); !ok) {
+  if (auto ok = master.bring_up(ns_from_s(bring_up_timeout_s)); !ok) {
     return service::failure("bring-up failed: " + ok.error().message);
   }
   service::apply_and_log_rt_options(main.rt);

@@ -105,7 +105,7 @@ mrac::service::Outcome run(mrac::service::Main& main) {
     {
       std::lock_guard lock(mutex);
       message = bridge.message();
-      for (int j = 1; j <= 4; ++j) {
+      for (int j = 1; j <= mrac::ros2_bridge::kJointCount; ++j) {
         per_joint[static_cast<std::size_t>(j - 1)] = bridge.joint(j);
       }
     }

@@ -3,6 +3,7 @@
 /// heartbeat producer and consumer, expedited SDO server, PDOs, EMCY, the CiA 402 state machine,
 /// the quick-stop ramp, the holding brake and the drive's own fault checks.
 /// Pure: no sockets and no clocks; time comes in as `now_ns` (any monotonic origin).
+/// In namespace mrac::drive, with the codecs and the CiA 402 state machine it is built on.
 ///
 /// Per control period the caller (services/arm_sim) does:
 ///   handle() every received frame (SYNC is the caller's: it starts the period),
@@ -17,10 +18,10 @@
 #include "mrac/drive/cia301.hpp"
 #include "mrac/drive/cia402.hpp"
 #include "mrac/drive/drive_params.hpp"
-#include "mrac/drive/frame_buffer.hpp"
 #include "mrac/drive/pdo.hpp"
 #include "mrac/drive/rx_counters.hpp"
 #include "mrac/drive/sdo.hpp"
+#include "mrac/drive_sim/frame_buffer.hpp"
 
 namespace mrac::drive {
 
@@ -38,8 +39,8 @@ struct SimulatedDriveConfig {
   std::uint32_t serial_number = 0;
 };
 
-/// What the joint's sensors and motor show, sampled by the simulator.
-struct JointMeasurement {
+/// What the joint's encoder and motor show, sampled by the simulator.
+struct MotorSample {
   std::int32_t position_counts = 0;
   double velocity_counts_s = 0.0;
   double voltage_v = 0.0;  ///< applied at the motor terminals
@@ -68,11 +69,11 @@ class SimulatedDrive {
   /// Takes a new sample (for 0x6064 and the TPDOs) and checks the position limits and the
   /// over-current time.
   /// Real-time: no allocation, locks or I/O.
-  void measure(const JointMeasurement& measurement, std::int64_t now_ns) noexcept;
+  void measure(const MotorSample& measurement, std::int64_t now_ns) noexcept;
 
   /// measure(), then TPDO1 and TPDO2 (packed: one TPDO) when NMT operational.
   /// Real-time: no allocation, locks or I/O.
-  void on_sync(const JointMeasurement& measurement, std::int64_t now_ns) noexcept;
+  void on_sync(const MotorSample& measurement, std::int64_t now_ns) noexcept;
 
   /// Frames produced since clear_tx_frames(), in order.
   std::span<const CanFrame> tx_frames() const noexcept { return tx_.frames(); }
@@ -153,7 +154,7 @@ class SimulatedDrive {
   double quick_stop_start_v_ = 0.0;
 
   // Drive-side fault checks
-  JointMeasurement measurement_{};
+  MotorSample measurement_{};
   bool position_inside_ = true;
   std::int64_t at_current_limit_since_ns_ = -1;
 };
