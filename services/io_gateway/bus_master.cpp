@@ -214,6 +214,12 @@ void BusMaster::poll() noexcept {
   }
 }
 
+void BusMaster::keep_alive() noexcept {
+  heartbeat_if_due(monotonic_ns());
+  send_batch();
+  poll();
+}
+
 std::int64_t BusMaster::send_commands(const std::array<std::uint16_t, kDriveCount>& controlwords,
                                       const std::array<std::int16_t, kDriveCount>& voltages_mv,
                                       bool then_sync) noexcept {

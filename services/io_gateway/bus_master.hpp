@@ -65,6 +65,10 @@ class BusMaster {
   void collect_tpdos(std::int64_t until_monotonic_ns) noexcept;
   /// Drains whatever is queued without waiting. Real-time.
   void poll() noexcept;
+  /// Between cycles (the wait for the DDS peers before cycle 1, a lock-step wait for the
+  /// commands): the master heartbeat when due, so that the drives' heartbeat consumers
+  /// (0x1016) do not time out, then poll(). Real-time.
+  void keep_alive() noexcept;
   /// Sends one RPDO per drive (default mapping) or the packed frames, in one batch, plus the
   /// SYNC of the next cycle when `then_sync`; returns that SYNC's stamp (realtime ns) or 0.
   /// Real-time.

@@ -263,10 +263,14 @@ void GatewayNode::wait_for_peers() {
           config_.peer_timeout_s);
       return;
     }
-    bus_.poll();
+    bus_.keep_alive();  // the drives watch the master heartbeat, however long this takes
     std::this_thread::sleep_for(kPeerPollInterval);
   }
-  std::this_thread::sleep_for(kReaderMatchGrace);
+  for (const auto grace_end = std::chrono::steady_clock::now() + kReaderMatchGrace;
+       std::chrono::steady_clock::now() < grace_end;) {
+    bus_.keep_alive();
+    std::this_thread::sleep_for(kPeerPollInterval);
+  }
   spdlog::info("{} controllers{} matched; starting the cycle", command_writers(),
                wait_for_observer ? " and " + config_.lockstep_observer : "");
 }
@@ -276,10 +280,15 @@ bool GatewayNode::wait_for_commands(std::uint64_t seq, std::int64_t deadline_ns)
   while (!inbox_.complete(seq)) {
     if (config_.lockstep && monotonic_ns() >= next_resend) {
       // Best effort may lose a sample; the same JointState again is not a substitute command.
+      // It also asks the planner for this cycle's setpoints again (a controller that matched
+      // it late, or a lost setpoint).
       for (std::size_t i = 0; i < states_.size(); ++i) {
         state_pubs_[i]->write(states_[i]);
       }
       next_resend += kLockstepResendPeriod_ns;
+    }
+    if (config_.lockstep) {
+      bus_.keep_alive();  // a lock-step cycle may wait seconds; the drives watch the master
     }
     const std::uint32_t seen = inbox_.signal().count();
     if (inbox_.complete(seq)) {
