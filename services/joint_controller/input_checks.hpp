@@ -46,6 +46,48 @@ class SequenceGuard {
   bool started_ = false;
 };
 
+/// Per-writer sequence tracking for a sample that may come again: the planner re-publishes a
+/// cycle's setpoints when the gateway re-sends that cycle's JointState (docs/topics.md, "Cycle
+/// pairing"). Each seq is accepted once: again it is a duplicate. A seq older than the newest
+/// that was not seen yet (the one a late match or a lost sample missed) is accepted within
+/// kWindow of the newest, older ones are backwards. A new writer starts a new sequence.
+class SequenceWindow {
+ public:
+  static constexpr std::uint64_t kWindow = 32;
+
+  Verdict check(std::uint64_t writer_id, std::uint64_t seq) noexcept {
+    if (writer_id != writer_id_ || !started_) {
+      writer_id_ = writer_id;
+      started_ = true;
+      newest_ = seq;
+      seen_ = 1;
+      return Verdict::kAccept;
+    }
+    if (seq > newest_) {
+      const std::uint64_t ahead = seq - newest_;
+      seen_ = (ahead >= kWindow ? 0U : seen_ << ahead) | 1U;
+      newest_ = seq;
+      return Verdict::kAccept;
+    }
+    const std::uint64_t back = newest_ - seq;
+    if (back >= kWindow) {
+      return Verdict::kBackwards;
+    }
+    const std::uint32_t bit = 1U << back;
+    if ((seen_ & bit) != 0) {
+      return Verdict::kDuplicate;
+    }
+    seen_ |= bit;
+    return Verdict::kAccept;
+  }
+
+ private:
+  std::uint64_t writer_id_ = 0;
+  std::uint64_t newest_ = 0;
+  std::uint32_t seen_ = 0;  ///< bit n: newest_ − n was accepted
+  bool started_ = false;
+};
+
 /// A source stamp older than `max_age_ns` or more than `max_age_ns` ahead of `now_ns`.
 constexpr Verdict check_stamp(std::int64_t stamp_ns, std::int64_t now_ns,
                               std::int64_t max_age_ns) noexcept {
@@ -83,7 +125,8 @@ struct CheckLimits {
 };
 
 /// Every check of one controller's inputs, in order: joint id, finite values, limits
-/// (setpoints), stamp age, then the writer's sequence.
+/// (setpoints), stamp age, then the writer's sequence (SequenceGuard for states,
+/// SequenceWindow for setpoints).
 class InputChecks {
  public:
   explicit InputChecks(const CheckLimits& limits) noexcept : limits_(limits) {}
@@ -98,7 +141,7 @@ class InputChecks {
 
   CheckLimits limits_;
   SequenceGuard state_guard_;
-  SequenceGuard setpoint_guard_;
+  SequenceWindow setpoint_guard_;
 };
 
 }  // namespace mrac::joint

@@ -127,6 +127,18 @@ void JointNode::on_state(const msg::JointState& s, const dds::SampleMeta& meta) 
   if (verdict == Verdict::kOtherJoint) {
     return;  // another joint's instance
   }
+  if (verdict == Verdict::kDuplicate && config_.lockstep) {
+    // The gateway re-sends JointState k while a command of cycle k is missing: if it is ours
+    // (lost), the same command again lets the cycle go on. The law does not step again.
+    const ParkedState held = parked_.load();
+    if (held.valid && held.seq == s.seq() && held.position_rad == s.position_rad() &&
+        held.velocity_rad_s == s.velocity_rad_s()) {
+      resent_states_.fetch_add(1, std::memory_order_relaxed);
+      resend_seq_.store(s.seq(), std::memory_order_release);
+      try_answer();
+      return;
+    }
+  }
   if (verdict != Verdict::kAccept) {
     return reject_state(verdict);
   }
@@ -151,12 +163,26 @@ void JointNode::on_setpoint(const msg::JointSetpoint& s, const dds::SampleMeta& 
   if (verdict == Verdict::kOtherJoint) {
     return;  // another joint's instance
   }
+  const SetpointSlot slot{s.seq(), s.position_rad(), s.velocity_rad_s(), s.acceleration_rad_s2(),
+                          true};
+  if (verdict == Verdict::kDuplicate) {
+    // The planner re-publishes a cycle's setpoints when the gateway re-sends its JointState
+    // (lock-step): the same values again are nothing new; other values under a seq are.
+    const SetpointSlot held = ring_[s.seq() % kRing].load();
+    if (held.valid && held.seq == slot.seq && held.position_rad == slot.position_rad &&
+        held.velocity_rad_s == slot.velocity_rad_s &&
+        held.acceleration_rad_s2 == slot.acceleration_rad_s2) {
+      resent_setpoints_.fetch_add(1, std::memory_order_relaxed);
+      return;
+    }
+  }
   if (verdict != Verdict::kAccept) {
     return reject_setpoint(verdict);
   }
-  SetpointSlot slot{s.seq(), s.position_rad(), s.velocity_rad_s(), s.acceleration_rad_s2(), true};
   ring_[s.seq() % kRing].store(slot);
-  latest_setpoint_seq_.store(s.seq(), std::memory_order_release);
+  if (s.seq() > latest_setpoint_seq_.load(std::memory_order_relaxed)) {
+    latest_setpoint_seq_.store(s.seq(), std::memory_order_release);
+  }
   try_answer();
 }
 
@@ -198,6 +224,12 @@ bool JointNode::find_setpoint(std::uint64_t seq, SetpointSlot& out) const noexce
 
 void JointNode::answer_parked() noexcept {
   const ParkedState st = parked_.load();
+  const std::uint64_t again = resend_seq_.exchange(0, std::memory_order_acquire);
+  if (again != 0 && again == answered_seq_ && command_.seq() == again) {
+    command_.stamp_ns(realtime_ns());  // the same command (seq, voltage, writer_seq) again
+    command_pub_->write(command_);
+    resent_commands_.fetch_add(1, std::memory_order_relaxed);
+  }
   if (!st.valid || st.seq <= answered_seq_) {
     return;
   }
@@ -335,7 +367,10 @@ JointNodeCounters JointNode::counters() const noexcept {
           step_time_max_ns_.load(),
           path_time_max_ns_.load(),
           state_saves_,
-          state_save_max_ns_};
+          state_save_max_ns_,
+          resent_setpoints_.load(),
+          resent_states_.load(),
+          resent_commands_.load()};
 }
 
 void JointNode::save_state() {
@@ -384,12 +419,13 @@ int JointNode::run() {
   save_state();  // a clean shutdown
   const auto c = counters();
   spdlog::info(
-      "joint {}: {} commands, {} states and {} setpoints rejected, {} held setpoints, step max "
-      "{} ns, sample path max {} us, {} state saves (max {} us), {} resyncs after a JointState "
-      "gap",
-      config_.joint_id, c.commands_sent, c.rejected_states, c.rejected_setpoints,
-      c.missing_setpoints, c.step_time_max_ns, c.sample_path_max_ns / 1000, c.state_saves,
-      c.state_save_max_ns / 1000, resyncs_.load());
+      "joint {}: {} commands ({} sent again for {} re-sent states), {} states and {} setpoints "
+      "rejected, {} held setpoints, {} re-sent setpoints ignored, step max {} ns, sample path "
+      "max {} us, {} state saves (max {} us), {} resyncs after a JointState gap",
+      config_.joint_id, c.commands_sent, c.resent_commands, c.resent_states, c.rejected_states,
+      c.rejected_setpoints, c.missing_setpoints, c.resent_setpoints,
+      c.step_time_max_ns,
+      c.sample_path_max_ns / 1000, c.state_saves, c.state_save_max_ns / 1000, resyncs_.load());
   return 0;
 }
 

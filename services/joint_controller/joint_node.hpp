@@ -51,6 +51,9 @@ struct JointNodeCounters {
   std::int64_t sample_path_max_ns = 0;
   std::uint64_t state_saves = 0;
   std::int64_t state_save_max_ns = 0;  ///< the longest save (format + write + fsync + rename)
+  std::uint64_t resent_setpoints = 0;  ///< the same setpoint again (the planner's re-send): ignored
+  std::uint64_t resent_states = 0;     ///< lock-step: the same JointState again (the gateway's)
+  std::uint64_t resent_commands = 0;   ///< ... answered with the same JointCommand again
 };
 
 class JointNode {
@@ -81,6 +84,8 @@ class JointNode {
     bool valid = false;
   };
   static constexpr std::size_t kRing = 32;
+  // An older setpoint accepted late must not land on a newer one's slot.
+  static_assert(kRing >= SequenceWindow::kWindow);
 
   void try_answer() noexcept;
   void answer_parked() noexcept;
@@ -132,6 +137,11 @@ class JointNode {
   std::atomic<std::uint64_t> rejected_states_{0};
   std::atomic<std::uint64_t> rejected_setpoints_{0};
   std::atomic<std::uint64_t> missing_setpoints_{0};
+  std::atomic<std::uint64_t> resent_setpoints_{0};  ///< the same setpoint again: ignored
+  std::atomic<std::uint64_t> resent_states_{0};     ///< lock-step: the same JointState again
+  std::atomic<std::uint64_t> resent_commands_{0};   ///< ... answered with the same command
+  /// Lock-step: the seq of a re-sent JointState, for the claim to send its command again.
+  std::atomic<std::uint64_t> resend_seq_{0};
   std::atomic<std::uint16_t> input_flags_{0};
   std::atomic<std::int64_t> step_time_ns_{0};
   std::atomic<std::int64_t> step_time_max_ns_{0};

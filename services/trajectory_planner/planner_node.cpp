@@ -216,6 +216,9 @@ void PlannerNode::on_joint_state(const msg::JointState& state) noexcept {
     if (seq == *last_acted_seq_) {  // a late sample of the cycle acted on: still fresh
       measured_[i] = {state.position_rad(), state.velocity_rad_s()};
       joints_measured_ |= bit;
+      // Most likely the gateway's lock-step retry: its controller has not answered, perhaps
+      // for want of this cycle's setpoint (matched after it was written, or lost).
+      republish(i, seq);
     } else {
       rejected_states_.fetch_add(1, std::memory_order_relaxed);
     }
@@ -434,8 +437,21 @@ void PlannerNode::publish(std::uint64_t seq) noexcept {
       setpoint_msg_.mode(static_cast<std::uint8_t>(cycle.mode));
       setpoint_msg_.flags(time_running ? kTrajectoryTimeRunningFlag : std::uint16_t{0});
       setpoint_pubs_[i]->write(setpoint_msg_);
+      written_[i][s % 2] = setpoint_msg_;
     }
     last_published_seq_ = s;
+  }
+}
+
+void PlannerNode::republish(std::size_t i, std::uint64_t seq) noexcept {
+  for (const std::uint64_t s : {seq, seq + 1}) {
+    msg::JointSetpoint& again = written_[i][s % 2];
+    if (again.seq() != s) {
+      continue;  // not written (yet)
+    }
+    again.stamp_ns(realtime_ns());  // the controllers check the stamp's age
+    setpoint_pubs_[i]->write(again);
+    republished_.fetch_add(1, std::memory_order_relaxed);
   }
 }
 
@@ -608,11 +624,12 @@ int PlannerNode::run() {
     setpoints.write_errors += pub->stats().write_errors;
   }
   spdlog::info(
-      "{}: {} cycles, {} setpoints written ({} write errors), {} rejected JointState samples, "
-      "{} incomplete cycles, {} rejected and {} dropped MotionRequests, {} SafetyState "
-      "deadline misses",
+      "{}: {} cycles, {} setpoints written ({} write errors, {} of them re-sent), {} rejected "
+      "JointState samples, {} incomplete cycles, {} rejected and {} dropped MotionRequests, {} "
+      "SafetyState deadline misses",
       finished_.load() ? "run finished" : "stopped by signal", cycles_.load(), setpoints.written,
-      setpoints.write_errors, rejected_states_.load(), incomplete_cycles_.load(),
+      setpoints.write_errors, republished_.load(), rejected_states_.load(),
+      incomplete_cycles_.load(),
       rejected_requests_.load(), dropped_requests_.load(), safety_deadline_misses_.load());
   if (dropped_events_.load() > 0) {
     spdlog::warn("{} log events were dropped", dropped_events_.load());

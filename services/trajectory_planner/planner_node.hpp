@@ -108,6 +108,10 @@ class PlannerNode {
   void start_trajectory(std::uint64_t seq) noexcept;
   void apply_requests(std::uint64_t seq, bool accepting) noexcept;
   void publish(std::uint64_t seq) noexcept;
+  /// Joint `i`'s setpoints of cycles `seq` and seq + 1 again, as first written but for a new
+  /// stamp: the answer to a re-sent JointState `seq` (the gateway's lock-step retry).
+  /// Real-time: no allocation, locks or I/O.
+  void republish(std::size_t i, std::uint64_t seq) noexcept;
   planning::JointArray measured_positions() const noexcept;
   void report(const Event& event) noexcept;
   void abort_active(std::uint64_t seq, Event::Cause cause, std::uint64_t superseded_by) noexcept;
@@ -139,6 +143,8 @@ class PlannerNode {
   bool stopped_ = false;
   std::optional<ActiveRequest> active_;
   std::array<std::uint64_t, planning::kJointCount> writer_seq_{};  ///< per joint's writer
+  /// Per joint, the last two setpoints written, at [seq % 2]: what republish() sends again.
+  std::array<std::array<msg::JointSetpoint, 2>, planning::kJointCount> written_{};
 
   // Between threads.
   std::atomic<std::uint8_t> safety_state_{static_cast<std::uint8_t>(SafetyStateId::kUnknown)};
@@ -148,6 +154,7 @@ class PlannerNode {
   std::atomic<std::uint64_t> cycles_{0};
   std::atomic<std::uint64_t> rejected_states_{0};
   std::atomic<std::uint64_t> incomplete_cycles_{0};
+  std::atomic<std::uint64_t> republished_{0};  ///< setpoints written again (republish())
   std::atomic<std::uint64_t> rejected_requests_{0};
   std::atomic<std::uint64_t> dropped_requests_{0};
   std::atomic<std::uint64_t> dropped_events_{0};

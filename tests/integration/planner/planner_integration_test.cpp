@@ -11,6 +11,7 @@
 #include <mutex>
 #include <numbers>
 #include <optional>
+#include <regex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -64,6 +65,7 @@ class FakeGateway {
       std::lock_guard lock(mutex_);
       if (s.joint_id() >= 1 && s.joint_id() <= kJoints) {
         setpoints_[s.seq()][s.joint_id() - 1] = s;
+        ++arrivals_[s.seq()][s.joint_id() - 1];
       }
     };
     setpoint_sub_ =
@@ -116,19 +118,7 @@ class FakeGateway {
   /// at `initial_rad`) and waits for the setpoints of `seq + 1`. False on timeout.
   bool step(std::uint64_t seq, bool drives_enabled) {
     for (int attempt = 0; attempt < 5; ++attempt) {
-      for (int j = 0; j < kJoints; ++j) {
-        msg::JointState s;
-        s.joint_id(static_cast<std::uint32_t>(j + 1));
-        s.seq(seq);
-        s.stamp_ns(realtime_ns());
-        s.sync_stamp_ns(s.stamp_ns());
-        const auto sp = setpoint(seq, j);
-        s.position_rad(sp ? sp->position_rad() : initial_rad[static_cast<std::size_t>(j)]);
-        s.velocity_rad_s(sp ? sp->velocity_rad_s() : 0.0);
-        s.drive_state(drives_enabled ? 4 : 1);
-        s.flags(drives_enabled ? 2 : 0);
-        state_pub_->write(s);
-      }
+      publish_states(seq, drives_enabled);
       const auto end = std::chrono::steady_clock::now() + 400ms;
       while (std::chrono::steady_clock::now() < end) {
         if (complete(seq + 1)) {
@@ -139,6 +129,31 @@ class FakeGateway {
       // Only the very first cycle may need repeating (the planner's reader not matched yet).
     }
     return false;
+  }
+
+  /// JointState `seq` of every joint, at its setpoint `seq` when there is one, else at
+  /// `initial_rad`. The same again for the same `seq` (but for the stamp): a lock-step re-send.
+  void publish_states(std::uint64_t seq, bool drives_enabled) {
+    for (int j = 0; j < kJoints; ++j) {
+      msg::JointState s;
+      s.joint_id(static_cast<std::uint32_t>(j + 1));
+      s.seq(seq);
+      s.stamp_ns(realtime_ns());
+      s.sync_stamp_ns(s.stamp_ns());
+      const auto sp = setpoint(seq, j);
+      s.position_rad(sp ? sp->position_rad() : initial_rad[static_cast<std::size_t>(j)]);
+      s.velocity_rad_s(sp ? sp->velocity_rad_s() : 0.0);
+      s.drive_state(drives_enabled ? 4 : 1);
+      s.flags(drives_enabled ? 2 : 0);
+      state_pub_->write(s);
+    }
+  }
+
+  /// How many setpoints `seq` of `joint` (0-3) arrived.
+  int arrivals(std::uint64_t seq, int joint) {
+    std::lock_guard lock(mutex_);
+    const auto it = arrivals_.find(seq);
+    return it == arrivals_.end() ? 0 : it->second[static_cast<std::size_t>(joint)];
   }
 
   std::optional<JointSetpoint> setpoint(std::uint64_t seq, int joint) {
@@ -174,6 +189,7 @@ class FakeGateway {
   std::unique_ptr<dds::Subscriber<JointSetpoint>> setpoint_sub_;
   std::mutex mutex_;
   std::map<std::uint64_t, std::array<std::optional<JointSetpoint>, kJoints>> setpoints_;
+  std::map<std::uint64_t, std::array<int, kJoints>> arrivals_;
   std::atomic<std::uint8_t> safety_state_{kRunning};
   std::atomic<bool> quit_{false};
   std::thread safety_thread_;
@@ -234,6 +250,68 @@ TEST(PlannerProcess, PublishesSetpointsForKAndKPlusOneOnTheSineOfCycleTime) {
 
   EXPECT_EQ(planner.stop(5000ms), 0) << read_file(dir + "/planner.log");
   EXPECT_NE(read_file(dir + "/planner.log").find("seq0 = 20"), std::string::npos);
+}
+
+// The gateway's lock-step retry (docs/topics.md, "Cycle pairing"): JointState k again, after
+// the planner acted on k, is answered with its setpoints k and k+1 again, the very samples
+// (values, mode, flags, writer_seq) with a newer stamp, and nothing is planned anew.
+TEST(PlannerProcess, AReSentJointStateIsAnsweredWithTheSameSetpointsAgain) {
+  const std::string dir = scratch_dir("planner_resent_state");
+  const unsigned domain = test_domain_id(16);
+  FakeGateway gateway(domain);
+  auto planner = start_planner(domain, dir + "/planner.log", {"--trajectory", "sine:T=10,A=30"});
+  ASSERT_TRUE(gateway.wait_for_planner(20s)) << read_file(dir + "/planner.log");
+  constexpr std::uint64_t kSeq = 30;
+  for (std::uint64_t seq = 1; seq <= kSeq; ++seq) {
+    ASSERT_TRUE(gateway.step(seq, true)) << seq << "\n" << read_file(dir + "/planner.log");
+  }
+  std::array<JointSetpoint, kJoints> first_k{};
+  std::array<JointSetpoint, kJoints> first_k1{};
+  for (int j = 0; j < kJoints; ++j) {
+    ASSERT_EQ(gateway.arrivals(kSeq, j), 1) << "joint " << j + 1;
+    ASSERT_EQ(gateway.arrivals(kSeq + 1, j), 1) << "joint " << j + 1;
+    first_k[static_cast<std::size_t>(j)] = *gateway.setpoint(kSeq, j);
+    first_k1[static_cast<std::size_t>(j)] = *gateway.setpoint(kSeq + 1, j);
+  }
+
+  gateway.publish_states(kSeq, true);
+  const auto end = std::chrono::steady_clock::now() + 5s;
+  const auto all_twice = [&] {
+    for (int j = 0; j < kJoints; ++j) {
+      if (gateway.arrivals(kSeq + 1, j) < 2) {
+        return false;
+      }
+    }
+    return true;
+  };
+  while (!all_twice() && std::chrono::steady_clock::now() < end) {
+    std::this_thread::sleep_for(1ms);
+  }
+  ASSERT_TRUE(all_twice()) << read_file(dir + "/planner.log");
+  std::this_thread::sleep_for(200ms);  // anything more would have arrived by now
+  for (int j = 0; j < kJoints; ++j) {
+    const auto k = static_cast<std::size_t>(j);
+    EXPECT_EQ(gateway.arrivals(kSeq, j), 2) << "joint " << j + 1;
+    EXPECT_EQ(gateway.arrivals(kSeq + 1, j), 2) << "joint " << j + 1;
+    EXPECT_EQ(gateway.arrivals(kSeq + 2, j), 0) << "nothing planned for a re-sent cycle";
+    for (const auto& [first, seq] : {std::pair{first_k[k], kSeq}, {first_k1[k], kSeq + 1}}) {
+      const auto again = gateway.setpoint(seq, j);
+      ASSERT_TRUE(again.has_value());
+      EXPECT_EQ(again->position_rad(), first.position_rad()) << seq;
+      EXPECT_EQ(again->velocity_rad_s(), first.velocity_rad_s()) << seq;
+      EXPECT_EQ(again->acceleration_rad_s2(), first.acceleration_rad_s2()) << seq;
+      EXPECT_EQ(again->mode(), first.mode()) << seq;
+      EXPECT_EQ(again->flags(), first.flags()) << seq;
+      EXPECT_EQ(again->writer_seq(), first.writer_seq()) << seq;
+      EXPECT_GT(again->stamp_ns(), first.stamp_ns()) << seq;
+    }
+  }
+  ASSERT_TRUE(gateway.step(kSeq + 1, true)) << "the next cycle goes on as before";
+  EXPECT_EQ(planner.stop(5000ms), 0);
+  const std::string log = read_file(dir + "/planner.log");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(log, m, std::regex("(\\d+) of them re-sent"))) << log;
+  EXPECT_GE(std::stoi(m[1]), 2 * kJoints) << log;
 }
 
 TEST(PlannerProcess, StoppingSwitchesToAJerkLimitedControlledStopThenHold) {

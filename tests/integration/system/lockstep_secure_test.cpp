@@ -4,12 +4,12 @@
 // With the gateway's --lockstep-observer it gave the in-process RMS to six digits in the runs
 // that completed.
 //
-// DISABLED: flaky start-up, about 1 run in 3 here (2026-12-17, loaded machine): either a
-// controller that matched the planner after its one write of setpoint 1 never answers cycle 1
-// ("lock-step timeout: no command for cycle 1"), or the drives' heartbeat consumers time out
-// (EMCY 0x8130, FAULT) while the gateway waits seconds for the secured matches before cycle 1.
-// Both are open defects of the lock-step start-up (docs/security.md). Run it with
-// --gtest_also_run_disabled_tests.
+// Its start-up failed about 1 run in 3 here before (2026-12-17), in two ways, both fixed at
+// their cause: a controller that matched the planner after its one write of setpoint 1 never
+// answered cycle 1 (now the planner writes a cycle's setpoints again when the gateway re-sends
+// its JointState, docs/topics.md "Cycle pairing"); and the drives' heartbeat consumers timed
+// out (EMCY 0x8130, FAULT) while the gateway waited seconds for the secured matches (now the
+// master heartbeat goes on in that wait, docs/can-protocol.md).
 #include <gtest/gtest.h>
 
 #include "lockstep_rms.hpp"
@@ -19,7 +19,7 @@
 namespace mrac::test {
 namespace {
 
-TEST(LockStepSecure, DISABLED_SecuredRunAgreesWithTheInProcessExperimentWithinOnePercent) {
+TEST(LockStepSecure, SecuredRunAgreesWithTheInProcessExperimentWithinOnePercent) {
   const std::string pki = security_pki();
   auto args = lockstep_paper_args();
   args.insert(args.end(), {"--secure", pki});

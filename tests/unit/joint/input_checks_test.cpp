@@ -83,6 +83,31 @@ TEST(InputChecks, DuplicateAndBackwardsSeqPerWriter) {
   EXPECT_EQ(c.check_setpoint(setpoint(3), 7, kNow), Verdict::kDuplicate);
 }
 
+TEST(InputChecks, AMissedOlderSetpointIsAcceptedOnceWithinTheWindow) {
+  // The planner re-publishes setpoints k and k+1 when the gateway re-sends JointState k: a
+  // controller that has k+1 but missed k takes k then, and each only once.
+  auto c = checks();
+  EXPECT_EQ(c.check_setpoint(setpoint(11), 7, kNow), Verdict::kAccept);
+  EXPECT_EQ(c.check_setpoint(setpoint(10), 7, kNow), Verdict::kAccept) << "missed, now filled";
+  EXPECT_EQ(c.check_setpoint(setpoint(10), 7, kNow), Verdict::kDuplicate);
+  EXPECT_EQ(c.check_setpoint(setpoint(11), 7, kNow), Verdict::kDuplicate);
+  EXPECT_EQ(c.check_setpoint(setpoint(12), 7, kNow), Verdict::kAccept);
+  EXPECT_EQ(c.check_setpoint(setpoint(10), 7, kNow), Verdict::kDuplicate) << "still remembered";
+}
+
+TEST(InputChecks, ASetpointOlderThanTheWindowIsBackwards) {
+  constexpr std::uint64_t kWindow = SequenceWindow::kWindow;
+  auto c = checks();
+  EXPECT_EQ(c.check_setpoint(setpoint(100), 7, kNow), Verdict::kAccept);
+  EXPECT_EQ(c.check_setpoint(setpoint(100 - kWindow + 1), 7, kNow), Verdict::kAccept);
+  EXPECT_EQ(c.check_setpoint(setpoint(100 - kWindow), 7, kNow), Verdict::kBackwards);
+  // A jump ahead by more than the window forgets what was seen below it.
+  EXPECT_EQ(c.check_setpoint(setpoint(100 + 2 * kWindow), 7, kNow), Verdict::kAccept);
+  EXPECT_EQ(c.check_setpoint(setpoint(100 + kWindow + 1), 7, kNow), Verdict::kAccept);
+  EXPECT_EQ(c.check_setpoint(setpoint(100 + kWindow), 7, kNow), Verdict::kBackwards);
+  EXPECT_EQ(c.check_setpoint(setpoint(5), 8, kNow), Verdict::kAccept) << "a new writer starts anew";
+}
+
 TEST(InputChecks, ARejectedSampleDoesNotAdvanceTheSequence) {
   auto c = checks();
   EXPECT_EQ(c.check_state(state(5), 7, kNow), Verdict::kAccept);
