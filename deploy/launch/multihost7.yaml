@@ -32,7 +32,7 @@ defaults:
   trajectory: "sine:T=20"         # hold | sine:T=<s>[,A=<deg>]
   duration_s: 40                  # trajectory seconds; the planner ends the run after them
   rate_hz: 100                    # control rate, 10-2000 Hz; also the arm simulator's period
-  lockstep: false                 # true: ${lockstep_flag} is --lockstep (gateway, joints)
+  lockstep: false                 # true: ${lockstep_flag} is --lockstep (gateway, joints, planner)
   domain: 0
   out: out/run
   log_level: info
@@ -84,7 +84,7 @@ processes:
     exec: mrac-joint
     args: [--domain, "${domain}", --dds-profile, "${dds_profile}", --root, "${root}", --log-level, "${log_level}",
            --joint, 1, --law, "${law}", --rate, "${rate_hz}", "${lockstep_flag}",
-           --control, "${control}", --robot, "${robot}"]
+           --lockstep-observer, mrac-record, --control, "${control}", --robot, "${robot}"]
     cpu: [1]
     priority: 55
     restart: on-failure
@@ -95,7 +95,7 @@ processes:
     exec: mrac-joint
     args: [--domain, "${domain}", --dds-profile, "${dds_profile}", --root, "${root}", --log-level, "${log_level}",
            --joint, 2, --law, "${law}", --rate, "${rate_hz}", "${lockstep_flag}",
-           --control, "${control}", --robot, "${robot}"]
+           --lockstep-observer, mrac-record, --control, "${control}", --robot, "${robot}"]
     cpu: [1]
     priority: 55
     restart: on-failure
@@ -106,7 +106,7 @@ processes:
     exec: mrac-joint
     args: [--domain, "${domain}", --dds-profile, "${dds_profile}", --root, "${root}", --log-level, "${log_level}",
            --joint, 3, --law, "${law}", --rate, "${rate_hz}", "${lockstep_flag}",
-           --control, "${control}", --robot, "${robot}"]
+           --lockstep-observer, mrac-record, --control, "${control}", --robot, "${robot}"]
     cpu: [1]
     priority: 55
     restart: on-failure
@@ -117,7 +117,7 @@ processes:
     exec: mrac-joint
     args: [--domain, "${domain}", --dds-profile, "${dds_profile}", --root, "${root}", --log-level, "${log_level}",
            --joint, 4, --law, "${law}", --rate, "${rate_hz}", "${lockstep_flag}",
-           --control, "${control}", --robot, "${robot}"]
+           --lockstep-observer, mrac-record, --control, "${control}", --robot, "${robot}"]
     cpu: [1]
     priority: 55
     restart: on-failure
@@ -128,6 +128,6 @@ processes:
     exec: mrac-planner
     args: [--domain, "${domain}", --dds-profile, "${dds_profile}", --root, "${root}", --log-level, "${log_level}",
            --trajectory, "${trajectory}", --duration-s, "${duration_s}", --rate, "${rate_hz}",
-           --robot, "${robot}"]
+           --robot, "${robot}", "${lockstep_flag}", --lockstep-observer, mrac-record]
     priority: 50
     ends_run: true

@@ -12,7 +12,7 @@ defaults:
   trajectory: "sine:T=20"         # hold | sine:T=<s>[,A=<deg>]
   duration_s: 40                  # trajectory seconds; the planner ends the run after them
   rate_hz: 100                    # control rate, 10-2000 Hz; also the arm simulator's period
-  lockstep: false                 # true: ${lockstep_flag} is --lockstep (gateway, joints)
+  lockstep: false                 # true: ${lockstep_flag} is --lockstep (gateway, joints, planner)
   bus_log: false                  # true: candump -L logs ${out}/bus_gateway.log, bus_arm_sim.log
   domain: 0
   out: out/run
@@ -74,7 +74,7 @@ processes:
     args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
            --dds-profile, "${dds_profile}",
            --joint, 1, --law, "${law}", --rate, "${rate_hz}", "${lockstep_flag}",
-           --control, "${control}", --robot, "${robot}", --state-dir, "${out}/state"]
+           --lockstep-observer, mrac-record, --control, "${control}", --robot, "${robot}", --state-dir, "${out}/state"]
     cpu: [1]
     priority: 55
     restart: on-failure
@@ -86,7 +86,7 @@ processes:
     args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
            --dds-profile, "${dds_profile}",
            --joint, 2, --law, "${law}", --rate, "${rate_hz}", "${lockstep_flag}",
-           --control, "${control}", --robot, "${robot}", --state-dir, "${out}/state"]
+           --lockstep-observer, mrac-record, --control, "${control}", --robot, "${robot}", --state-dir, "${out}/state"]
     cpu: [1]
     priority: 55
     restart: on-failure
@@ -98,7 +98,7 @@ processes:
     args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
            --dds-profile, "${dds_profile}",
            --joint, 3, --law, "${law}", --rate, "${rate_hz}", "${lockstep_flag}",
-           --control, "${control}", --robot, "${robot}", --state-dir, "${out}/state"]
+           --lockstep-observer, mrac-record, --control, "${control}", --robot, "${robot}", --state-dir, "${out}/state"]
     cpu: [1]
     priority: 55
     restart: on-failure
@@ -110,7 +110,7 @@ processes:
     args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
            --dds-profile, "${dds_profile}",
            --joint, 4, --law, "${law}", --rate, "${rate_hz}", "${lockstep_flag}",
-           --control, "${control}", --robot, "${robot}", --state-dir, "${out}/state"]
+           --lockstep-observer, mrac-record, --control, "${control}", --robot, "${robot}", --state-dir, "${out}/state"]
     cpu: [1]
     priority: 55
     restart: on-failure
@@ -122,6 +122,6 @@ processes:
     args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
            --dds-profile, "${dds_profile}",
            --trajectory, "${trajectory}", --duration-s, "${duration_s}", --rate, "${rate_hz}",
-           --robot, "${robot}"]
+           --robot, "${robot}", "${lockstep_flag}", --lockstep-observer, mrac-record]
     priority: 50
     ends_run: true

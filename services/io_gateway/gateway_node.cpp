@@ -29,9 +29,11 @@ constexpr std::int64_t kRebringUpRetry_ns = 1'000'000'000;  // a failed re-bring
 constexpr auto kPeerPollInterval = std::chrono::milliseconds(10);
 constexpr auto kReaderMatchGrace = std::chrono::milliseconds(300);
 // In lock-step: the TPDOs are awaited this long, and the JointStates are sent again this often
-// while the commands are missing.
+// while the commands are missing. A lost sample then costs about 20 ms, well inside the
+// supervisor's silence bound and the simulator's SYNC timeout (100 ms each at 100 Hz), past
+// which the run would stop or the physics free-run.
 constexpr std::int64_t kLockstepRxWindow_ns = 200'000'000;
-constexpr std::int64_t kLockstepResendPeriod_ns = 100'000'000;
+constexpr std::int64_t kLockstepResendPeriod_ns = 20'000'000;
 // Otherwise the TPDOs are awaited for this share of the period.
 constexpr double kRxWindowFraction = 0.5;
 // The longest single wait for a command, so that a missed wake-up costs at most this.

@@ -204,6 +204,23 @@ void JointNode::try_answer() noexcept {
   }
 }
 
+bool JointNode::observer_ready(std::int64_t now_ns) noexcept {
+  if (!config_.lockstep || config_.lockstep_observer.empty() ||
+      command_pub_->has_reader_of(config_.lockstep_observer)) {
+    observer_matched_ = true;
+    return true;
+  }
+  if (observer_wait_from_ns_ == 0) {
+    observer_wait_from_ns_ = now_ns;
+  }
+  if (now_ns - observer_wait_from_ns_ > static_cast<std::int64_t>(config_.observer_timeout_s * 1e9)) {
+    observer_timed_out_.store(true, std::memory_order_relaxed);
+    observer_matched_ = true;  // cycle without it
+    return true;
+  }
+  return false;
+}
+
 bool JointNode::find_setpoint(std::uint64_t seq, SetpointSlot& out) const noexcept {
   const SetpointSlot exact = ring_[seq % kRing].load();
   if (exact.valid && exact.seq == seq) {
@@ -232,6 +249,9 @@ void JointNode::answer_parked() noexcept {
   }
   if (!st.valid || st.seq <= answered_seq_) {
     return;
+  }
+  if (!observer_matched_ && !observer_ready(realtime_ns())) {
+    return;  // the gateway re-sends this JointState; it is answered once the observer matched
   }
   SetpointSlot sp;
   const bool exact = find_setpoint(st.seq, sp);
@@ -397,8 +417,14 @@ int JointNode::run() {
   const auto save_every = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
       std::chrono::duration<double>(config_.save_every_s));
   auto next_save = std::chrono::steady_clock::now() + save_every;
+  bool observer_warned = false;
   while (!service::stop_requested()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (!observer_warned && observer_timed_out_.load(std::memory_order_relaxed)) {
+      spdlog::warn("{}'s JointCommand reader not matched after {} s; answering anyway",
+                   config_.lockstep_observer, config_.observer_timeout_s);
+      observer_warned = true;
+    }
     // Saved here, on the main thread: the sample path only stores a snapshot (a seqlock).
     if (config_.save_every_s > 0.0 && std::chrono::steady_clock::now() >= next_save) {
       save_state();

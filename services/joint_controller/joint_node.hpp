@@ -21,6 +21,11 @@ struct JointNodeConfig {
   int joint_id = 1;  ///< 1-4
   double rate_hz = 100.0;
   bool lockstep = false;           ///< wait for the exact setpoint of each cycle instead of holding
+  /// Lock-step: the first JointCommand waits until this participant's JointCommand reader
+  /// matched (mrac-record: a run's recording then holds every command; under DDS Security each
+  /// pair of participants matches on its own, seconds apart). Empty: no wait.
+  std::string lockstep_observer;
+  double observer_timeout_s = 30.0;  ///< ... or this long after the first JointState (a warning)
   double min_position_rad = -3.2;  ///< setpoints outside the joint limits are rejected
   double max_position_rad = 3.2;
   double max_setpoint_velocity_rad_s = 10.0;
@@ -90,6 +95,9 @@ class JointNode {
   void try_answer() noexcept;
   void answer_parked() noexcept;
   bool find_setpoint(std::uint64_t seq, SetpointSlot& out) const noexcept;
+  /// Lock-step: whether config_.lockstep_observer's reader matched (latched once true), or the
+  /// wait for it timed out. The claim only.
+  bool observer_ready(std::int64_t now_ns) noexcept;
   void publish_status(const ParkedState& state, const SetpointSlot& setpoint) noexcept;
   void reject_state(Verdict verdict) noexcept;
   void reject_setpoint(Verdict verdict) noexcept;
@@ -127,6 +135,8 @@ class JointNode {
   /// After such a gap the node shadows at least this long before writing again.
   static constexpr double kResyncShadow_s = 1.0;
   std::uint64_t shadow_cycles_ = 0;  // cycles to run silently since activation or a gap
+  bool observer_matched_ = false;    // lock-step: config_.lockstep_observer's reader seen
+  std::int64_t observer_wait_from_ns_ = 0;
   msg::JointCommand command_;
   msg::ControllerStatus status_;
 
@@ -142,6 +152,7 @@ class JointNode {
   std::atomic<std::uint64_t> resent_commands_{0};   ///< ... answered with the same command
   /// Lock-step: the seq of a re-sent JointState, for the claim to send its command again.
   std::atomic<std::uint64_t> resend_seq_{0};
+  std::atomic<bool> observer_timed_out_{false};  ///< for run() to log once
   std::atomic<std::uint16_t> input_flags_{0};
   std::atomic<std::int64_t> step_time_ns_{0};
   std::atomic<std::int64_t> step_time_max_ns_{0};

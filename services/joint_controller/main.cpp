@@ -37,6 +37,9 @@ int run(int argc, char** argv) {
   app.add_option("--control", control_file, "Controller gains YAML");
   app.add_option("--robot", robot, "Robot YAML (joint limits for setpoint checks)");
   app.add_flag("--lockstep", config.lockstep, "Wait for the exact setpoint of every cycle");
+  app.add_option("--lockstep-observer", config.lockstep_observer,
+                 "Lock-step: the first command also waits for this participant's JointCommand "
+                 "reader (e.g. mrac-record)");
   app.add_option("--max-sample-age-s", config.max_sample_age_s, "Reject samples stamped older")
       ->check(service::finite_range(0.001, 60.0));
   bool backup = false;

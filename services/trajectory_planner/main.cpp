@@ -124,6 +124,13 @@ int run(int argc, char** argv) {
   app.add_option("--rate", rate_hz, "Gateway cycle rate, Hz")->check(service::control_rate());
   app.add_option("--trajectory", trajectory, "hold | sine:T=<s>[,A=<deg>] (from seq0)")
       ->type_name("hold|sine:T=S[,A=DEG]");
+  bool lockstep = false;
+  app.add_flag("--lockstep", lockstep,
+               "The gateway runs in lock-step: the first setpoints wait for --lockstep-observer");
+  std::string observer;
+  app.add_option("--lockstep-observer", observer,
+                 "Lock-step: the first setpoints also wait for this participant's JointSetpoint "
+                 "readers (e.g. mrac-record)");
   app.add_option("--duration-s", duration_s,
                  "Trajectory seconds, then hold 1 s and exit 0 (0 = until SIGTERM)")
       ->check(service::finite_range(0.0, 1e6));
@@ -171,6 +178,7 @@ int run(int argc, char** argv) {
   config.period = std::chrono::nanoseconds(std::llround(1e9 / rate_hz));
   config.start = *start;
   config.duration_s = duration_s;
+  config.observer = lockstep ? observer : std::string();
 
   service::install_stop_handlers();
   auto participant = service::make_participant(common, "mrac-planner");

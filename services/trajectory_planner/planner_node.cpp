@@ -248,6 +248,9 @@ void PlannerNode::act(const CycleInput& input) noexcept {
   if (joints_measured_ != kAllJoints) {
     return;  // nothing to hold at yet
   }
+  if (!observer_matched_ && !observer_ready()) {
+    return;  // not acted on: the gateway's re-sent JointState brings this cycle again
+  }
   const std::uint64_t seq = input.seq;
   last_acted_seq_ = seq;
   cycles_.fetch_add(1, std::memory_order_relaxed);
@@ -299,6 +302,24 @@ void PlannerNode::act(const CycleInput& input) noexcept {
     active_.reset();
   }
   publish(seq);
+}
+
+bool PlannerNode::observer_ready() noexcept {
+  bool matched = true;
+  for (const auto& pub : setpoint_pubs_) {
+    matched = matched && (config_.observer.empty() || pub->has_reader_of(config_.observer));
+  }
+  const std::int64_t now = monotonic_ns();
+  if (observer_wait_from_ns_ == 0) {
+    observer_wait_from_ns_ = now;
+  }
+  if (!matched &&
+      now - observer_wait_from_ns_ > static_cast<std::int64_t>(config_.observer_timeout_s * 1e9)) {
+    observer_timed_out_.store(true, std::memory_order_relaxed);
+    matched = true;  // plan without it
+  }
+  observer_matched_ = matched;
+  return matched;
 }
 
 void PlannerNode::abort_active(std::uint64_t seq, Event::Cause cause,
@@ -606,7 +627,13 @@ int PlannerNode::run() {
       "drive enabled",
       1.0 / period_s_);
   Event event;
+  bool observer_warned = false;
   while (!service::stop_requested() && !finished_.load(std::memory_order_acquire)) {
+    if (!observer_warned && observer_timed_out_.load(std::memory_order_relaxed)) {
+      spdlog::warn("{}'s JointSetpoint readers not matched after {} s; planning anyway",
+                   config_.observer, config_.observer_timeout_s);
+      observer_warned = true;
+    }
     while (events_.pop(event)) {
       log(event);
       publish_result(event);

@@ -28,6 +28,11 @@ struct NodeConfig {
   std::chrono::nanoseconds period{10'000'000};
   StartTrajectory start;
   double duration_s = 0.0;  ///< trajectory seconds, then hold and exit; 0 = until SIGTERM
+  /// The first setpoints wait until this participant's JointSetpoint readers matched
+  /// (lock-step runs: mrac-record, so that the recording holds every setpoint; under DDS
+  /// Security each pair of participants matches on its own, seconds apart). Empty: no wait.
+  std::string observer;
+  double observer_timeout_s = 30.0;  ///< ... or this long after the first JointState (a warning)
 };
 
 /// SafetyState.state values (docs/topics.md).
@@ -108,6 +113,8 @@ class PlannerNode {
   void start_trajectory(std::uint64_t seq) noexcept;
   void apply_requests(std::uint64_t seq, bool accepting) noexcept;
   void publish(std::uint64_t seq) noexcept;
+  /// Whether config_.observer's readers matched (latched once true), or the wait timed out.
+  bool observer_ready() noexcept;
   /// Joint `i`'s setpoints of cycles `seq` and seq + 1 again, as first written but for a new
   /// stamp: the answer to a re-sent JointState `seq` (the gateway's lock-step retry).
   /// Real-time: no allocation, locks or I/O.
@@ -141,6 +148,8 @@ class PlannerNode {
   std::optional<std::uint64_t> seq0_;
   std::optional<std::uint64_t> end_seq_;  ///< --duration: hold from here, exit 1 s later
   bool stopped_ = false;
+  bool observer_matched_ = false;
+  std::int64_t observer_wait_from_ns_ = 0;
   std::optional<ActiveRequest> active_;
   std::array<std::uint64_t, planning::kJointCount> writer_seq_{};  ///< per joint's writer
   /// Per joint, the last two setpoints written, at [seq % 2]: what republish() sends again.
@@ -151,6 +160,7 @@ class PlannerNode {
   SpscQueue<msg::MotionRequest, 16> requests_;
   SpscQueue<Event, 64> events_;
   std::atomic<bool> finished_{false};
+  std::atomic<bool> observer_timed_out_{false};  ///< for run() to log once
   std::atomic<std::uint64_t> cycles_{0};
   std::atomic<std::uint64_t> rejected_states_{0};
   std::atomic<std::uint64_t> incomplete_cycles_{0};
