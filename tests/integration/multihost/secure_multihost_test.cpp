@@ -2,10 +2,14 @@
 // on its namespace host proves its role with a make-pki identity, the RTPS messages are signed,
 // and the lock-step paper run still equals the in-process experiment.
 //
-// DISABLED: not yet passing. Its one run (2026-12-17, load ~5 with a CI run beside it) ended at
-// lock-step cycle 2292: the supervisor saw joint 1's controller silent (FAULT, cat 1) and the
-// gateway then timed out waiting for commands. The same run unsecured passes
-// (Multihost.LockStep...). Not investigated yet; run it with --gtest_also_run_disabled_tests.
+// Its one run before (2026-12-17, load ~5) ended at lock-step cycle 2292: the supervisor saw
+// joint 1's controller silent (FAULT) and the gateway then timed out waiting for commands. The
+// lock-step protocol could not recover a lost sample then: the gateway re-sent JointState k
+// after 100 ms, but a controller that had answered k rejected it as a duplicate and never sent
+// its command again, and 100 ms is also the supervisor's silence bound. Now the gateway
+// re-sends after 20 ms and the controller answers a re-sent JointState with the same command
+// again (docs/topics.md "Cycle pairing"). That run's logs are gone, so the lost command is
+// inferred from the two symptoms, not seen.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -21,7 +25,7 @@ namespace {
 using namespace std::chrono_literals;
 using SecureMultihost = LabTest;
 
-TEST_F(SecureMultihost, DISABLED_SignedLockStepPaperRunAcrossThreeHostsEqualsTheInProcessRun) {
+TEST_F(SecureMultihost, SignedLockStepPaperRunAcrossThreeHostsEqualsTheInProcessRun) {
   std::string why;
   auto lab = NetnsLab::create(3, why);
   if (!lab) {
