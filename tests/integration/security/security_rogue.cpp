@@ -97,7 +97,8 @@ int main(int argc, char** argv) {
   command_qos.ownership_strength = mdds::kPrimaryStrength + 1;  // outranks the controller
   auto command_pub = mdds::Publisher<msg::JointCommand>::create(**participant, command_qos);
   if (!state_sub || !command_pub) {
-    std::fprintf(stderr, "security_rogue: cannot create the DDS entities: %s\n",
+    std::fprintf(stderr, "security_rogue: cannot create the DDS entities: the %s: %s\n",
+                 !state_sub ? "JointState reader" : "JointCommand writer",
                  (!state_sub ? state_sub.error() : command_pub.error()).message.c_str());
     return 1;
   }

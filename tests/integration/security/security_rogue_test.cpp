@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <regex>
 #include <thread>
 
@@ -31,13 +32,18 @@ struct RogueResult {
 
 // A secured run at 100 Hz, the rogue once it is RUNNING, then the recording.
 // `created`: the rogue's participant can be made (an expired certificate cannot).
-RogueResult run_rogue(const std::string& name, unsigned salt, std::vector<std::string> rogue,
-                      bool created = true) {
+// `first`: runs once the system is RUNNING, before the rogue (given the run and the PKI).
+RogueResult run_rogue(
+    const std::string& name, unsigned salt, std::vector<std::string> rogue, bool created = true,
+    const std::function<void(const FaultRun&, const std::string&)>& first = {}) {
   const std::string pki = security_pki();
   FaultRun run(
       {name, {"--law", "mrac", "--duration", "200", "--rate", "100", "--secure", pki}, salt});
   EXPECT_TRUE(run.wait_for_state(2, 90s)) << "the secured system never reached RUNNING";
   std::this_thread::sleep_for(2s);
+  if (first) {
+    first(run, pki);
+  }
   for (auto& arg : rogue) {
     arg = std::regex_replace(arg, std::regex("\\$PKI"), pki);
   }
@@ -195,6 +201,41 @@ TEST(SecurityRogue, EAnExpiredCertificateGetsNoParticipant) {
                            false);
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("DDS Security role 'joint2'"), std::string::npos) << r.output;
+  EXPECT_EQ(r.rejected, 0.0) << "commands reached the gateway";
+  expect_motion_unaffected(r);
+}
+
+// The ROS 2 bridge's identity (the ros2_bridge row: publishes rt/* and MotionRequest,
+// subscribes rt/* and JointState). Allowed: mrac-ros2-bridge runs secured with it, every entity
+// it makes (a JointState reader, the rt/joint_states and rt/mrac/joint_states writers, a
+// MotionRequest writer, an rt/mrac/motion_request reader) is permitted, and it bridges the
+// gateway's JointState to rt/joint_states (it publishes only once it has all four joints).
+// Refused: the same identity gets no JointCommand writer (the rogue, named as the bridge).
+TEST(SecurityRogue, FTheRos2BridgeIdentityBridgesJointStateButGetsNoJointCommandWriter) {
+  const auto bridge_runs = [](const FaultRun& run, const std::string& pki) {
+    const std::string log = run.out() + "/ros2_bridge.log";
+    auto bridge = ChildProcess::start({bin_path("mrac-ros2-bridge"), "--secure", pki, "--domain",
+                                       std::to_string(run.domain())},
+                                      log);
+    std::this_thread::sleep_for(10s);  // its PKI-DH handshakes with the system's participants
+    EXPECT_TRUE(bridge.running()) << "mrac-ros2-bridge ended early: " << read_file(log);
+    EXPECT_EQ(bridge.stop(), 0) << read_file(log);
+    std::smatch m;
+    const std::string text = read_file(log);
+    ASSERT_TRUE(std::regex_search(text, m, std::regex("stopped: (\\d+) messages published")))
+        << text;
+    report("security_ros2_bridge", "ros2_joint_states_published", std::stod(m[1]), "count");
+    EXPECT_GT(std::stod(m[1]), 0.0) << "the bridge read no JointState of all four joints: " << text;
+  };
+  const auto r = run_rogue("security_rogue_ros2_bridge", 68,
+                           {"--name", "mrac-ros2-bridge", "--secure", "$PKI", "--security-role",
+                            "ros2_bridge"},
+                           false, bridge_runs);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("cannot create the DDS entities: the JointCommand writer"),
+            std::string::npos)
+      << "the ros2_bridge identity got a JointCommand writer (or no JointState reader): "
+      << r.output;
   EXPECT_EQ(r.rejected, 0.0) << "commands reached the gateway";
   expect_motion_unaffected(r);
 }
