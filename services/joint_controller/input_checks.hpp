@@ -46,14 +46,19 @@ class SequenceGuard {
   bool started_ = false;
 };
 
-/// Per-writer sequence tracking for a sample that may come again: the planner re-publishes a
-/// cycle's setpoints when the gateway re-sends that cycle's JointState (docs/topics.md, "Cycle
-/// pairing"). Each seq is accepted once: again it is a duplicate. A seq older than the newest
-/// that was not seen yet (the one a late match or a lost sample missed) is accepted within
-/// kWindow of the newest, older ones are backwards. A new writer starts a new sequence.
+/// Per-writer sequence tracking for a sample that may come again: in lock-step the planner
+/// re-publishes a cycle's setpoints when the gateway re-sends that cycle's JointState
+/// (docs/topics.md, "Cycle pairing"). Each seq is accepted once: again it is a duplicate. A
+/// seq older than the newest that was not seen yet (the one a late match or a lost sample
+/// missed) is accepted within `window` of the newest, older ones are backwards. A window of 1
+/// accepts only a newer seq (SequenceGuard's rule). A new writer starts a new sequence.
 class SequenceWindow {
  public:
-  static constexpr std::uint64_t kWindow = 32;
+  static constexpr std::uint64_t kMaxWindow = 32;
+
+  /// `window` 1 to kMaxWindow.
+  explicit SequenceWindow(std::uint64_t window) noexcept
+      : window_(window < 1 ? 1 : (window > kMaxWindow ? kMaxWindow : window)) {}
 
   Verdict check(std::uint64_t writer_id, std::uint64_t seq) noexcept {
     if (writer_id != writer_id_ || !started_) {
@@ -65,12 +70,12 @@ class SequenceWindow {
     }
     if (seq > newest_) {
       const std::uint64_t ahead = seq - newest_;
-      seen_ = (ahead >= kWindow ? 0U : seen_ << ahead) | 1U;
+      seen_ = (ahead >= kMaxWindow ? 0U : seen_ << ahead) | 1U;
       newest_ = seq;
       return Verdict::kAccept;
     }
     const std::uint64_t back = newest_ - seq;
-    if (back >= kWindow) {
+    if (back >= window_) {
       return Verdict::kBackwards;
     }
     const std::uint32_t bit = 1U << back;
@@ -82,6 +87,7 @@ class SequenceWindow {
   }
 
  private:
+  std::uint64_t window_;
   std::uint64_t writer_id_ = 0;
   std::uint64_t newest_ = 0;
   std::uint32_t seen_ = 0;  ///< bit n: newest_ − n was accepted
@@ -122,6 +128,9 @@ struct CheckLimits {
   double max_position_rad = 3.2;
   double max_setpoint_velocity_rad_s = 10.0;
   std::int64_t max_sample_age_ns = 500'000'000;
+  /// Setpoints: how far below the newest seq an unseen one is still accepted (SequenceWindow):
+  /// 1 (only newer) in real time; lock-step, where the planner re-sends, up to 32.
+  std::uint64_t setpoint_window = 1;
 };
 
 /// Every check of one controller's inputs, in order: joint id, finite values, limits
@@ -129,7 +138,8 @@ struct CheckLimits {
 /// SequenceWindow for setpoints).
 class InputChecks {
  public:
-  explicit InputChecks(const CheckLimits& limits) noexcept : limits_(limits) {}
+  explicit InputChecks(const CheckLimits& limits) noexcept
+      : limits_(limits), setpoint_guard_(limits.setpoint_window) {}
   /// Real-time: no allocation, locks or I/O.
   Verdict check_state(const StateSample& s, std::uint64_t writer_id, std::int64_t now_ns) noexcept;
   /// Real-time: no allocation, locks or I/O.

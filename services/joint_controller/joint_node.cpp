@@ -49,7 +49,8 @@ JointNode::JointNode(dds::Participant& participant, const JointNodeConfig& confi
                .min_position_rad = config.min_position_rad,
                .max_position_rad = config.max_position_rad,
                .max_setpoint_velocity_rad_s = config.max_setpoint_velocity_rad_s,
-               .max_sample_age_ns = static_cast<std::int64_t>(config.max_sample_age_s * 1e9)}) {
+               .max_sample_age_ns = static_cast<std::int64_t>(config.max_sample_age_s * 1e9),
+               .setpoint_window = config.lockstep ? SequenceWindow::kMaxWindow : 1}) {
   command_.joint_id(static_cast<std::uint32_t>(config.joint_id));
   command_.law_id(static_cast<std::uint8_t>(law_.id()));
   status_.joint_id(static_cast<std::uint32_t>(config.joint_id));
@@ -165,7 +166,7 @@ void JointNode::on_setpoint(const msg::JointSetpoint& s, const dds::SampleMeta& 
   }
   const SetpointSlot slot{s.seq(), s.position_rad(), s.velocity_rad_s(), s.acceleration_rad_s2(),
                           true};
-  if (verdict == Verdict::kDuplicate) {
+  if (verdict == Verdict::kDuplicate && config_.lockstep) {
     // The planner re-publishes a cycle's setpoints when the gateway re-sends its JointState
     // (lock-step): the same values again are nothing new; other values under a seq are.
     const SetpointSlot held = ring_[s.seq() % kRing].load();

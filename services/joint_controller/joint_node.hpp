@@ -90,7 +90,7 @@ class JointNode {
   };
   static constexpr std::size_t kRing = 32;
   // An older setpoint accepted late must not land on a newer one's slot.
-  static_assert(kRing >= SequenceWindow::kWindow);
+  static_assert(kRing >= SequenceWindow::kMaxWindow);
 
   void try_answer() noexcept;
   void answer_parked() noexcept;

@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 #include <thread>
 
@@ -212,13 +213,17 @@ void PlannerNode::on_joint_state(const msg::JointState& state) noexcept {
   const std::size_t i = joint_id - 1;
   const auto bit = static_cast<std::uint8_t>(1U << i);
   const std::uint64_t seq = state.seq();
+  const bool again = seq == state_seq_seen_[i];  // the gateway's lock-step re-send
+  state_seq_seen_[i] = std::max(state_seq_seen_[i], seq);
   if (last_acted_seq_ && seq <= *last_acted_seq_) {
     if (seq == *last_acted_seq_) {  // a late sample of the cycle acted on: still fresh
       measured_[i] = {state.position_rad(), state.velocity_rad_s()};
       joints_measured_ |= bit;
-      // Most likely the gateway's lock-step retry: its controller has not answered, perhaps
-      // for want of this cycle's setpoint (matched after it was written, or lost).
-      republish(i, seq);
+      if (again) {
+        // Its controller has not answered yet, perhaps for want of this cycle's setpoint
+        // (matched after it was written, or lost).
+        republish(i, seq);
+      }
     } else {
       rejected_states_.fetch_add(1, std::memory_order_relaxed);
     }

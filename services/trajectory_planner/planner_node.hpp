@@ -116,7 +116,8 @@ class PlannerNode {
   /// Whether config_.observer's readers matched (latched once true), or the wait timed out.
   bool observer_ready() noexcept;
   /// Joint `i`'s setpoints of cycles `seq` and seq + 1 again, as first written but for a new
-  /// stamp: the answer to a re-sent JointState `seq` (the gateway's lock-step retry).
+  /// stamp: the answer to JointState `seq` of joint i arriving a second time after the cycle
+  /// was acted on (the gateway's lock-step retry; in real time the gateway never re-sends).
   /// Real-time: no allocation, locks or I/O.
   void republish(std::size_t i, std::uint64_t seq) noexcept;
   planning::JointArray measured_positions() const noexcept;
@@ -144,6 +145,7 @@ class PlannerNode {
   std::uint8_t joints_measured_ = 0;
   CycleInput cycle_;
   std::optional<std::uint64_t> last_acted_seq_;
+  std::array<std::uint64_t, planning::kJointCount> state_seq_seen_{};  ///< newest per joint
   std::optional<std::uint64_t> last_published_seq_;
   std::optional<std::uint64_t> seq0_;
   std::optional<std::uint64_t> end_seq_;  ///< --duration: hold from here, exit 1 s later

@@ -12,12 +12,13 @@ constexpr std::int64_t kNow = 1'000'000'000'000;
 constexpr std::int64_t kMs = 1'000'000;
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 
-InputChecks checks() {
+InputChecks checks(std::uint64_t setpoint_window = 1) {
   return InputChecks({.joint_id = 2,
                       .min_position_rad = -1.0,
                       .max_position_rad = 1.0,
                       .max_setpoint_velocity_rad_s = 2.0,
-                      .max_sample_age_ns = 500 * kMs});
+                      .max_sample_age_ns = 500 * kMs,
+                      .setpoint_window = setpoint_window});
 }
 
 StateSample state(std::uint64_t seq) { return {2, seq, kNow, 0.1, 0.0}; }
@@ -81,12 +82,13 @@ TEST(InputChecks, DuplicateAndBackwardsSeqPerWriter) {
   EXPECT_EQ(c.check_state(state(2), 8, kNow), Verdict::kAccept) << "a new writer starts anew";
   EXPECT_EQ(c.check_setpoint(setpoint(3), 7, kNow), Verdict::kAccept);
   EXPECT_EQ(c.check_setpoint(setpoint(3), 7, kNow), Verdict::kDuplicate);
+  EXPECT_EQ(c.check_setpoint(setpoint(2), 7, kNow), Verdict::kBackwards) << "real time: window 1";
 }
 
 TEST(InputChecks, AMissedOlderSetpointIsAcceptedOnceWithinTheWindow) {
-  // The planner re-publishes setpoints k and k+1 when the gateway re-sends JointState k: a
-  // controller that has k+1 but missed k takes k then, and each only once.
-  auto c = checks();
+  // Lock-step: the planner re-publishes setpoints k and k+1 when the gateway re-sends
+  // JointState k: a controller that has k+1 but missed k takes k then, and each only once.
+  auto c = checks(SequenceWindow::kMaxWindow);
   EXPECT_EQ(c.check_setpoint(setpoint(11), 7, kNow), Verdict::kAccept);
   EXPECT_EQ(c.check_setpoint(setpoint(10), 7, kNow), Verdict::kAccept) << "missed, now filled";
   EXPECT_EQ(c.check_setpoint(setpoint(10), 7, kNow), Verdict::kDuplicate);
@@ -96,8 +98,8 @@ TEST(InputChecks, AMissedOlderSetpointIsAcceptedOnceWithinTheWindow) {
 }
 
 TEST(InputChecks, ASetpointOlderThanTheWindowIsBackwards) {
-  constexpr std::uint64_t kWindow = SequenceWindow::kWindow;
-  auto c = checks();
+  constexpr std::uint64_t kWindow = SequenceWindow::kMaxWindow;
+  auto c = checks(kWindow);
   EXPECT_EQ(c.check_setpoint(setpoint(100), 7, kNow), Verdict::kAccept);
   EXPECT_EQ(c.check_setpoint(setpoint(100 - kWindow + 1), 7, kNow), Verdict::kAccept);
   EXPECT_EQ(c.check_setpoint(setpoint(100 - kWindow), 7, kNow), Verdict::kBackwards);
