@@ -300,7 +300,8 @@ bool GatewayNode::wait_for_commands(std::uint64_t seq, std::int64_t deadline_ns)
     if (left <= 0 || service::stop_requested()) {
       return false;
     }
-    inbox_.signal().wait_for(seen, std::min<std::int64_t>(left, kCommandWaitSlice_ns));
+    const std::int64_t slice = config_.lockstep ? kLockstepResendPeriod_ns : kCommandWaitSlice_ns;
+    inbox_.signal().wait_for(seen, std::min<std::int64_t>(left, slice));
   }
   return true;
 }

@@ -274,7 +274,9 @@ void JointNode::answer_parked() noexcept {
   }
 
   const bool own_enabled = st.drive_state == kOperationEnabled;
-  if (active_ && own_enabled && last_received_ns_ != 0 &&
+  // Not in lock-step: there a gap in wall-clock time is a slow cycle, not another controller
+  // driving the joint, and shadowing would leave the cycle without its command for good.
+  if (!config_.lockstep && active_ && own_enabled && last_received_ns_ != 0 &&
       st.received_ns - last_received_ns_ > kResyncGapPeriods * period_ns_) {
     // No JointState for a while (a partition) and the drive still enabled: another controller
     // (the standby) drove the joint meanwhile. Keep the learned gains, restart the fast state
