@@ -28,12 +28,14 @@ constexpr std::int64_t kRebringUpRetry_ns = 1'000'000'000;  // a failed re-bring
 // controllers' readers get afterwards to match the gateway's writers too.
 constexpr auto kPeerPollInterval = std::chrono::milliseconds(10);
 constexpr auto kReaderMatchGrace = std::chrono::milliseconds(300);
-// In lock-step: the TPDOs are awaited this long, and the JointStates are sent again this often
-// while the commands are missing. A lost sample then costs about 20 ms, well inside the
-// supervisor's silence bound and the simulator's SYNC timeout (100 ms each at 100 Hz), past
-// which the run would stop or the physics free-run.
+// In lock-step: the TPDOs are awaited this long, and the JointStates of the joints whose
+// command is missing are sent again this often. A lost sample then costs about 50 ms, inside
+// the supervisor's silence bound and the simulator's SYNC timeout (100 ms each at 100 Hz),
+// past which the run would stop or the physics free-run; and a cycle that is merely slow (a
+// starved process: up to 93 ms measured at load ~8) gets few copies, each of them signed or
+// encrypted under DDS Security.
 constexpr std::int64_t kLockstepRxWindow_ns = 200'000'000;
-constexpr std::int64_t kLockstepResendPeriod_ns = 20'000'000;
+constexpr std::int64_t kLockstepResendPeriod_ns = 50'000'000;
 // Otherwise the TPDOs are awaited for this share of the period.
 constexpr double kRxWindowFraction = 0.5;
 // The longest single wait for a command, so that a missed wake-up costs at most this.
@@ -283,9 +285,12 @@ bool GatewayNode::wait_for_commands(std::uint64_t seq, std::int64_t deadline_ns)
     if (config_.lockstep && monotonic_ns() >= next_resend) {
       // Best effort may lose a sample; the same JointState again is not a substitute command.
       // It also asks the planner for this cycle's setpoints again (a controller that matched
-      // it late, or a lost setpoint).
+      // it late, or a lost setpoint), and a controller that answered for its command again.
       for (std::size_t i = 0; i < states_.size(); ++i) {
-        state_pubs_[i]->write(states_[i]);
+        std::int16_t mv = 0;
+        if (!inbox_.take(static_cast<int>(i), seq, mv)) {
+          state_pubs_[i]->write(states_[i]);
+        }
       }
       next_resend += kLockstepResendPeriod_ns;
     }
