@@ -10,6 +10,9 @@
 // re-sends after 20 ms and the controller answers a re-sent JointState with the same command
 // again (docs/topics.md "Cycle pairing"). That run's logs are gone, so the lost command is
 // inferred from the two symptoms, not seen.
+// Like the unsecured lock-step runs it still fails when one cycle stalls past 100 ms of wall
+// clock (a starved process: the supervisor's silence bound, the simulator's SYNC timeout),
+// measured at loads of 7-13 on this 2-core machine (docs/security.md).
 #include <gtest/gtest.h>
 
 #include <cstdio>

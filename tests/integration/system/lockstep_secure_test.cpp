@@ -9,7 +9,12 @@
 // answered cycle 1 (now the planner writes a cycle's setpoints again when the gateway re-sends
 // its JointState, docs/topics.md "Cycle pairing"); and the drives' heartbeat consumers timed
 // out (EMCY 0x8130, FAULT) while the gateway waited seconds for the secured matches (now the
-// master heartbeat goes on in that wait, docs/can-protocol.md).
+// master heartbeat goes on in that wait, docs/can-protocol.md). A third showed once re-enabled:
+// the recorder matched joint 2's controller at cycle 1083 and mrac-report left out the cycles
+// before (now the controllers' and the planner's first samples wait for mrac-record too).
+// Like the unsecured lock-step runs it still fails when one cycle stalls past 100 ms of wall
+// clock (a starved process: the supervisor's silence bound, the simulator's SYNC timeout),
+// measured at loads of 7-13 on this 2-core machine (docs/security.md).
 #include <gtest/gtest.h>
 
 #include "lockstep_rms.hpp"
