@@ -214,7 +214,8 @@ bool JointNode::observer_ready(std::int64_t now_ns) noexcept {
   if (observer_wait_from_ns_ == 0) {
     observer_wait_from_ns_ = now_ns;
   }
-  if (now_ns - observer_wait_from_ns_ > static_cast<std::int64_t>(config_.observer_timeout_s * 1e9)) {
+  if (now_ns - observer_wait_from_ns_ >
+      static_cast<std::int64_t>(config_.observer_timeout_s * 1e9)) {
     observer_timed_out_.store(true, std::memory_order_relaxed);
     observer_matched_ = true;  // cycle without it
     return true;
@@ -452,8 +453,7 @@ int JointNode::run() {
       "rejected, {} held setpoints, {} re-sent setpoints ignored, step max {} ns, sample path "
       "max {} us, {} state saves (max {} us), {} resyncs after a JointState gap",
       config_.joint_id, c.commands_sent, c.resent_commands, c.resent_states, c.rejected_states,
-      c.rejected_setpoints, c.missing_setpoints, c.resent_setpoints,
-      c.step_time_max_ns,
+      c.rejected_setpoints, c.missing_setpoints, c.resent_setpoints, c.step_time_max_ns,
       c.sample_path_max_ns / 1000, c.state_saves, c.state_save_max_ns / 1000, resyncs_.load());
   return 0;
 }

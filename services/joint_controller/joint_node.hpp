@@ -20,13 +20,13 @@ namespace mrac::joint {
 struct JointNodeConfig {
   int joint_id = 1;  ///< 1-4
   double rate_hz = 100.0;
-  bool lockstep = false;           ///< wait for the exact setpoint of each cycle instead of holding
+  bool lockstep = false;  ///< wait for the exact setpoint of each cycle instead of holding
   /// Lock-step: the first JointCommand waits until this participant's JointCommand reader
   /// matched (mrac-record: a run's recording then holds every command; under DDS Security each
   /// pair of participants matches on its own, seconds apart). Empty: no wait.
   std::string lockstep_observer;
   double observer_timeout_s = 30.0;  ///< ... or this long after the first JointState (a warning)
-  double min_position_rad = -3.2;  ///< setpoints outside the joint limits are rejected
+  double min_position_rad = -3.2;    ///< setpoints outside the joint limits are rejected
   double max_position_rad = 3.2;
   double max_setpoint_velocity_rad_s = 10.0;
   double max_sample_age_s = 0.5;  ///< stale/future stamps are rejected

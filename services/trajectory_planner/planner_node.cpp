@@ -661,8 +661,8 @@ int PlannerNode::run() {
       "SafetyState deadline misses",
       finished_.load() ? "run finished" : "stopped by signal", cycles_.load(), setpoints.written,
       setpoints.write_errors, republished_.load(), rejected_states_.load(),
-      incomplete_cycles_.load(),
-      rejected_requests_.load(), dropped_requests_.load(), safety_deadline_misses_.load());
+      incomplete_cycles_.load(), rejected_requests_.load(), dropped_requests_.load(),
+      safety_deadline_misses_.load());
   if (dropped_events_.load() > 0) {
     spdlog::warn("{} log events were dropped", dropped_events_.load());
   }

@@ -46,11 +46,11 @@ TEST(GatewayWait, TheDrivesKeepSeeingTheMasterHeartbeatWhileTheGatewayWaitsForIt
   const std::string sim_port = std::to_string(port);
   const std::string gw_port = std::to_string(port + 1);
   const std::string robot = "deploy/robots/arm4_ideal.yaml";
-  auto sim = ChildProcess::start(
-      {bin_path("mrac-arm-sim"), "--root", MRAC_SOURCE_DIR, "--robot", robot, "--rate", "100",
-       "--bus", "caneth:" + sim_port + "@127.0.0.1:" + gw_port, "--bus-log", dir + "/bus.log",
-       "--log-level", "info"},
-      dir + "/arm_sim.log");
+  auto sim =
+      ChildProcess::start({bin_path("mrac-arm-sim"), "--root", MRAC_SOURCE_DIR, "--robot", robot,
+                           "--rate", "100", "--bus", "caneth:" + sim_port + "@127.0.0.1:" + gw_port,
+                           "--bus-log", dir + "/bus.log", "--log-level", "info"},
+                          dir + "/arm_sim.log");
   // No controller on this domain: the gateway stays in its wait before cycle 1.
   auto gateway = ChildProcess::start(
       {bin_path("mrac-gateway"), "--root", MRAC_SOURCE_DIR, "--domain", std::to_string(domain),

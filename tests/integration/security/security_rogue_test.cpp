@@ -33,9 +33,9 @@ struct RogueResult {
 // A secured run at 100 Hz, the rogue once it is RUNNING, then the recording.
 // `created`: the rogue's participant can be made (an expired certificate cannot).
 // `first`: runs once the system is RUNNING, before the rogue (given the run and the PKI).
-RogueResult run_rogue(
-    const std::string& name, unsigned salt, std::vector<std::string> rogue, bool created = true,
-    const std::function<void(const FaultRun&, const std::string&)>& first = {}) {
+RogueResult run_rogue(const std::string& name, unsigned salt, std::vector<std::string> rogue,
+                      bool created = true,
+                      const std::function<void(const FaultRun&, const std::string&)>& first = {}) {
   const std::string pki = security_pki();
   FaultRun run(
       {name, {"--law", "mrac", "--duration", "200", "--rate", "100", "--secure", pki}, salt});
@@ -214,9 +214,9 @@ TEST(SecurityRogue, EAnExpiredCertificateGetsNoParticipant) {
 TEST(SecurityRogue, FTheRos2BridgeIdentityBridgesJointStateButGetsNoJointCommandWriter) {
   const auto bridge_runs = [](const FaultRun& run, const std::string& pki) {
     const std::string log = run.out() + "/ros2_bridge.log";
-    auto bridge = ChildProcess::start({bin_path("mrac-ros2-bridge"), "--secure", pki, "--domain",
-                                       std::to_string(run.domain())},
-                                      log);
+    auto bridge = ChildProcess::start(
+        {bin_path("mrac-ros2-bridge"), "--secure", pki, "--domain", std::to_string(run.domain())},
+        log);
     std::this_thread::sleep_for(10s);  // its PKI-DH handshakes with the system's participants
     EXPECT_TRUE(bridge.running()) << "mrac-ros2-bridge ended early: " << read_file(log);
     EXPECT_EQ(bridge.stop(), 0) << read_file(log);
@@ -227,10 +227,10 @@ TEST(SecurityRogue, FTheRos2BridgeIdentityBridgesJointStateButGetsNoJointCommand
     report("security_ros2_bridge", "ros2_joint_states_published", std::stod(m[1]), "count");
     EXPECT_GT(std::stod(m[1]), 0.0) << "the bridge read no JointState of all four joints: " << text;
   };
-  const auto r = run_rogue("security_rogue_ros2_bridge", 68,
-                           {"--name", "mrac-ros2-bridge", "--secure", "$PKI", "--security-role",
-                            "ros2_bridge"},
-                           false, bridge_runs);
+  const auto r = run_rogue(
+      "security_rogue_ros2_bridge", 68,
+      {"--name", "mrac-ros2-bridge", "--secure", "$PKI", "--security-role", "ros2_bridge"}, false,
+      bridge_runs);
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("cannot create the DDS entities: the JointCommand writer"),
             std::string::npos)

@@ -37,8 +37,8 @@ class CommandLog {
     };
     auto qos = dds::loop_qos(std::chrono::milliseconds(10));
     qos.partition = dds::joint_partition(joint);
-    reader_ = std::move(
-        dds::Subscriber<msg::JointCommand>::create(participant, qos, on_command).value());
+    reader_ =
+        std::move(dds::Subscriber<msg::JointCommand>::create(participant, qos, on_command).value());
   }
   bool matched() const { return reader_->stats().matched > 0; }
   std::vector<msg::JointCommand> of_seq(std::uint64_t seq) {
