@@ -289,6 +289,9 @@ bool GatewayNode::wait_for_commands(std::uint64_t seq, std::int64_t deadline_ns)
       for (std::size_t i = 0; i < states_.size(); ++i) {
         std::int16_t mv = 0;
         if (!inbox_.take(static_cast<int>(i), seq, mv)) {
+          // A new stamp: a controller rejects a sample older than its max age (0.5 s), and a
+          // lock-step cycle may wait longer (a controller waiting for the recorder).
+          states_[i].stamp_ns(realtime_ns());
           state_pubs_[i]->write(states_[i]);
         }
       }
