@@ -28,10 +28,14 @@ constexpr std::int64_t kRebringUpRetry_ns = 1'000'000'000;  // a failed re-bring
 // controllers' readers get afterwards to match the gateway's writers too.
 constexpr auto kPeerPollInterval = std::chrono::milliseconds(10);
 constexpr auto kReaderMatchGrace = std::chrono::milliseconds(300);
-// In lock-step: the TPDOs are awaited this long, and the JointStates are sent again this often
-// while the commands are missing.
+// In lock-step: the TPDOs are awaited this long, and the JointStates of the joints whose
+// command is missing are sent again this often. A lost sample then costs about 50 ms, inside
+// the supervisor's silence bound and the simulator's SYNC timeout (100 ms each at 100 Hz),
+// past which the run would stop or the physics free-run; and a cycle that is merely slow (a
+// starved process: up to 93 ms measured at load ~8) gets few copies, each of them signed or
+// encrypted under DDS Security.
 constexpr std::int64_t kLockstepRxWindow_ns = 200'000'000;
-constexpr std::int64_t kLockstepResendPeriod_ns = 100'000'000;
+constexpr std::int64_t kLockstepResendPeriod_ns = 50'000'000;
 // Otherwise the TPDOs are awaited for this share of the period.
 constexpr double kRxWindowFraction = 0.5;
 // The longest single wait for a command, so that a missed wake-up costs at most this.
@@ -266,10 +270,14 @@ void GatewayNode::wait_for_peers() {
           config_.peer_timeout_s);
       return;
     }
-    bus_.poll();
+    bus_.keep_alive();  // the drives watch the master heartbeat, however long this takes
     std::this_thread::sleep_for(kPeerPollInterval);
   }
-  std::this_thread::sleep_for(kReaderMatchGrace);
+  for (const auto grace_end = std::chrono::steady_clock::now() + kReaderMatchGrace;
+       std::chrono::steady_clock::now() < grace_end;) {
+    bus_.keep_alive();
+    std::this_thread::sleep_for(kPeerPollInterval);
+  }
   spdlog::info("{} controllers{} matched; starting the cycle", command_writers(),
                wait_for_observer ? " and " + config_.lockstep_observer : "");
 }
@@ -279,10 +287,21 @@ bool GatewayNode::wait_for_commands(std::uint64_t seq, std::int64_t deadline_ns)
   while (!inbox_.complete(seq)) {
     if (config_.lockstep && monotonic_ns() >= next_resend) {
       // Best effort may lose a sample; the same JointState again is not a substitute command.
+      // It also asks the planner for this cycle's setpoints again (a controller that matched
+      // it late, or a lost setpoint), and a controller that answered for its command again.
       for (std::size_t i = 0; i < states_.size(); ++i) {
-        state_pubs_[i]->write(states_[i]);
+        std::int16_t mv = 0;
+        if (!inbox_.take(static_cast<int>(i), seq, mv)) {
+          // A new stamp: a controller rejects a sample older than its max age (0.5 s), and a
+          // lock-step cycle may wait longer (a controller waiting for the recorder).
+          states_[i].stamp_ns(realtime_ns());
+          state_pubs_[i]->write(states_[i]);
+        }
       }
       next_resend += kLockstepResendPeriod_ns;
+    }
+    if (config_.lockstep) {
+      bus_.keep_alive();  // a lock-step cycle may wait seconds; the drives watch the master
     }
     const std::uint32_t seen = inbox_.signal().count();
     if (inbox_.complete(seq)) {
@@ -292,7 +311,8 @@ bool GatewayNode::wait_for_commands(std::uint64_t seq, std::int64_t deadline_ns)
     if (left <= 0 || service::stop_requested()) {
       return false;
     }
-    inbox_.signal().wait_for(seen, std::min<std::int64_t>(left, kCommandWaitSlice_ns));
+    const std::int64_t slice = config_.lockstep ? kLockstepResendPeriod_ns : kCommandWaitSlice_ns;
+    inbox_.signal().wait_for(seen, std::min<std::int64_t>(left, slice));
   }
   return true;
 }

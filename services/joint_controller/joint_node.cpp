@@ -45,7 +45,8 @@ JointNode::JointNode(dds::Participant& participant, const JointNodeConfig& confi
                .min_position_rad = config.min_position_rad,
                .max_position_rad = config.max_position_rad,
                .max_setpoint_velocity_rad_s = config.max_setpoint_velocity_rad_s,
-               .max_sample_age_ns = static_cast<std::int64_t>(config.max_sample_age_s * 1e9)}) {
+               .max_sample_age_ns = static_cast<std::int64_t>(config.max_sample_age_s * 1e9),
+               .setpoint_window = config.lockstep ? SequenceWindow::kMaxWindow : 1}) {
   command_.joint_id(static_cast<std::uint32_t>(config.joint_id));
   command_.law_id(static_cast<std::uint8_t>(law_.id()));
   status_.joint_id(static_cast<std::uint32_t>(config.joint_id));
@@ -123,6 +124,18 @@ void JointNode::on_state(const msg::JointState& s, const dds::SampleMeta& meta) 
   if (verdict == Verdict::kOtherJoint) {
     return;  // another joint's instance
   }
+  if (verdict == Verdict::kDuplicate && config_.lockstep) {
+    // The gateway re-sends JointState k while a command of cycle k is missing: if it is ours
+    // (lost), the same command again lets the cycle go on. The law does not step again.
+    const ParkedState held = parked_.load();
+    if (held.valid && held.seq == s.seq() && held.position_rad == s.position_rad() &&
+        held.velocity_rad_s == s.velocity_rad_s()) {
+      resent_states_.fetch_add(1, std::memory_order_relaxed);
+      resend_seq_.store(s.seq(), std::memory_order_release);
+      try_answer();
+      return;
+    }
+  }
   if (verdict != Verdict::kAccept) {
     return reject_state(verdict);
   }
@@ -147,12 +160,26 @@ void JointNode::on_setpoint(const msg::JointSetpoint& s, const dds::SampleMeta& 
   if (verdict == Verdict::kOtherJoint) {
     return;  // another joint's instance
   }
+  const SetpointSlot slot{s.seq(), s.position_rad(), s.velocity_rad_s(), s.acceleration_rad_s2(),
+                          true};
+  if (verdict == Verdict::kDuplicate && config_.lockstep) {
+    // The planner re-publishes a cycle's setpoints when the gateway re-sends its JointState
+    // (lock-step): the same values again are nothing new; other values under a seq are.
+    const SetpointSlot held = ring_[s.seq() % kRing].load();
+    if (held.valid && held.seq == slot.seq && held.position_rad == slot.position_rad &&
+        held.velocity_rad_s == slot.velocity_rad_s &&
+        held.acceleration_rad_s2 == slot.acceleration_rad_s2) {
+      resent_setpoints_.fetch_add(1, std::memory_order_relaxed);
+      return;
+    }
+  }
   if (verdict != Verdict::kAccept) {
     return reject_setpoint(verdict);
   }
-  SetpointSlot slot{s.seq(), s.position_rad(), s.velocity_rad_s(), s.acceleration_rad_s2(), true};
   ring_[s.seq() % kRing].store(slot);
-  latest_setpoint_seq_.store(s.seq(), std::memory_order_release);
+  if (s.seq() > latest_setpoint_seq_.load(std::memory_order_relaxed)) {
+    latest_setpoint_seq_.store(s.seq(), std::memory_order_release);
+  }
   try_answer();
 }
 
@@ -172,6 +199,24 @@ void JointNode::try_answer() noexcept {
       return;
     }
   }
+}
+
+bool JointNode::observer_ready(std::int64_t now_ns) noexcept {
+  if (!config_.lockstep || config_.lockstep_observer.empty() ||
+      command_pub_->has_reader_of(config_.lockstep_observer)) {
+    observer_matched_ = true;
+    return true;
+  }
+  if (observer_wait_from_ns_ == 0) {
+    observer_wait_from_ns_ = now_ns;
+  }
+  if (now_ns - observer_wait_from_ns_ >
+      static_cast<std::int64_t>(config_.observer_timeout_s * 1e9)) {
+    observer_timed_out_.store(true, std::memory_order_relaxed);
+    observer_matched_ = true;  // cycle without it
+    return true;
+  }
+  return false;
 }
 
 bool JointNode::find_setpoint(std::uint64_t seq, SetpointSlot& out) const noexcept {
@@ -194,8 +239,17 @@ bool JointNode::find_setpoint(std::uint64_t seq, SetpointSlot& out) const noexce
 
 void JointNode::answer_parked() noexcept {
   const ParkedState st = parked_.load();
+  const std::uint64_t again = resend_seq_.exchange(0, std::memory_order_acquire);
+  if (again != 0 && again == answered_seq_ && command_.seq() == again) {
+    command_.stamp_ns(realtime_ns());  // the same command (seq, voltage, writer_seq) again
+    command_pub_->write(command_);
+    resent_commands_.fetch_add(1, std::memory_order_relaxed);
+  }
   if (!st.valid || st.seq <= answered_seq_) {
     return;
+  }
+  if (!observer_matched_ && !observer_ready(realtime_ns())) {
+    return;  // the gateway re-sends this JointState; it is answered once the observer matched
   }
   SetpointSlot sp;
   const bool exact = find_setpoint(st.seq, sp);
@@ -217,7 +271,9 @@ void JointNode::answer_parked() noexcept {
   }
 
   const bool own_enabled = st.drive_state == kOperationEnabled;
-  if (active_ && own_enabled && last_received_ns_ != 0 &&
+  // Not in lock-step: there a gap in wall-clock time is a slow cycle, not another controller
+  // driving the joint, and shadowing would leave the cycle without its command for good.
+  if (!config_.lockstep && active_ && own_enabled && last_received_ns_ != 0 &&
       st.received_ns - last_received_ns_ > kResyncGapPeriods * period_ns_) {
     // No JointState for a while (a partition) and the drive still enabled: another controller
     // (the standby) drove the joint meanwhile. Keep the learned gains, restart the fast state
@@ -331,7 +387,10 @@ JointNodeCounters JointNode::counters() const noexcept {
           step_time_max_ns_.load(),
           path_time_max_ns_.load(),
           state_saves_,
-          state_save_max_ns_};
+          state_save_max_ns_,
+          resent_setpoints_.load(),
+          resent_states_.load(),
+          resent_commands_.load()};
 }
 
 void JointNode::save_state() {
@@ -358,8 +417,14 @@ int JointNode::run() {
   const auto save_every = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
       std::chrono::duration<double>(config_.save_every_s));
   auto next_save = std::chrono::steady_clock::now() + save_every;
+  bool observer_warned = false;
   while (!service::stop_requested()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (!observer_warned && observer_timed_out_.load(std::memory_order_relaxed)) {
+      spdlog::warn("{}'s JointCommand reader not matched after {} s; answering anyway",
+                   config_.lockstep_observer, config_.observer_timeout_s);
+      observer_warned = true;
+    }
     // Saved here, on the main thread: the sample path only stores a snapshot (a seqlock).
     if (config_.save_every_s > 0.0 && std::chrono::steady_clock::now() >= next_save) {
       save_state();
@@ -380,12 +445,12 @@ int JointNode::run() {
   save_state();  // a clean shutdown
   const auto c = counters();
   spdlog::info(
-      "joint {}: {} commands, {} states and {} setpoints rejected, {} held setpoints, step max "
-      "{} ns, sample path max {} us, {} state saves (max {} us), {} resyncs after a JointState "
-      "gap",
-      config_.joint_id, c.commands_sent, c.rejected_states, c.rejected_setpoints,
-      c.missing_setpoints, c.step_time_max_ns, c.sample_path_max_ns / 1000, c.state_saves,
-      c.state_save_max_ns / 1000, resyncs_.load());
+      "joint {}: {} commands ({} sent again for {} re-sent states), {} states and {} setpoints "
+      "rejected, {} held setpoints, {} re-sent setpoints ignored, step max {} ns, sample path "
+      "max {} us, {} state saves (max {} us), {} resyncs after a JointState gap",
+      config_.joint_id, c.commands_sent, c.resent_commands, c.resent_states, c.rejected_states,
+      c.rejected_setpoints, c.missing_setpoints, c.resent_setpoints, c.step_time_max_ns,
+      c.sample_path_max_ns / 1000, c.state_saves, c.state_save_max_ns / 1000, resyncs_.load());
   return 0;
 }
 

@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 #include <thread>
 
@@ -202,10 +203,17 @@ void PlannerNode::on_joint_state(const msg::JointState& state) noexcept {
   const std::size_t i = joint_id - 1;
   const auto bit = static_cast<std::uint8_t>(1U << i);
   const std::uint64_t seq = state.seq();
+  const bool again = seq == state_seq_seen_[i];  // the gateway's lock-step re-send
+  state_seq_seen_[i] = std::max(state_seq_seen_[i], seq);
   if (last_acted_seq_ && seq <= *last_acted_seq_) {
     if (seq == *last_acted_seq_) {  // a late sample of the cycle acted on: still fresh
       measured_[i] = {state.position_rad(), state.velocity_rad_s()};
       joints_measured_ |= bit;
+      if (again) {
+        // Its controller has not answered yet, perhaps for want of this cycle's setpoint
+        // (matched after it was written, or lost).
+        republish(i, seq);
+      }
     } else {
       rejected_states_.fetch_add(1, std::memory_order_relaxed);
     }
@@ -234,6 +242,9 @@ void PlannerNode::on_joint_state(const msg::JointState& state) noexcept {
 void PlannerNode::act(const CycleInput& input) noexcept {
   if (joints_measured_ != kAllJoints) {
     return;  // nothing to hold at yet
+  }
+  if (!observer_matched_ && !observer_ready()) {
+    return;  // not acted on: the gateway's re-sent JointState brings this cycle again
   }
   const std::uint64_t seq = input.seq;
   last_acted_seq_ = seq;
@@ -286,6 +297,24 @@ void PlannerNode::act(const CycleInput& input) noexcept {
     active_.reset();
   }
   publish(seq);
+}
+
+bool PlannerNode::observer_ready() noexcept {
+  bool matched = true;
+  for (const auto& pub : setpoint_pubs_) {
+    matched = matched && (config_.observer.empty() || pub->has_reader_of(config_.observer));
+  }
+  const std::int64_t now = monotonic_ns();
+  if (observer_wait_from_ns_ == 0) {
+    observer_wait_from_ns_ = now;
+  }
+  if (!matched &&
+      now - observer_wait_from_ns_ > static_cast<std::int64_t>(config_.observer_timeout_s * 1e9)) {
+    observer_timed_out_.store(true, std::memory_order_relaxed);
+    matched = true;  // plan without it
+  }
+  observer_matched_ = matched;
+  return matched;
 }
 
 void PlannerNode::abort_active(std::uint64_t seq, Event::Cause cause,
@@ -424,8 +453,21 @@ void PlannerNode::publish(std::uint64_t seq) noexcept {
       setpoint_msg_.mode(static_cast<std::uint8_t>(cycle.mode));
       setpoint_msg_.flags(time_running ? wire::kSetpointFlagTimeRunning : std::uint16_t{0});
       setpoint_pubs_[i]->write(setpoint_msg_);
+      written_[i][s % 2] = setpoint_msg_;
     }
     last_published_seq_ = s;
+  }
+}
+
+void PlannerNode::republish(std::size_t i, std::uint64_t seq) noexcept {
+  for (const std::uint64_t s : {seq, seq + 1}) {
+    msg::JointSetpoint& again = written_[i][s % 2];
+    if (again.seq() != s) {
+      continue;  // not written (yet)
+    }
+    again.stamp_ns(realtime_ns());  // the controllers check the stamp's age
+    setpoint_pubs_[i]->write(again);
+    republished_.fetch_add(1, std::memory_order_relaxed);
   }
 }
 
@@ -580,7 +622,13 @@ int PlannerNode::run() {
       "drive enabled",
       1.0 / period_s_);
   Event event;
+  bool observer_warned = false;
   while (!service::stop_requested() && !finished_.load(std::memory_order_acquire)) {
+    if (!observer_warned && observer_timed_out_.load(std::memory_order_relaxed)) {
+      spdlog::warn("{}'s JointSetpoint readers not matched after {} s; planning anyway",
+                   config_.observer, config_.observer_timeout_s);
+      observer_warned = true;
+    }
     while (events_.pop(event)) {
       log(event);
       publish_result(event);
@@ -598,12 +646,13 @@ int PlannerNode::run() {
     setpoints.write_errors += pub->stats().write_errors;
   }
   spdlog::info(
-      "{}: {} cycles, {} setpoints written ({} write errors), {} rejected JointState samples, "
-      "{} incomplete cycles, {} rejected and {} dropped MotionRequests, {} SafetyState "
-      "deadline misses",
+      "{}: {} cycles, {} setpoints written ({} write errors, {} of them re-sent), {} rejected "
+      "JointState samples, {} incomplete cycles, {} rejected and {} dropped MotionRequests, {} "
+      "SafetyState deadline misses",
       finished_.load() ? "run finished" : "stopped by signal", cycles_.load(), setpoints.written,
-      setpoints.write_errors, rejected_states_.load(), incomplete_cycles_.load(),
-      rejected_requests_.load(), dropped_requests_.load(), safety_deadline_misses_.load());
+      setpoints.write_errors, republished_.load(), rejected_states_.load(),
+      incomplete_cycles_.load(), rejected_requests_.load(), dropped_requests_.load(),
+      safety_deadline_misses_.load());
   if (dropped_events_.load() > 0) {
     spdlog::warn("{} log events were dropped", dropped_events_.load());
   }

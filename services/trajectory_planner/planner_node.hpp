@@ -29,6 +29,11 @@ struct NodeConfig {
   std::chrono::nanoseconds period{10'000'000};
   StartTrajectory start;
   double duration_s = 0.0;  ///< trajectory seconds, then hold and exit; 0 = until SIGTERM
+  /// The first setpoints wait until this participant's JointSetpoint readers matched
+  /// (lock-step runs: mrac-record, so that the recording holds every setpoint; under DDS
+  /// Security each pair of participants matches on its own, seconds apart). Empty: no wait.
+  std::string observer;
+  double observer_timeout_s = 30.0;  ///< ... or this long after the first JointState (a warning)
 };
 
 class PlannerNode {
@@ -98,6 +103,13 @@ class PlannerNode {
   void start_trajectory(std::uint64_t seq) noexcept;
   void apply_requests(std::uint64_t seq, bool accepting) noexcept;
   void publish(std::uint64_t seq) noexcept;
+  /// Whether config_.observer's readers matched (latched once true), or the wait timed out.
+  bool observer_ready() noexcept;
+  /// Joint `i`'s setpoints of cycles `seq` and seq + 1 again, as first written but for a new
+  /// stamp: the answer to JointState `seq` of joint i arriving a second time after the cycle
+  /// was acted on (the gateway's lock-step retry; in real time the gateway never re-sends).
+  /// Real-time: no allocation, locks or I/O.
+  void republish(std::size_t i, std::uint64_t seq) noexcept;
   planning::JointArray measured_positions() const noexcept;
   void report(const Event& event) noexcept;
   void abort_active(std::uint64_t seq, Event::Cause cause, std::uint64_t superseded_by) noexcept;
@@ -123,12 +135,17 @@ class PlannerNode {
   std::uint8_t joints_measured_ = 0;
   CycleInput cycle_;
   std::optional<std::uint64_t> last_acted_seq_;
+  std::array<std::uint64_t, planning::kJointCount> state_seq_seen_{};  ///< newest per joint
   std::optional<std::uint64_t> last_published_seq_;
   std::optional<std::uint64_t> seq0_;
   std::optional<std::uint64_t> end_seq_;  ///< --duration: hold from here, exit 1 s later
   bool stopped_ = false;
+  bool observer_matched_ = false;
+  std::int64_t observer_wait_from_ns_ = 0;
   std::optional<ActiveRequest> active_;
   std::array<std::uint64_t, planning::kJointCount> writer_seq_{};  ///< per joint's writer
+  /// Per joint, the last two setpoints written, at [seq % 2]: what republish() sends again.
+  std::array<std::array<msg::JointSetpoint, 2>, planning::kJointCount> written_{};
 
   // Between threads.
   /// SafetyState.state (wire::SafetyStateId), or wire::kNoSafetyState.
@@ -136,9 +153,11 @@ class PlannerNode {
   SpscQueue<msg::MotionRequest, 16> requests_;
   SpscQueue<Event, 64> events_;
   std::atomic<bool> finished_{false};
+  std::atomic<bool> observer_timed_out_{false};  ///< for run() to log once
   std::atomic<std::uint64_t> cycles_{0};
   std::atomic<std::uint64_t> rejected_states_{0};
   std::atomic<std::uint64_t> incomplete_cycles_{0};
+  std::atomic<std::uint64_t> republished_{0};  ///< setpoints written again (republish())
   std::atomic<std::uint64_t> rejected_requests_{0};
   std::atomic<std::uint64_t> dropped_requests_{0};
   std::atomic<std::uint64_t> dropped_events_{0};

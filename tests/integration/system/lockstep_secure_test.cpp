@@ -4,12 +4,17 @@
 // With the gateway's --lockstep-observer it gave the in-process RMS to six digits in the runs
 // that completed.
 //
-// DISABLED: flaky start-up, about 1 run in 3 here (2026-12-17, loaded machine): either a
-// controller that matched the planner after its one write of setpoint 1 never answers cycle 1
-// ("lock-step timeout: no command for cycle 1"), or the drives' heartbeat consumers time out
-// (EMCY 0x8130, FAULT) while the gateway waits seconds for the secured matches before cycle 1.
-// Both are open defects of the lock-step start-up (docs/security.md). Run it with
-// --gtest_also_run_disabled_tests.
+// Its start-up failed about 1 run in 3 here before (2026-12-17), in two ways, both fixed at
+// their cause: a controller that matched the planner after its one write of setpoint 1 never
+// answered cycle 1 (now the planner writes a cycle's setpoints again when the gateway re-sends
+// its JointState, docs/topics.md "Cycle pairing"); and the drives' heartbeat consumers timed
+// out (EMCY 0x8130, FAULT) while the gateway waited seconds for the secured matches (now the
+// master heartbeat goes on in that wait, docs/can-protocol.md). A third showed once re-enabled:
+// the recorder matched joint 2's controller at cycle 1083 and mrac-report left out the cycles
+// before (now the controllers' and the planner's first samples wait for mrac-record too).
+// Like the unsecured lock-step runs it still fails when one cycle stalls past 100 ms of wall
+// clock (a starved process: the supervisor's silence bound, the simulator's SYNC timeout),
+// measured at loads of 7-13 on this 2-core machine (docs/security.md).
 #include <gtest/gtest.h>
 
 #include "lockstep_rms.hpp"
@@ -19,7 +24,7 @@
 namespace mrac::test {
 namespace {
 
-TEST(LockStepSecure, DISABLED_SecuredRunAgreesWithTheInProcessExperimentWithinOnePercent) {
+TEST(LockStepSecure, SecuredRunAgreesWithTheInProcessExperimentWithinOnePercent) {
   const std::string pki = security_pki();
   auto args = lockstep_paper_args();
   args.insert(args.end(), {"--secure", pki});
