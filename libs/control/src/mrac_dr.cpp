@@ -10,7 +10,9 @@ namespace mrac::control {
 namespace {
 
 DisturbanceObserverParams observer_params(const MracDrParams& params) {
-  return {.nominal = params.mrac.nominal, .bandwidth_rad_s = params.disturbance_bandwidth_rad_s};
+  return {.nominal = params.mrac.nominal,
+          .bandwidth_rad_s = params.disturbance_bandwidth_rad_s,
+          .command_delay_s = params.observer_command_delay_s};
 }
 
 bool confidence_projection_on(const MracDrParams& params) noexcept {

@@ -2,9 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <string>
 #include <tuple>
 #include <vector>
 
@@ -80,6 +82,54 @@ TEST(DisturbanceObserver, FollowsAStepThroughItsFirstOrderFilter) {
   EXPECT_NEAR(estimate[2], estimate[1] + alpha * (100.0 - estimate[1]), 1e-9);
   EXPECT_NEAR(estimate[3], estimate[2] + alpha * (100.0 - estimate[2]), 1e-9);
   EXPECT_NEAR(estimate[39], 100.0, 1e-3);
+}
+
+// A joint whose command reaches the motor three periods late (a = a0 = 0, where d_raw is exact):
+// paired with the commands that really acted, d̂ converges to d whatever u does; paired with
+// the newest ones it also holds K0·(u(k−4) − u(k−1)), the command's own change.
+TEST(DisturbanceObserver, PairsTheAccelerationWithTheDelayedCommand) {
+  constexpr int kDelayPeriods = 3;
+  const double disturbance_deg_s2 = 400.0;
+  auto estimate_error = [&](double command_delay_s) {
+    auto observer = DisturbanceObserver::create(
+        {.nominal = {kGain, 0.0}, .bandwidth_rad_s = 40.0, .command_delay_s = command_delay_s},
+        kPeriod);
+    EXPECT_TRUE(observer.has_value());
+    testing::LtiPlant plant(kGain, 0.0, kPeriod);
+    std::vector<double> sent;
+    double worst = 0.0;
+    for (int k = 0; k < 300; ++k) {
+      const double estimate = observer->update(plant.measure().velocity_deg_s, kPeriod);
+      if (k >= 200) {
+        worst = std::max(worst, std::abs(estimate - disturbance_deg_s2));
+      }
+      const double u = 0.3 * std::sin(2.0 * std::numbers::pi * 1.5 * k * kPeriod);
+      observer->record_command(u);
+      sent.push_back(u);
+      const auto n = static_cast<long>(sent.size()) - 1 - kDelayPeriods;
+      plant.advance(n >= 0 ? sent[static_cast<std::size_t>(n)] : 0.0, disturbance_deg_s2);
+    }
+    return worst;
+  };
+
+  EXPECT_LT(estimate_error(kDelayPeriods * kPeriod), 1e-6 * disturbance_deg_s2);
+  EXPECT_GT(estimate_error(0.0), 0.5 * disturbance_deg_s2);  // K0·0.3 V·(phase of 3 periods)
+}
+
+TEST(DisturbanceObserver, RefusesADelayBeyondItsHistory) {
+  const double too_long_s = (kMaxCommandDelayPeriods + 1) * kPeriod;
+  auto observer = DisturbanceObserver::create(
+      {.nominal = {kGain, 0.0}, .bandwidth_rad_s = 40.0, .command_delay_s = too_long_s}, kPeriod);
+  ASSERT_FALSE(observer.has_value());
+  EXPECT_NE(observer.error().message.find("observer_command_delay_s: 0.61 must be at most 60"),
+            std::string::npos)
+      << observer.error().message;
+  auto negative = DisturbanceObserver::create(
+      {.nominal = {kGain, 0.0}, .bandwidth_rad_s = 40.0, .command_delay_s = -0.01}, kPeriod);
+  ASSERT_FALSE(negative.has_value());
+  EXPECT_NE(negative.error().message.find("observer_command_delay_s: -0.01 must be finite and >= 0"),
+            std::string::npos)
+      << negative.error().message;
 }
 
 struct TrackingResult {

@@ -42,6 +42,9 @@ struct MracDrParams {
   /// 0 = off (ωf fixed).
   double observer_backoff_limit_v = 0.0;
   double observer_min_bandwidth_rad_s = 10.0;  ///< the floor of the back-off [rad/s]
+  /// The observer's command dead time [s] (DisturbanceObserverParams::command_delay_s), e.g.
+  /// commissioning's dead time; 0 = a command acts from its own period on.
+  double observer_command_delay_s = 0.0;
 };
 
 /// The model whose ideal gains mrac_dr starts from (×initial_gain_scale) and leaks towards:
