@@ -196,7 +196,8 @@ Result<control::MracDrParams> read_mrac_dr(const ConfigNode& node,
                                  "nominal_damping_per_s", "nominal_gravity_stiffness_per_s2",
                                  "nominal_gain_stderr_deg_s2_per_v",
                                  "nominal_damping_stderr_per_s", "observer_backoff_limit_v",
-                                 "observer_min_bandwidth_rad_s", "initial_gain_scale"});
+                                 "observer_min_bandwidth_rad_s", "observer_command_delay_s",
+                                 "initial_gain_scale", "reference_model"});
       !ok) {
     return std::unexpected(ok.error());
   }
@@ -227,6 +228,14 @@ Result<control::MracDrParams> read_mrac_dr(const ConfigNode& node,
       !ok) {
     return std::unexpected(ok.error());
   }
+  // mrac_dr's own reference model (its loop's stiffness); the shared one when absent.
+  if (node.has("reference_model")) {
+    auto reference = read_child(node, "reference_model", read_reference_model);
+    if (!reference) {
+      return std::unexpected(reference.error());
+    }
+    own_defaults.reference_model = *reference;
+  }
   auto mrac = read_mrac_common(node, own_defaults);
   if (!mrac) {
     return std::unexpected(mrac.error());
@@ -243,7 +252,8 @@ Result<control::MracDrParams> read_mrac_dr(const ConfigNode& node,
                   10.0, 0.25},
                  {"observer_backoff_limit_v", &params.observer_backoff_limit_v, 0.0, 10.0, 0.0},
                  {"observer_min_bandwidth_rad_s", &params.observer_min_bandwidth_rad_s, 0.1, 1e4,
-                  10.0}});
+                  10.0},
+                 {"observer_command_delay_s", &params.observer_command_delay_s, 0.0, 0.5, 0.0}});
       !ok) {
     return std::unexpected(ok.error());
   }
