@@ -31,7 +31,7 @@ bool is_content(const std::string& line) {
 
 Result<std::string> commissioned_control_yaml(const std::string& base,
                                               std::span<const ident::JointModel> models,
-                                              const control::ReferenceModelParams& reference,
+                                              std::span<const control::ReferenceModelParams> references,
                                               StderrKeys stderr_keys, const std::string& note) {
   std::vector<std::string> lines;
   std::istringstream in(base);
@@ -82,13 +82,14 @@ Result<std::string> commissioned_control_yaml(const std::string& base,
     std::smatch match;
     const ident::JointModel* model = in_joints ? model_of(joint_id) : nullptr;
     if (model != nullptr && mrac_dr_indent != std::string::npos &&
+        static_cast<std::size_t>(joint_id) <= references.size() &&
         std::regex_match(line, match, box_line)) {
       const ident::JointModelEstimate& m = model->model;
       const control::GainBounds box = experiment::projection_around(
           {.gain_deg_s2_per_v = m.gain_deg_s2_per_v.value,
            .damping_per_s = m.damping_per_s.value,
            .gravity_stiffness_per_s2 = m.gravity_stiffness_per_s2.value},
-          reference);
+          references[static_cast<std::size_t>(joint_id - 1)]);
       const std::string key = match[2];
       const auto pick = [&](const control::AdaptiveGains& g) {
         return key == "k1_v_per_deg"     ? g.k1_v_per_deg

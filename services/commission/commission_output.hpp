@@ -23,12 +23,13 @@ enum class StderrKeys {
 /// nominal_gain_deg_s2_per_v, nominal_damping_per_s and nominal_gravity_stiffness_per_s2
 /// replaced, at the joint level and under each joint's mrac_dr:, for the joints in `models`
 /// (joint_id 1 is the first list entry); mrac_dr's projection box is recentred on the new model
-/// (experiment::projection_around()), since its initial gains must lie in it. `reference` is the
-/// base file's reference model. A header comment says where the values came from.
+/// (experiment::projection_around()), since its initial gains must lie in it. `references` holds
+/// the base file's mrac_dr reference model of each joint (joint_id 1 first; mrac_dr may have its
+/// own). A header comment says where the values came from.
 /// Errors: a commissioned joint that the base file does not have.
 Result<std::string> commissioned_control_yaml(const std::string& base,
                                               std::span<const ident::JointModel> models,
-                                              const control::ReferenceModelParams& reference,
+                                              std::span<const control::ReferenceModelParams> references,
                                               StderrKeys stderr_keys, const std::string& note);
 
 /// {"joints": [{"id", "gain_deg_s2_per_v", "gain_stderr", "damping_per_s", "damping_stderr",

@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include "commission_node.hpp"
 #include "commission_output.hpp"
@@ -92,10 +93,13 @@ Result<std::string> control_yaml(const fs::path& base_path,
   if (!base_config) {
     return std::unexpected(base_config.error());
   }
+  std::vector<control::ReferenceModelParams> references;
+  for (const control::LawParams& joint : base_config->joints) {
+    references.push_back(joint.mrac_dr.mrac.reference_model);
+  }
   std::optional<Error> last_error;
   for (const auto keys : {commission::StderrKeys::kAsKeys, commission::StderrKeys::kAsComments}) {
-    auto text = commission::commissioned_control_yaml(base.str(), models,
-                                                      base_config->reference_model, keys, note);
+    auto text = commission::commissioned_control_yaml(base.str(), models, references, keys, note);
     if (!text) {
       return std::unexpected(text.error());
     }

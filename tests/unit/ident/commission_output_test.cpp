@@ -31,12 +31,24 @@ std::vector<ident::JointModel> models() {
   return out;
 }
 
-const control::ReferenceModelParams kReference{.natural_frequency_rad_s = 16.5,
-                                               .damping_ratio = 0.9103};
+// paper.yaml's mrac_dr reference model per joint (mrac_dr may have its own per joint).
+std::vector<control::ReferenceModelParams> references() {
+  auto config = config::load_control_config_file(std::string(MRAC_SOURCE_DIR) +
+                                                 "/deploy/control/paper.yaml");
+  std::vector<control::ReferenceModelParams> out;
+  if (config) {
+    for (const control::LawParams& joint : config->joints) {
+      out.push_back(joint.mrac_dr.mrac.reference_model);
+    }
+  }
+  return out;
+}
 
 TEST(CommissionOutputTest, TheControlYamlLoadsWithTheCommissionedModelsEverywhere) {
-  auto text = commissioned_control_yaml(paper_yaml(), models(), kReference, StderrKeys::kAsComments,
-                                        "test");
+  const auto refs = references();
+  ASSERT_EQ(refs.size(), 4U) << "deploy/control/paper.yaml does not load";
+  auto text =
+      commissioned_control_yaml(paper_yaml(), models(), refs, StderrKeys::kAsComments, "test");
   ASSERT_TRUE(text.has_value()) << text.error().message;
   auto root = config::ConfigNode::parse(*text, "commissioned");
   ASSERT_TRUE(root.has_value()) << root.error().message;
@@ -58,7 +70,7 @@ TEST(CommissionOutputTest, TheControlYamlLoadsWithTheCommissionedModelsEverywher
 
 TEST(CommissionOutputTest, StderrKeysAreWrittenUnderMracDrOnly) {
   auto text =
-      commissioned_control_yaml(paper_yaml(), models(), kReference, StderrKeys::kAsKeys, "test");
+      commissioned_control_yaml(paper_yaml(), models(), references(), StderrKeys::kAsKeys, "test");
   ASSERT_TRUE(text.has_value());
   std::size_t count = 0;
   for (auto pos = text->find("nominal_gain_stderr_deg_s2_per_v: "); pos != std::string::npos;
@@ -74,7 +86,7 @@ TEST(CommissionOutputTest, AJointTheBaseDoesNotHaveIsAnError) {
   many.push_back(many.back());
   many.back().joint_id = 5;
   auto text =
-      commissioned_control_yaml(paper_yaml(), many, kReference, StderrKeys::kAsComments, "test");
+      commissioned_control_yaml(paper_yaml(), many, references(), StderrKeys::kAsComments, "test");
   ASSERT_FALSE(text.has_value());
   EXPECT_NE(text.error().message.find("joint 5"), std::string::npos);
 }
