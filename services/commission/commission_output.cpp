@@ -29,10 +29,10 @@ bool is_content(const std::string& line) {
 
 }  // namespace
 
-Result<std::string> commissioned_control_yaml(const std::string& base,
-                                              std::span<const ident::JointModel> models,
-                                              std::span<const control::ReferenceModelParams> references,
-                                              StderrKeys stderr_keys, const std::string& note) {
+Result<std::string> commissioned_control_yaml(
+    const std::string& base, std::span<const ident::JointModel> models,
+    std::span<const control::ReferenceModelParams> references, StderrKeys stderr_keys,
+    const std::string& note) {
   std::vector<std::string> lines;
   std::istringstream in(base);
   for (std::string line; std::getline(in, line);) {

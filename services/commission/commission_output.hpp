@@ -27,10 +27,10 @@ enum class StderrKeys {
 /// the base file's mrac_dr reference model of each joint (joint_id 1 first; mrac_dr may have its
 /// own). A header comment says where the values came from.
 /// Errors: a commissioned joint that the base file does not have.
-Result<std::string> commissioned_control_yaml(const std::string& base,
-                                              std::span<const ident::JointModel> models,
-                                              std::span<const control::ReferenceModelParams> references,
-                                              StderrKeys stderr_keys, const std::string& note);
+Result<std::string> commissioned_control_yaml(
+    const std::string& base, std::span<const ident::JointModel> models,
+    std::span<const control::ReferenceModelParams> references, StderrKeys stderr_keys,
+    const std::string& note);
 
 /// {"joints": [{"id", "gain_deg_s2_per_v", "gain_stderr", "damping_per_s", "damping_stderr",
 /// "gravity_stiffness_per_s2", "gravity_stiffness_stderr", "gravity_offset_v",

@@ -32,10 +32,10 @@ Result<DisturbanceObserver> DisturbanceObserver::create(const DisturbanceObserve
     return std::unexpected(ok.error());
   }
   const double delay_periods = params.command_delay_s / period_s;
-  if (auto ok = detail::check(delay_periods <= kMaxCommandDelayPeriods, "observer_command_delay_s",
-                              params.command_delay_s,
-                              "must be at most " + std::to_string(kMaxCommandDelayPeriods) +
-                                  " control periods");
+  if (auto ok = detail::check(
+          delay_periods <= kMaxCommandDelayPeriods, "observer_command_delay_s",
+          params.command_delay_s,
+          "must be at most " + std::to_string(kMaxCommandDelayPeriods) + " control periods");
       !ok) {
     return std::unexpected(ok.error());
   }
@@ -51,9 +51,9 @@ double DisturbanceObserver::command_at(double lag) const noexcept {
   const int whole = static_cast<int>(lag);  // lag >= 1
   const double fraction = lag - whole;
   auto at = [this](int back) {  // back = 1: the newest
-    return back <= commands_ ? command_v_[static_cast<std::size_t>((newest_ - back + 1 + kHistory) %
-                                                                   kHistory)]
-                             : 0.0;
+    return back <= commands_
+               ? command_v_[static_cast<std::size_t>((newest_ - back + 1 + kHistory) % kHistory)]
+               : 0.0;
   };
   return fraction > 0.0 ? (1.0 - fraction) * at(whole) + fraction * at(whole + 1) : at(whole);
 }

@@ -127,8 +127,9 @@ TEST(DisturbanceObserver, RefusesADelayBeyondItsHistory) {
   auto negative = DisturbanceObserver::create(
       {.nominal = {kGain, 0.0}, .bandwidth_rad_s = 40.0, .command_delay_s = -0.01}, kPeriod);
   ASSERT_FALSE(negative.has_value());
-  EXPECT_NE(negative.error().message.find("observer_command_delay_s: -0.01 must be finite and >= 0"),
-            std::string::npos)
+  EXPECT_NE(
+      negative.error().message.find("observer_command_delay_s: -0.01 must be finite and >= 0"),
+      std::string::npos)
       << negative.error().message;
 }
 

@@ -33,8 +33,8 @@ std::vector<ident::JointModel> models() {
 
 // paper.yaml's mrac_dr reference model per joint (mrac_dr may have its own per joint).
 std::vector<control::ReferenceModelParams> references() {
-  auto config = config::load_control_config_file(std::string(MRAC_SOURCE_DIR) +
-                                                 "/deploy/control/paper.yaml");
+  auto config =
+      config::load_control_config_file(std::string(MRAC_SOURCE_DIR) + "/deploy/control/paper.yaml");
   std::vector<control::ReferenceModelParams> out;
   if (config) {
     for (const control::LawParams& joint : config->joints) {
