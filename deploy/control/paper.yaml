@@ -57,7 +57,7 @@ joints:
       p22: 5.0e-3
       initial_gains: nominal
       reference_hold: first_order
-      reference_model:        # its own, stiffer or better damped (docs/mrac_dr.md, "Retuned")
+      reference_model:        # its own: better damped (docs/mrac_dr.md, "Retuned")
         natural_frequency_rad_s: 16.5
         damping_ratio: 1.2
       sigma_leakage: 30.0     # the 0.03° encoder's velocity noise would bias k̂2
@@ -172,16 +172,13 @@ joints:
       p22: 8.0e-4
       initial_gains: nominal
       reference_hold: first_order
-      reference_model:        # its own, stiffer or better damped (docs/mrac_dr.md, "Retuned")
-        natural_frequency_rad_s: 12.5
-        damping_ratio: 1.4
       sigma_leakage: 0.0
       freeze_on_saturation: true
-      projection:             # [¼, 4]× the ideal k1 and φ of its reference model; k2 ±120/s
-        k1_v_per_deg: [-0.0426, -0.00266]
-        k2_v_s_per_deg: [-0.00345, 0.0129]
-        phi_v_per_deg: [0.00266, 0.0426]
-      disturbance_bandwidth_rad_s: 200.0
+      projection:
+        k1_v_per_deg: [-0.0826, -0.00517]
+        k2_v_s_per_deg: [-0.00311, 0.0132]
+        phi_v_per_deg: [0.00464, 0.0742]
+      disturbance_bandwidth_rad_s: 150.0
       disturbance_limit_v: 3.0
       adaptation_filter_time_constant_s: 0.02
       e_modification: 0.0
@@ -191,7 +188,7 @@ joints:
       # Observer bandwidth back-off (docs/mrac_dr.md): a payload lowers this compliant joint's
       # resonance into the observer's band; while the compensation oscillates (RMS in 3-60
       # rad/s above this level) the observer's bandwidth drops towards the floor.
-      observer_backoff_limit_v: 0.1
+      observer_backoff_limit_v: 0.05
       observer_min_bandwidth_rad_s: 10.0
 
   # ---------------------------------------------------------------- joint 4 (pitch, RE 25)
@@ -229,23 +226,19 @@ joints:
       p22: 1.0e-3
       initial_gains: nominal
       reference_hold: first_order
-      reference_model:        # its own, stiffer or better damped (docs/mrac_dr.md, "Retuned")
-        natural_frequency_rad_s: 50.0
-        damping_ratio: 1.3
       sigma_leakage: 0.0
       freeze_on_saturation: true
-      projection:             # [¼, 4]× the ideal k1 and φ of its reference model; k2 ±120/s
-        k1_v_per_deg: [-0.293, -0.0183]
-        k2_v_s_per_deg: [-0.00385, 0.00318]
-        phi_v_per_deg: [0.0183, 0.293]
-      disturbance_bandwidth_rad_s: 50.0
+      projection:
+        k1_v_per_deg: [-0.0372, -0.00232]
+        k2_v_s_per_deg: [-0.000918, 0.00611]
+        phi_v_per_deg: [0.00199, 0.0319]
+      disturbance_bandwidth_rad_s: 150.0
       disturbance_limit_v: 3.0
       adaptation_filter_time_constant_s: 0.02
       e_modification: 0.0
       gradient_normalisation: 0.0
       dead_zone_sigmas: 0.0
       projection_confidence_sigmas: 4.0
-      observer_command_delay_s: 0.01   # the command's dead time in the observer (docs/mrac_dr.md)
       # Observer bandwidth back-off (docs/mrac_dr.md): a payload lowers this compliant joint's
       # resonance into the observer's band; while the compensation oscillates (RMS in 3-60
       # rad/s above this level) the observer's bandwidth drops towards the floor.
