@@ -61,7 +61,7 @@ TEST(ControlConfig, LoadsThePaperParameters) {
   const control::LawParams& j4 = config->joints[3];
   EXPECT_DOUBLE_EQ(j4.mrac.adaptation.p22, 1e-3);
   EXPECT_DOUBLE_EQ(j4.tde_ntsm.surface_gain_c, 0.95);
-  EXPECT_DOUBLE_EQ(j4.mrac_dr.disturbance_bandwidth_rad_s, 50.0);
+  EXPECT_DOUBLE_EQ(j4.mrac_dr.disturbance_bandwidth_rad_s, 150.0);
 }
 
 // mrac_dr's own reference model and observer command delay (docs/mrac_dr.md, "Retuned on the
@@ -69,16 +69,19 @@ TEST(ControlConfig, LoadsThePaperParameters) {
 TEST(ControlConfig, MracDrMayHaveItsOwnReferenceModelAndObserverDelay) {
   auto paper = load_control_config_file(kPaperYaml);
   ASSERT_TRUE(paper.has_value()) << paper.error().message;
-  const control::LawParams& j4 = paper->joints[3];
-  EXPECT_DOUBLE_EQ(j4.mrac_dr.mrac.reference_model.natural_frequency_rad_s, 50.0);
-  EXPECT_DOUBLE_EQ(j4.mrac_dr.mrac.reference_model.damping_ratio, 1.3);
-  EXPECT_EQ(j4.mrac_dr.mrac.reference_model.hold, control::InputHold::kFirstOrder);
-  EXPECT_DOUBLE_EQ(j4.mrac.reference_model.natural_frequency_rad_s, 16.5);  // mrac: the shared
-  EXPECT_DOUBLE_EQ(j4.mrac_dr.observer_command_delay_s, 0.01);
+  const control::LawParams& j1 = paper->joints[0];
+  EXPECT_DOUBLE_EQ(j1.mrac_dr.mrac.reference_model.natural_frequency_rad_s, 16.5);
+  EXPECT_DOUBLE_EQ(j1.mrac_dr.mrac.reference_model.damping_ratio, 1.2);
+  EXPECT_EQ(j1.mrac_dr.mrac.reference_model.hold, control::InputHold::kFirstOrder);
+  EXPECT_DOUBLE_EQ(j1.mrac.reference_model.damping_ratio, 0.9103);  // mrac: the shared one
+  EXPECT_DOUBLE_EQ(j1.mrac_dr.observer_command_delay_s, 0.01);
   const control::LawParams& j2 = paper->joints[1];
   EXPECT_DOUBLE_EQ(j2.mrac_dr.mrac.reference_model.natural_frequency_rad_s, 16.5);
   EXPECT_DOUBLE_EQ(j2.mrac_dr.mrac.reference_model.damping_ratio, 0.9103);
   EXPECT_DOUBLE_EQ(j2.mrac_dr.observer_command_delay_s, 0.0);
+  const control::LawParams& j4 = paper->joints[3];  // retune reverted: the shared model
+  EXPECT_DOUBLE_EQ(j4.mrac_dr.mrac.reference_model.natural_frequency_rad_s, 16.5);
+  EXPECT_DOUBLE_EQ(j4.mrac_dr.observer_command_delay_s, 0.0);
 
   auto bad_ratio = load_edited("        damping_ratio: 1.2\n", "        damping_ratio: 0.01\n");
   ASSERT_FALSE(bad_ratio.has_value());
