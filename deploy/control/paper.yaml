@@ -57,11 +57,14 @@ joints:
       p22: 5.0e-3
       initial_gains: nominal
       reference_hold: first_order
+      reference_model:        # its own: better damped (docs/mrac_dr.md, "Retuned")
+        natural_frequency_rad_s: 16.5
+        damping_ratio: 1.2
       sigma_leakage: 30.0     # the 0.03° encoder's velocity noise would bias k̂2
       freeze_on_saturation: true
-      projection:             # [¼, 4]× the nominal k1 and φ; k2 ±120/s of damping
+      projection:             # [¼, 4]× the ideal k1 and φ of its reference model; k2 ±120/s
         k1_v_per_deg: [-0.426, -0.0266]
-        k2_v_s_per_deg: [-0.0257, 0.0682]
+        k2_v_s_per_deg: [-0.0294, 0.0644]
         phi_v_per_deg: [0.0266, 0.426]
       disturbance_bandwidth_rad_s: 100.0
       disturbance_limit_v: 3.0
@@ -75,6 +78,7 @@ joints:
       # and nominal_damping_stderr_per_s, written by mrac-commission) instead of the box above;
       # without them the box above is used.
       projection_confidence_sigmas: 4.0
+      observer_command_delay_s: 0.01   # the command's dead time in the observer (docs/mrac_dr.md)
       # Observer bandwidth back-off (docs/mrac_dr.md): off on joint 1, whose payload response
       # is stable and whose 0.01 deg noise alone would lower the observer's bandwidth.
       observer_backoff_limit_v: 0.0
