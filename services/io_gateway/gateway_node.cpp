@@ -12,6 +12,7 @@
 #include "mrac/common/units.hpp"
 #include "mrac/rt/periodic_clock.hpp"
 #include "mrac/service/dds_setup.hpp"
+#include "mrac/service/exit_codes.hpp"
 #include "mrac/service/signals.hpp"
 
 namespace mrac::gateway {
@@ -552,7 +553,7 @@ void GatewayNode::report_lockstep_timeout(std::uint64_t seq) {
   spdlog::error("lock-step timeout: no command for cycle {} from joint(s) {} within {} s", seq,
                 missing, config_.lockstep_timeout_s);
   ++missed_cycles_;
-  exit_code_ = 3;
+  exit_code_ = service::kExitTimeout;
 }
 
 int GatewayNode::finish() {
