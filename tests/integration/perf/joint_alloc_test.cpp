@@ -35,7 +35,10 @@ dds::ParticipantConfig participant_config(const char* name, unsigned domain,
   return pc;
 }
 
-// The reader process: exits 0 once it saw JointCommand seq kWarmUp + kCounted, 1 after 30 s.
+// The reader process: once it saw JointCommand seq kWarmUp + kCounted or later, exits 0 if some
+// of the counted commands (seq kWarmUp + 1 .. kWarmUp + kCounted) arrived, else 1; 1 after 30 s.
+// Not all of them: the loop QoS is best effort and keep-last, and the counted cycles run back to
+// back, so a reader's listener may see only the newest of a burst (41 of 200 in a loaded run).
 [[noreturn]] void read_commands(unsigned domain, const std::string& profile) {
   auto participant =
       dds::Participant::create(participant_config("perf-joint-alloc-reader", domain, profile));
@@ -43,8 +46,12 @@ dds::ParticipantConfig participant_config(const char* name, unsigned domain,
     _exit(2);
   }
   std::atomic<std::uint64_t> last{0};
+  std::atomic<std::uint64_t> counted_seen{0};
   dds::SubscriberCallbacks<msg::JointCommand> on_command;
   on_command.on_sample = [&](const msg::JointCommand& c, const dds::SampleMeta&) {
+    if (c.seq() > kWarmUp && c.seq() <= kWarmUp + kCounted) {
+      counted_seen.fetch_add(1);
+    }
     last.store(c.seq());
   };
   auto reader = dds::Subscriber<msg::JointCommand>::create(
@@ -55,9 +62,11 @@ dds::ParticipantConfig participant_config(const char* name, unsigned domain,
   for (int i = 0; i < 3000 && last.load() < kWarmUp + kCounted; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  std::fprintf(stderr, "reader: last JointCommand seq %llu\n",
-               static_cast<unsigned long long>(last.load()));
-  _exit(last.load() >= kWarmUp + kCounted ? 0 : 1);
+  std::fprintf(stderr, "reader: last JointCommand seq %llu, %llu of the %llu counted ones\n",
+               static_cast<unsigned long long>(last.load()),
+               static_cast<unsigned long long>(counted_seen.load()),
+               static_cast<unsigned long long>(kCounted));
+  _exit(last.load() >= kWarmUp + kCounted && counted_seen.load() > 0 ? 0 : 1);
 }
 
 TEST(JointAlloc, SamplePathAllocatesNothingAfterWarmUp) {
@@ -140,8 +149,20 @@ TEST(JointAlloc, SamplePathAllocatesNothingAfterWarmUp) {
   EXPECT_EQ(node.counters().commands_sent, sent_before + kCounted);
   EXPECT_EQ(node.counters().rejected_states, 0U);
   EXPECT_EQ(node.counters().missing_setpoints, 0U);
+  // The counted cycles ran back to back over best-effort UDP, so the reader may have lost the
+  // last few (it read up to seq 641 of 700 once, in a loaded CI run, and then waited 30 s for
+  // 700). Keep commanding, paced and uncounted, until the reader has decided.
   int status = -1;
-  ASSERT_EQ(waitpid(reader, &status, 0), reader);
+  pid_t done = 0;
+  for (int i = 0; i < 400 && done == 0; ++i) {
+    cycle(++seq);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    done = waitpid(reader, &status, WNOHANG);
+  }
+  if (done == 0) {
+    done = waitpid(reader, &status, 0);
+  }
+  ASSERT_EQ(done, reader);
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0)  // the commands went out over DDS
       << "reader status " << status;
 }
