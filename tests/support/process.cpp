@@ -12,15 +12,22 @@
 
 namespace mrac::test {
 
-ChildProcess ChildProcess::start(const std::vector<std::string>& argv,
-                                 const std::string& log_path) {
+namespace {
+
+// fork + execv with stdout on `out_path` and stderr on `err_path` (the same file when the
+// paths are equal), opened with `flags`.
+pid_t spawn(const std::vector<std::string>& argv, const std::string& out_path,
+            const std::string& err_path, int flags) {
   const pid_t pid = fork();
   if (pid == 0) {
-    const int fd = open(log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-    if (fd >= 0) {
-      dup2(fd, STDOUT_FILENO);
-      dup2(fd, STDERR_FILENO);
-      close(fd);
+    const int out = open(out_path.c_str(), O_WRONLY | O_CREAT | flags, 0644);
+    const int err = err_path == out_path ? out
+                                         : open(err_path.c_str(), O_WRONLY | O_CREAT | flags, 0644);
+    if (out >= 0) {
+      dup2(out, STDOUT_FILENO);
+    }
+    if (err >= 0) {
+      dup2(err, STDERR_FILENO);
     }
     std::vector<char*> args;
     for (const auto& a : argv) {
@@ -30,7 +37,19 @@ ChildProcess ChildProcess::start(const std::vector<std::string>& argv,
     execv(args[0], args.data());
     _exit(127);
   }
-  return ChildProcess(pid);
+  return pid;
+}
+
+}  // namespace
+
+ChildProcess ChildProcess::start(const std::vector<std::string>& argv,
+                                 const std::string& log_path) {
+  return ChildProcess(spawn(argv, log_path, log_path, O_APPEND));
+}
+
+ChildProcess ChildProcess::start_split(const std::vector<std::string>& argv,
+                                       const std::string& out_path, const std::string& err_path) {
+  return ChildProcess(spawn(argv, out_path, err_path, O_TRUNC));
 }
 
 ChildProcess::ChildProcess(ChildProcess&& other) noexcept

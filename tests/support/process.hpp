@@ -13,6 +13,9 @@ class ChildProcess {
  public:
   /// Starts `argv[0]` with `argv`; stdout and stderr go to `log_path` (appended).
   static ChildProcess start(const std::vector<std::string>& argv, const std::string& log_path);
+  /// Starts `argv[0]` with `argv`; stdout to `out_path` and stderr to `err_path` (both truncated).
+  static ChildProcess start_split(const std::vector<std::string>& argv,
+                                  const std::string& out_path, const std::string& err_path);
   ~ChildProcess();  // SIGKILLs the child if it still runs
   ChildProcess(ChildProcess&& other) noexcept;
   ChildProcess& operator=(ChildProcess&&) = delete;

@@ -2,16 +2,11 @@
 // every executable: an unknown option and a missing or refused configuration file are bad input
 // (2) with a message on stderr naming the option or the file; --help is 0. Each program runs
 // with stdout and stderr apart, bounded in time, and is stopped by its PID if it overruns.
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <fstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "mrac/service/exit_codes.hpp"
@@ -33,34 +28,13 @@ Split run_split(const std::vector<std::string>& argv, const std::string& dir,
                 std::chrono::milliseconds bound = 20s) {
   const std::string out_path = dir + "/stdout.log";
   const std::string err_path = dir + "/stderr.log";
-  const pid_t pid = fork();
-  if (pid == 0) {
-    const int out = open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int err = open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    dup2(out, STDOUT_FILENO);
-    dup2(err, STDERR_FILENO);
-    std::vector<char*> args;
-    for (const auto& a : argv) {
-      args.push_back(const_cast<char*>(a.c_str()));  // NOLINT: execv's signature
-    }
-    args.push_back(nullptr);
-    execv(args[0], args.data());
-    _exit(127);
-  }
   Split result;
-  const auto deadline = std::chrono::steady_clock::now() + bound;
-  int status = 0;
-  while (waitpid(pid, &status, WNOHANG) == 0) {
-    if (std::chrono::steady_clock::now() > deadline) {
-      kill(pid, SIGKILL);
-      waitpid(pid, &status, 0);
-      result.out = read_file(out_path);
-      result.err = read_file(err_path);
-      return result;
+  {
+    auto child = ChildProcess::start_split(argv, out_path, err_path);
+    if (const auto code = child.wait_for(bound)) {
+      result.exit_code = *code;
     }
-    std::this_thread::sleep_for(10ms);
-  }
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  }  // a child still running after the bound is SIGKILLed by its PID here
   result.out = read_file(out_path);
   result.err = read_file(err_path);
   return result;
