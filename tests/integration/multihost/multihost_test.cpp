@@ -78,25 +78,9 @@ TEST_F(Multihost, LockStepPaperRunAcrossThreeHostsEqualsTheSingleHostRunWithinAT
                                          "sine:T=20",  "--duration", "40",   "--timeout",
                                          "200"};
   const std::string single_out = scratch_dir("multihost_lockstep_single");
-  const auto experiment =
-      run({bin_path("mrac-experiment"), "--scenario", "paper", "--laws", "mrac", "--robot",
-           "deploy/robots/arm4_ideal.yaml", "--no-figures", "--out", single_out, "--json",
-           single_out + "/experiment.json", "--root", MRAC_SOURCE_DIR},
-          120s, single_out + "/experiment.log");
-  ASSERT_EQ(experiment.exit_code, 0) << experiment.output;
-  const std::string experiment_json = read_file(single_out + "/experiment.json");
-  const auto slow = experiment_json.find("\"speed\": \"slow\"");
-  ASSERT_NE(slow, std::string::npos) << experiment_json;
-  std::vector<double> in_process;
-  {
-    const auto pos = experiment_json.find("\"rms_deg\": [", experiment_json.rfind('{', slow));
-    const char* p = experiment_json.c_str() + pos + std::string("\"rms_deg\": [").size();
-    for (int i = 0; i < 4; ++i) {
-      char* end = nullptr;
-      in_process.push_back(std::strtod(p, &end));
-      p = end + 1;
-    }
-  }
+  // mrac-experiment's in-process run; in_process_rms() expects its exit 0 and its slow run.
+  const std::vector<double> in_process = in_process_rms(single_out);
+  ASSERT_EQ(in_process.size(), 4U);
   auto single = single_host(single_out, 41, args);
   MultihostRun multi(*lab, {"multihost_lockstep", "deploy/launch/multihost.yaml", args, 42});
   const auto multi_code = multi.launcher("joints34").wait_for(230s);  // the planner ends the run
