@@ -100,7 +100,8 @@ void CommissionNode::on_state(std::size_t slot, const msg::JointState& s) noexce
       !std::isfinite(s.position_rad())) {
     return;
   }
-  parked_[slot].store({s.seq(), realtime_ns(), s.position_rad(), s.drive_state(), s.flags()});
+  parked_[slot].store({s.seq(), realtime_ns(), s.position_rad(), s.applied_voltage_v(),
+                       s.drive_state(), s.flags()});
   wake_.notify();
 }
 
@@ -206,6 +207,16 @@ LiveResult CommissionNode::run() {
     }
     if (exciting && answered != 0 && seq > answered + 1) {
       result.skipped_cycles += seq - answered - 1;
+    }
+    // JointState k reports the voltage applied up to its SYNC: command k−1, or the one the
+    // gateway substituted when k−1's came late. The fit must see that input, not ours.
+    if (exciting && seq == answered + 1) {
+      for (std::size_t i = 0; i < joints_.size(); ++i) {
+        if (cycle[i].applied_voltage_v != voltage_v[i]) {
+          ++result.substituted_commands;
+        }
+        commissioners_[i].correct_last_voltage(cycle[i].applied_voltage_v);
+      }
     }
     answered = seq;
     ++result.cycles;

@@ -39,6 +39,9 @@ struct LiveResult {
   std::string message;
   std::uint64_t cycles = 0;
   std::uint64_t skipped_cycles = 0;  ///< seq gaps while exciting (the fit assumes none)
+  /// Cycles whose applied voltage (the next JointState's) differed from the command: the
+  /// gateway substituted a late command. The record holds the applied one.
+  std::uint64_t substituted_commands = 0;
 };
 
 class CommissionNode {
@@ -59,6 +62,7 @@ class CommissionNode {
     std::uint64_t seq = 0;
     std::int64_t received_ns = 0;
     double position_rad = 0.0;
+    double applied_voltage_v = 0.0;  ///< the command the drive applied over the period before
     std::uint8_t drive_state = static_cast<std::uint8_t>(wire::DriveStateId::kUnknown);
     std::uint8_t flags = 0;
   };

@@ -35,6 +35,7 @@ ExcitationOutput JointCommissioner::step(double time_s, double position_deg,
                                          double neighbour_bound_use) noexcept {
   ExcitationOutput out = generator_.step(time_s, position_deg, neighbour_bound_use);
   out.voltage_v = std::round(out.voltage_v * 1000.0) / 1000.0;  // the wire's resolution
+  last_step_recorded_ = false;
   if (out.status != ExcitationStatus::kExciting ||
       position_deg_.size() >= position_deg_.capacity()) {
     return out;
@@ -49,6 +50,7 @@ ExcitationOutput JointCommissioner::step(double time_s, double position_deg,
     other_positions_deg_[k].push_back(
         k < other_positions_deg.size() ? other_positions_deg[k] : other_positions_deg_[k].back());
   }
+  last_step_recorded_ = true;
   return out;
 }
 

@@ -7,3 +7,4 @@ mrac_add_test(commissioning_test SOURCES commissioning_test.cpp
 mrac_add_test(commission_output_test SOURCES commission_output_test.cpp
   DEPS mrac_commission_output mrac_config_control)
 mrac_add_test(commissioner_allocation_test SOURCES commissioner_allocation_test.cpp DEPS mrac_ident)
+mrac_add_test(joint_commissioner_test SOURCES joint_commissioner_test.cpp DEPS mrac_ident)

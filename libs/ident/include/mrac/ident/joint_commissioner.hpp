@@ -41,6 +41,17 @@ class JointCommissioner {
   ExcitationOutput step(double time_s, double position_deg,
                         std::span<const double> other_positions_deg = {},
                         double neighbour_bound_use = 0.0) noexcept;
+  /// The voltage the drive actually applied over the period after the last step() (live: the
+  /// next JointState's applied_voltage_v, which differs from the command when the gateway
+  /// substituted a late one). Replaces that step's recorded command, so that the fit sees the
+  /// plant's real input; no effect when the last step() recorded nothing. The caller calls it
+  /// only for the cycle right after that step (no seq gap in between).
+  /// Real-time: no allocation, locks or I/O.
+  void correct_last_voltage(double applied_voltage_v) noexcept {
+    if (last_step_recorded_) {
+      voltage_v_.back() = applied_voltage_v;
+    }
+  }
   /// ExcitationGenerator::bound_use(). Real-time: no allocation, locks or I/O.
   double bound_use() const noexcept { return generator_.bound_use(); }
   /// True once the excitation window is over.
@@ -60,6 +71,7 @@ class JointCommissioner {
   std::vector<double> voltage_v_;
   std::array<std::vector<double>, kMaxCoupledJoints> other_positions_deg_;
   std::size_t other_count_ = 0;
+  bool last_step_recorded_ = false;
 };
 
 /// The outcome of one cycle of step_joints().
