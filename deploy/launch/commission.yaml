@@ -5,6 +5,7 @@
 #   build/bin/mrac-launch deploy/launch/commission.yaml [--out out/commission]
 #       [--set excitation_s=20] [--set voltage_limit_v=2] [--set window_deg=10]
 #       [--set max_velocity_deg_s=60] [--set joints=1,2,3,4]
+#       [--set drive_lag_s=0.002,0.008,0.015,0.001]   (the drives' datasheet lags, divided out)
 # Results: ${out}/commissioned.yaml (a control YAML for --control) and ${out}/commissioned.json.
 defaults:
   rate_hz: 100
@@ -20,6 +21,7 @@ defaults:
   voltage_limit_v: 2
   window_deg: 10
   max_velocity_deg_s: 60
+  drive_lag_s: "0,0,0,0"          # per joint, s; 0: none (docs/commissioning.md)
   following_error_deg: 15         # the planner holds the start pose; the window is +-10 deg
 
 processes:
@@ -54,6 +56,7 @@ processes:
            --joints, "${joints}", --rate, "${rate_hz}", --control, "${control}",
            --excitation-s, "${excitation_s}", --voltage-limit-v, "${voltage_limit_v}",
            --window-deg, "${window_deg}", --max-velocity-deg-s, "${max_velocity_deg_s}",
+           --drive-lag-s, "${drive_lag_s}",
            --out, "${out}/commissioned.yaml", --json, "${out}/commissioned.json"]
     cpu: [1]
     priority: 55

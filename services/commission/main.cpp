@@ -7,13 +7,16 @@
 //                                                               mrac-joint controllers
 //   common: [--control BASE.yaml] [--out FILE.yaml] [--json FILE.json] [--voltage-limit-v 2]
 //           [--window-deg 10] [--max-velocity-deg-s 60] [--excitation-s 20] [--simultaneous]
-//           [--seed 1]
+//           [--seed 1] [--drive-lag-s T1,T2,T3,T4]
 // Exit codes (mrac/service/exit_codes.hpp): 0 done, 1 an abort or a runtime failure, 2 bad
 // usage or a refused robot or control file.
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <vector>
@@ -66,6 +69,29 @@ Result<std::vector<int>> parse_joints(const std::string& list) {
     return fail("--joints: no joint given");
   }
   return ids;
+}
+
+/// --drive-lag-s: four values [s], one per joint 1-4, each in [0, 1].
+Result<std::array<double, 4>> parse_drive_lags(const std::string& list) {
+  std::array<double, 4> lags{};
+  std::stringstream items(list);
+  std::size_t count = 0;
+  for (std::string item; std::getline(items, item, ',');) {
+    if (count == lags.size()) {
+      return fail("--drive-lag-s: more than 4 values in '" + list + "'");
+    }
+    char* end = nullptr;
+    const double value = std::strtod(item.c_str(), &end);
+    if (item.empty() || end != item.c_str() + item.size() || !std::isfinite(value) || value < 0.0 ||
+        value > 1.0) {
+      return fail("--drive-lag-s: '" + item + "' is not a time constant in [0, 1] s");
+    }
+    lags[count++] = value;
+  }
+  if (count != lags.size()) {
+    return fail("--drive-lag-s: need 4 values (joints 1-4), got " + std::to_string(count));
+  }
+  return lags;
 }
 
 Result<void> write_file(const std::string& path, const std::string& text) {
@@ -194,8 +220,10 @@ int run_live(const Options& options, const service::CommonOptions& common, const
   std::vector<ident::JointCommissioner> commissioners;
   for (std::size_t i = 0; i < ids->size(); ++i) {
     const int id = (*ids)[i];
-    auto commissioner = ident::JointCommissioner::create(
-        id, experiment::joint_commissioning_params(spec, static_cast<int>(i)));
+    ident::JointCommissioningParams params =
+        experiment::joint_commissioning_params(spec, static_cast<int>(i));
+    params.estimator.drive_lag_s = spec.drive_lag_s[static_cast<std::size_t>(id - 1)];
+    auto commissioner = ident::JointCommissioner::create(id, params);
     if (!commissioner) {
       std::fprintf(stderr, "mrac-commission: %s\n", commissioner.error().message.c_str());
       return service::kExitBadInput;
@@ -224,6 +252,12 @@ int run_live(const Options& options, const service::CommonOptions& common, const
     spdlog::error("commissioning {}: {}; every commanded joint was left at 0 V",
                   commission::to_string(result.outcome), result.message);
     return service::kExitFailure;
+  }
+  if (result.substituted_commands > 0) {
+    spdlog::info(
+        "{} of {} commands came late to the gateway, which applied its substitute; the "
+        "fit uses the applied voltages",
+        result.substituted_commands, result.cycles);
   }
   if (result.skipped_cycles > 0) {
     spdlog::warn("{} of {} cycles were missed while exciting; the fit assumes none",
@@ -269,15 +303,28 @@ service::Outcome run(service::Main& main) {
   app.add_flag("--simultaneous", options.simultaneous,
                "Excite every joint at once (default: one after the other, the others held)");
   app.add_option("--seed", options.spec.seed, "Seed of the excitation's random sequence");
+  std::string drive_lags;
+  app.add_option(
+      "--drive-lag-s", drive_lags,
+      "Each joint's drive lag from its datasheet, s, divided out of the fit: T1,T2,T3,T4 "
+      "(default 0,0,0,0: none; the calibrated arm's drives state "
+      "0.002,0.008,0.015,0.001)");
   if (const auto code = main.start()) {
     return *code;
   }
   options.spec.sequential = !options.simultaneous;
+  if (!drive_lags.empty()) {
+    auto lags = parse_drive_lags(drive_lags);
+    if (!lags) {
+      return service::bad_input(lags.error());
+    }
+    options.spec.drive_lag_s = *lags;
+  }
   const service::ResolvedPaths* paths = &main.paths();  // checked by start()
   if (!options.out.empty()) {
     // The base of --out is checked before anything moves, not after the excitation.
-    auto base = config::load_control_config_file(
-        service::resolve(paths->root, options.control).string());
+    auto base =
+        config::load_control_config_file(service::resolve(paths->root, options.control).string());
     if (!base) {
       return service::bad_input(base.error());
     }

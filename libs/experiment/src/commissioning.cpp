@@ -22,6 +22,7 @@ ident::JointCommissioningParams joint_commissioning_params(const CommissioningSp
   params.excitation.seed = spec.seed * kSeedStride + static_cast<std::uint64_t>(joint_index + 1);
   params.estimator = spec.estimator;
   params.estimator.period_s = spec.control_period_s;
+  params.estimator.drive_lag_s = spec.drive_lag_s[static_cast<std::size_t>(joint_index)];
   return params;
 }
 

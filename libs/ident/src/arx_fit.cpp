@@ -2,24 +2,48 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace mrac::ident::detail {
 
-Fit fit_at_delay(std::span<const double> theta, std::span<const double> u,
+double drive_lag_pole(const EstimatorParams& params) noexcept {
+  return params.drive_lag_s > 0.0 ? std::exp(-params.period_s / params.drive_lag_s) : 0.0;
+}
+
+Fit fit_at_delay(std::span<const double> raw_theta, std::span<const double> u,
                  std::span<const std::span<const double>> coupled, std::ptrdiff_t m,
                  const EstimatorParams& params) {
   const double deadband_deg = params.sign_deadband_deg_s * params.period_s;
+  const double pole = drive_lag_pole(params);
+  const auto filtered = [pole](std::span<const double> x) {  // (1 − z_d·q⁻¹)·x
+    std::vector<double> out(x.size());
+    for (std::size_t n = 0; n < x.size(); ++n) {
+      out[n] = x[n] - pole * (n > 0 ? x[n - 1] : x[n]);
+    }
+    return out;
+  };
+  Fit fit;
+  fit.theta = filtered(raw_theta);
+  const std::span<const double> theta = fit.theta;
+  std::array<std::vector<double>, kMaxCoupledJoints> coupled_filtered;
+  for (std::size_t k = 0; k < coupled.size(); ++k) {
+    coupled_filtered[k] = filtered(coupled[k]);
+  }
   const auto at = [&](std::span<const double> x, std::ptrdiff_t k) {
     return x[static_cast<std::size_t>(k)];
   };
   const auto input = [&](std::ptrdiff_t k) { return k >= 0 ? at(u, k) : 0.0; };
-  const auto sign_of_step = [&](std::ptrdiff_t n) {
-    const double step = at(theta, n) - at(theta, n - 1);
+  const auto raw_sign = [&](std::ptrdiff_t n) {
+    const double step = at(raw_theta, n) - at(raw_theta, n - 1);
     return std::abs(step) < deadband_deg ? 0.0 : (step > 0.0 ? 1.0 : -1.0);
   };
+  const auto sign_of_step = [&](std::ptrdiff_t n) {
+    return raw_sign(n) - (n >= 2 ? pole * raw_sign(n - 1) : 0.0);
+  };
+  const double constant = 1.0 - pole;
+  const double last_input = pole > 0.0 ? 1.0 : 0.0;  // u[n−m−3] only with a lag
   const double start_deg = theta.front();
-  Fit fit;
   const auto count = static_cast<std::ptrdiff_t>(theta.size());
   const std::ptrdiff_t first = kFirstRow;
   const std::ptrdiff_t rows = std::max<std::ptrdiff_t>(0, count - 1 - first);
@@ -29,18 +53,19 @@ Fit fit_at_delay(std::span<const double> theta, std::span<const double> u,
   for (std::ptrdiff_t n = first; n + 1 < count; ++n) {
     Vector phi = Vector::Zero();
     phi.head<kOwnRegressors>() << at(theta, n) - start_deg, at(theta, n) - at(theta, n - 1),
-        input(n - m), input(n - m - 1), input(n - m - 2), 1.0, sign_of_step(n), sign_of_step(n - 1);
+        input(n - m), input(n - m - 1), input(n - m - 2), last_input * input(n - m - 3), constant,
+        sign_of_step(n), sign_of_step(n - 1);
     InstrumentVector z = InstrumentVector::Zero();
-    z.head<11>() << at(theta, n - 2) - start_deg, at(theta, n - 2) - at(theta, n - 3),
+    z.head<kOwnInstruments>() << at(theta, n - 2) - start_deg, at(theta, n - 2) - at(theta, n - 3),
         at(theta, n - 3) - at(theta, n - 4), input(n - m), input(n - m - 1), input(n - m - 2),
-        input(n - m + 1), input(n - m - 3), 1.0, sign_of_step(n - 2), sign_of_step(n - 3);
+        input(n - m + 1), input(n - m - 3), constant, sign_of_step(n - 2), sign_of_step(n - 3);
     for (std::size_t k = 0; k < static_cast<std::size_t>(kMaxCoupledJoints); ++k) {
-      const double second_difference =
-          k < coupled.size()
-              ? at(coupled[k], n + 1) - 2.0 * at(coupled[k], n) + at(coupled[k], n - 1)
-              : 0.0;
+      const double second_difference = k < coupled.size() ? at(coupled_filtered[k], n + 1) -
+                                                                2.0 * at(coupled_filtered[k], n) +
+                                                                at(coupled_filtered[k], n - 1)
+                                                          : 0.0;
       phi(kOwnRegressors + static_cast<int>(k)) = second_difference;
-      z(11 + static_cast<int>(k)) = second_difference;
+      z(kOwnInstruments + static_cast<int>(k)) = second_difference;
     }
     const std::ptrdiff_t row = n - first;
     regressors.row(row) = phi.transpose();

@@ -27,8 +27,9 @@ struct Physical {
 using Derived = Eigen::Matrix<double, 5, 1>;
 
 /// The continuous parameters of a discrete fit: poles z of z² − α1·z − α2, s = ln(z)/T,
-/// a = −(s1 + s2), g_s = −s1·s2, K = Σβ / (h(s1)·h(s2)) with h(s) = (e^{sT} − 1)/s.
-Physical to_physical(const Vector& p, double period_s) {
+/// a = −(s1 + s2), g_s = −s1·s2, K = Σβ / ((1 − z_d)·h(s1)·h(s2)) with h(s) = (e^{sT} − 1)/s
+/// and z_d the divided-out drive lag's pole (0 without one: Σβ over β0..β2 then).
+Physical to_physical(const Vector& p, double period_s, double lag_pole) {
   using C = std::complex<double>;
   const double alpha2 = -p(1) - 1.0;
   const double alpha1 = p(0) + 2.0 + p(1);
@@ -43,13 +44,13 @@ Physical to_physical(const Vector& p, double period_s) {
   const auto h = [&](C z, C s) {
     return std::abs(s) * period_s < 1e-9 ? C(period_s) : (z - 1.0) / s;
   };
-  const double beta = p(2) + p(3) + p(4);
+  const double beta = (p(2) + p(3) + p(4) + (lag_pole > 0.0 ? p(5) : 0.0)) / (1.0 - lag_pole);
   Physical out;
   out.damping = -(s1 + s2).real();
   out.stiffness = -(s1 * s2).real();
   out.gain = (C(beta) / (h(z1, s1) * h(z2, s2))).real();
-  out.offset = p(5) / beta;
-  out.coulomb = -(p(6) + p(7)) / beta;
+  out.offset = p(detail::kConstant) / beta;
+  out.coulomb = -(p(detail::kSign) + p(detail::kSign + 1)) / beta;
   // A joint that the command accelerates forwards and its motion damps: K > 0, a > 0.
   out.ok = std::isfinite(out.gain) && std::isfinite(out.damping) && beta != 0.0 && out.gain > 0.0 &&
            out.damping > 0.0;
@@ -62,35 +63,44 @@ Derived as_vector(const Physical& x) {
   return v;
 }
 
-/// The input coefficients β0..β2 / Σβ of the exact discretisation of θ̈ = −a·θ̇ + g_s·θ + K·u
-/// when u is delayed by δ in [0, T): the model's response to a unit pulse over [δ, T + δ),
-/// integrated with RK4, gives β0 = y1, β1 = y2 − α1·y1, β2 = y3 − α1·y2 − α2·y1.
-Eigen::Vector3d pulse_pattern(const Physical& x, double alpha1, double alpha2, double delta_s,
-                              double period_s) {
+/// The input coefficients β / Σβ of the exact discretisation of θ̈ = −a·θ̇ + g_s·θ + K·v,
+/// T_d·v̇ = u − v (no lag: v = u), when u is delayed by δ in [0, T): the response y to a unit
+/// pulse over [δ, T + δ), integrated with RK4, filtered like the fit's positions
+/// (y'_k = y_k − z_d·y_{k−1}), gives β0 = y'1, β1 = y'2 − α1·y'1, β2 = y'3 − α1·y'2 − α2·y'1,
+/// β3 = y'4 − α1·y'3 − α2·y'2 (0 without a lag). Returns the first `inputs` of them.
+Eigen::VectorXd pulse_pattern(const Physical& x, double alpha1, double alpha2, double delta_s,
+                              double period_s, double lag_s, int inputs) {
   constexpr int kSubsteps = 200;
   const double h = period_s / kSubsteps;
-  double position = 0.0, velocity = 0.0;
-  std::array<double, 4> samples{};
-  for (int k = 0; k < 3 * kSubsteps; ++k) {
+  const double lag_pole = lag_s > 0.0 ? std::exp(-period_s / lag_s) : 0.0;
+  // State: position, velocity, drive voltage (the lag's output; u itself without a lag).
+  Eigen::Vector3d state = Eigen::Vector3d::Zero();
+  std::array<double, 5> samples{};
+  for (int k = 0; k < 4 * kSubsteps; ++k) {
     const double t = k * h;
     const double u = (t + 0.5 * h >= delta_s && t + 0.5 * h < delta_s + period_s) ? 1.0 : 0.0;
-    const auto accel = [&](double q, double qd) { return -x.damping * qd + x.stiffness * q + u; };
-    const double k1v = accel(position, velocity), k1x = velocity;
-    const double k2v = accel(position + 0.5 * h * k1x, velocity + 0.5 * h * k1v);
-    const double k2x = velocity + 0.5 * h * k1v;
-    const double k3v = accel(position + 0.5 * h * k2x, velocity + 0.5 * h * k2v);
-    const double k3x = velocity + 0.5 * h * k2v;
-    const double k4v = accel(position + h * k3x, velocity + h * k3v);
-    const double k4x = velocity + h * k3v;
-    position += h / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
-    velocity += h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+    const auto derivative = [&](const Eigen::Vector3d& s) {
+      const double drive = lag_s > 0.0 ? s(2) : u;
+      return Eigen::Vector3d(s(1), -x.damping * s(1) + x.stiffness * s(0) + drive,
+                             lag_s > 0.0 ? (u - s(2)) / lag_s : 0.0);
+    };
+    const Eigen::Vector3d k1 = derivative(state);
+    const Eigen::Vector3d k2 = derivative(state + 0.5 * h * k1);
+    const Eigen::Vector3d k3 = derivative(state + 0.5 * h * k2);
+    const Eigen::Vector3d k4 = derivative(state + h * k3);
+    state += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
     if ((k + 1) % kSubsteps == 0) {
-      samples[static_cast<std::size_t>((k + 1) / kSubsteps)] = position;
+      samples[static_cast<std::size_t>((k + 1) / kSubsteps)] = state(0);
     }
   }
-  const Eigen::Vector3d beta(samples[1], samples[2] - alpha1 * samples[1],
-                             samples[3] - alpha1 * samples[2] - alpha2 * samples[1]);
-  return beta / beta.sum();
+  std::array<double, 5> y{};
+  for (std::size_t k = 1; k < y.size(); ++k) {
+    y[k] = samples[k] - lag_pole * samples[k - 1];
+  }
+  Eigen::Vector4d beta(y[1], y[2] - alpha1 * y[1], y[3] - alpha1 * y[2] - alpha2 * y[1],
+                       y[4] - alpha1 * y[3] - alpha2 * y[2]);
+  const Eigen::VectorXd used = beta.head(inputs);
+  return used / used.sum();
 }
 
 struct DeadTime {
@@ -101,38 +111,87 @@ struct DeadTime {
 /// δ in [0, T) whose pulse pattern is closest to the fitted β / Σβ; its standard error from the
 /// pattern's slope and the β's covariance.
 DeadTime fractional_delay(const Vector& p, const Matrix& covariance, const Physical& x,
-                          double period_s) {
+                          double period_s, double lag_s) {
+  const int inputs = lag_s > 0.0 ? detail::kInputs : detail::kInputs - 1;
   const double alpha2 = -p(1) - 1.0;
   const double alpha1 = p(0) + 2.0 + p(1);
-  const Eigen::Vector3d beta = p.segment<3>(2);
-  const Eigen::Vector3d ratio = beta / beta.sum();
+  const Eigen::VectorXd beta = p.segment(2, inputs);
+  const Eigen::VectorXd ratio = beta / beta.sum();
   // d ratio / d beta, for the ratio's covariance.
-  const Eigen::Matrix3d jacobian =
-      (Eigen::Matrix3d::Identity() - ratio * Eigen::RowVector3d::Ones()) / beta.sum();
-  const Eigen::Matrix3d ratio_covariance =
-      jacobian * covariance.block<3, 3>(2, 2) * jacobian.transpose();
+  const Eigen::MatrixXd jacobian =
+      (Eigen::MatrixXd::Identity(inputs, inputs) - ratio * Eigen::RowVectorXd::Ones(inputs)) /
+      beta.sum();
+  const Eigen::MatrixXd ratio_covariance =
+      jacobian * covariance.block(2, 2, inputs, inputs) * jacobian.transpose();
+  const auto pattern = [&](double delta_s) {
+    return pulse_pattern(x, alpha1, alpha2, delta_s, period_s, lag_s, inputs);
+  };
   constexpr int kGrid = 40;
   DeadTime best;
   double best_distance = std::numeric_limits<double>::infinity();
   for (int k = 0; k < kGrid; ++k) {
     const double delta_s = period_s * k / kGrid;
-    const double distance =
-        (pulse_pattern(x, alpha1, alpha2, delta_s, period_s) - ratio).squaredNorm();
+    const double distance = (pattern(delta_s) - ratio).squaredNorm();
     if (distance < best_distance) {
       best_distance = distance;
       best.fraction_s = delta_s;
     }
   }
   const double step_s = period_s / kGrid;
-  const Eigen::Vector3d slope =
-      (pulse_pattern(x, alpha1, alpha2, best.fraction_s + step_s, period_s) -
-       pulse_pattern(x, alpha1, alpha2, std::max(0.0, best.fraction_s - step_s), period_s)) /
+  const Eigen::VectorXd slope =
+      (pattern(best.fraction_s + step_s) - pattern(std::max(0.0, best.fraction_s - step_s))) /
       (best.fraction_s >= step_s ? 2.0 * step_s : step_s);
   const double slope_norm2 = slope.squaredNorm();
   best.standard_error_s =
       slope_norm2 > 0.0 ? std::sqrt(std::abs(slope.dot(ratio_covariance * slope))) / slope_norm2
                         : period_s;
   return best;
+}
+
+/// The covariance of the discrete parameters: the Gauss–Newton covariance of the multi-step
+/// criterion at its minimum (or of the one-step two-stage least squares).
+Matrix parameter_covariance(const Fit& best, const EstimatorParams& params) {
+  const double dof = static_cast<double>(best.samples) - kRegressors;
+  if (params.prediction_horizon > 1) {
+    const Eigen::VectorXd errors = detail::prediction_errors(
+        best.p, best, best.theta, params.prediction_horizon, params.estimate_initial_positions);
+    Eigen::MatrixXd jacobian(errors.size(), kRegressors);
+    for (int i = 0; i < kRegressors; ++i) {
+      const double h = 1e-7 * std::max(1.0, std::abs(best.p(i)));
+      Vector shifted = best.p;
+      shifted(i) += h;
+      jacobian.col(i) =
+          (errors - detail::prediction_errors(shifted, best, best.theta, params.prediction_horizon,
+                                              params.estimate_initial_positions)) /
+          h;
+    }
+    Matrix normal = jacobian.transpose() * jacobian;
+    normal.diagonal().array() += 1e-12 * (1.0 + normal.diagonal().maxCoeff());
+    const auto windows = static_cast<double>(
+        (best.regressors.rows() + params.prediction_horizon - 1) / params.prediction_horizon);
+    const double shooting_dof = static_cast<double>(errors.size()) - kRegressors -
+                                (params.estimate_initial_positions ? 2.0 * windows : 0.0);
+    return (errors.squaredNorm() / shooting_dof) * normal.ldlt().solve(Matrix::Identity());
+  }
+  return (best.rss / dof) * best.information.ldlt().solve(Matrix::Identity());
+}
+
+/// Delta method: the covariance of (K, a, g_s, u_g, c) from that of the discrete parameters,
+/// with the Jacobian by central differences.
+Eigen::Matrix<double, 5, 5> physical_covariance(const Vector& p, const Matrix& covariance,
+                                                const EstimatorParams& params) {
+  const double lag_pole = detail::drive_lag_pole(params);
+  Eigen::Matrix<double, 5, kRegressors> jacobian;
+  for (int i = 0; i < kRegressors; ++i) {
+    const double h = 1e-6 * std::max(std::abs(p(i)), std::sqrt(covariance(i, i)) + 1e-12);
+    Vector up = p, down = p;
+    up(i) += h;
+    down(i) -= h;
+    jacobian.col(i) = (as_vector(to_physical(up, params.period_s, lag_pole)) -
+                       as_vector(to_physical(down, params.period_s, lag_pole))) /
+                      (2.0 * h);
+  }
+  return jacobian * covariance * jacobian.transpose();
 }
 
 /// K and a of each of `segments` contiguous parts of the record, fitted at delay m as the
@@ -145,6 +204,7 @@ SegmentValues fit_segments(std::span<const double> position_deg, std::span<const
                            std::span<const std::span<const double>> coupled_deg, std::ptrdiff_t m,
                            const EstimatorParams& params) {
   SegmentValues out;
+  const double lag_pole = detail::drive_lag_pole(params);
   const auto count = static_cast<std::size_t>(params.stderr_segments);
   const std::size_t length = position_deg.size() / count;
   std::array<std::span<const double>, kMaxCoupledJoints> others;
@@ -160,13 +220,13 @@ SegmentValues fit_segments(std::span<const double> position_deg, std::span<const
       continue;
     }
     if (params.prediction_horizon > 1) {
-      const Vector refined = detail::refine_multi_step(fit, theta, params.prediction_horizon,
+      const Vector refined = detail::refine_multi_step(fit, fit.theta, params.prediction_horizon,
                                                        params.estimate_initial_positions);
-      if (to_physical(refined, params.period_s).ok) {
+      if (to_physical(refined, params.period_s, lag_pole).ok) {
         fit.p = refined;
       }
     }
-    const Physical x = to_physical(fit.p, params.period_s);
+    const Physical x = to_physical(fit.p, params.period_s, lag_pole);
     if (x.ok) {
       out.gain.push_back(x.gain);
       out.damping.push_back(x.damping);
@@ -209,6 +269,9 @@ Result<void> validate(const EstimatorParams& p) {
     return fail("sign_deadband_deg_s: " + std::to_string(p.sign_deadband_deg_s) +
                 " must be finite and >= 0");
   }
+  if (!(std::isfinite(p.drive_lag_s) && p.drive_lag_s >= 0.0 && p.drive_lag_s <= 1.0)) {
+    return fail("drive_lag_s: " + std::to_string(p.drive_lag_s) + " must be in [0, 1] s");
+  }
   if (p.stderr_segments < 0 || p.stderr_segments > 20) {
     return fail("stderr_segments: " + std::to_string(p.stderr_segments) + " must be in [0, 20]");
   }
@@ -237,6 +300,7 @@ Result<JointModelEstimate> estimate_joint_model(
       return fail("a coupled joint's record differs in length");
     }
   }
+  const double lag_pole = detail::drive_lag_pole(params);
   const auto delays =
       static_cast<std::ptrdiff_t>(std::floor(params.max_dead_time_s / params.period_s + 1e-9));
   // Each whole-period delay m is fitted; the one with the smallest residual wins (the
@@ -253,18 +317,18 @@ Result<JointModelEstimate> estimate_joint_model(
     }
     if (params.prediction_horizon > 1) {
       // Refined even from an unphysical start: the multi-step criterion may still land on one.
-      const Vector refined = detail::refine_multi_step(fit, position_deg, params.prediction_horizon,
+      const Vector refined = detail::refine_multi_step(fit, fit.theta, params.prediction_horizon,
                                                        params.estimate_initial_positions);
-      if (to_physical(refined, params.period_s).ok) {
+      if (to_physical(refined, params.period_s, lag_pole).ok) {
         fit.p = refined;
       }
     }
-    if (!to_physical(fit.p, params.period_s).ok) {
+    if (!to_physical(fit.p, params.period_s, lag_pole).ok) {
       continue;
     }
     const double cost =
         params.prediction_horizon > 1
-            ? detail::prediction_errors(fit.p, fit, position_deg, params.prediction_horizon,
+            ? detail::prediction_errors(fit.p, fit, fit.theta, params.prediction_horizon,
                                         params.estimate_initial_positions)
                   .squaredNorm()
             : fit.rss;
@@ -282,48 +346,12 @@ Result<JointModelEstimate> estimate_joint_model(
              : "at every dead time the fit has K <= 0, a <= 0 or poles no second-order "
                "joint has (too little excitation against the noise, or another structure)"));
   }
-  const Physical x = to_physical(best.p, params.period_s);
-  const double dof = static_cast<double>(best.samples) - kRegressors;
-  Matrix covariance;
-  if (params.prediction_horizon > 1) {
-    // Gauss–Newton covariance of the multi-step criterion at its minimum.
-    const Eigen::VectorXd errors = detail::prediction_errors(
-        best.p, best, position_deg, params.prediction_horizon, params.estimate_initial_positions);
-    Eigen::MatrixXd jacobian(errors.size(), kRegressors);
-    for (int i = 0; i < kRegressors; ++i) {
-      const double h = 1e-7 * std::max(1.0, std::abs(best.p(i)));
-      Vector shifted = best.p;
-      shifted(i) += h;
-      jacobian.col(i) = (errors - detail::prediction_errors(shifted, best, position_deg,
-                                                            params.prediction_horizon,
-                                                            params.estimate_initial_positions)) /
-                        h;
-    }
-    Matrix normal = jacobian.transpose() * jacobian;
-    normal.diagonal().array() += 1e-12 * (1.0 + normal.diagonal().maxCoeff());
-    const auto windows = static_cast<double>(
-        (best.regressors.rows() + params.prediction_horizon - 1) / params.prediction_horizon);
-    const double shooting_dof = static_cast<double>(errors.size()) - kRegressors -
-                                (params.estimate_initial_positions ? 2.0 * windows : 0.0);
-    covariance = (errors.squaredNorm() / shooting_dof) * normal.ldlt().solve(Matrix::Identity());
-  } else {
-    covariance = (best.rss / dof) * best.information.ldlt().solve(Matrix::Identity());
-  }
-
-  // Delta method: the Jacobian of the physical parameters by central differences.
-  Eigen::Matrix<double, 5, kRegressors> jacobian;
-  for (int i = 0; i < kRegressors; ++i) {
-    const double h = 1e-6 * std::max(std::abs(best.p(i)), std::sqrt(covariance(i, i)) + 1e-12);
-    Vector up = best.p, down = best.p;
-    up(i) += h;
-    down(i) -= h;
-    jacobian.col(i) = (as_vector(to_physical(up, params.period_s)) -
-                       as_vector(to_physical(down, params.period_s))) /
-                      (2.0 * h);
-  }
-  const Eigen::Matrix<double, 5, 5> derived = jacobian * covariance * jacobian.transpose();
+  const Physical x = to_physical(best.p, params.period_s, lag_pole);
+  const Matrix covariance = parameter_covariance(best, params);
+  const Eigen::Matrix<double, 5, 5> derived = physical_covariance(best.p, covariance, params);
   const auto se = [&](int i) { return std::sqrt(std::max(0.0, derived(i, i))); };
-  const DeadTime fraction = fractional_delay(best.p, covariance, x, params.period_s);
+  const DeadTime fraction =
+      fractional_delay(best.p, covariance, x, params.period_s, params.drive_lag_s);
 
   JointModelEstimate out;
   out.gain_deg_s2_per_v = {x.gain, se(0)};
@@ -356,8 +384,8 @@ Result<JointModelEstimate> estimate_joint_model(
                 percent(out.gain_deg_s2_per_v.standard_error, x.gain) +
                 " deg/s²/V, a = " + std::to_string(x.damping) + " ± " +
                 percent(out.damping_per_s.standard_error, x.damping) + " 1/s over " +
-                std::to_string(params.stderr_segments) +
-                " segments of the record (limit " + percent(limit, 1.0) +
+                std::to_string(params.stderr_segments) + " segments of the record (limit " +
+                percent(limit, 1.0) +
                 "): too little excitation against the noise, or a joint the rigid model does "
                 "not describe (compliance, drive lag)");
   }

@@ -18,6 +18,7 @@ struct Plant {
   double damping_per_s;
   double stiffness_per_s2;
   double dead_time_s;
+  double drive_lag_s = 0.0;  ///< first-order lag of the drive, T_d·v̇ = u(t − τ) − v
 };
 
 struct Record {
@@ -35,7 +36,7 @@ Record simulate(const Plant& plant, double noise_deg, int samples) {
   std::normal_distribution<double> noise(0.0, 1.0);
   std::vector<double> applied;  // the command at every substep
   Record r;
-  double x = 0.0, v = 0.0, level = 0.1;
+  double x = 0.0, v = 0.0, drive = 0.0, level = 0.1;
   for (int n = 0; n < samples; ++n) {
     const double measured = x + noise_deg * noise(rng);
     if (rng() % 3 == 0) {
@@ -48,8 +49,9 @@ Record simulate(const Plant& plant, double noise_deg, int samples) {
       applied.push_back(u);
       const double delayed =
           applied.size() > delay_steps ? applied[applied.size() - 1 - delay_steps] : 0.0;
+      drive = plant.drive_lag_s > 0.0 ? drive + h * (delayed - drive) / plant.drive_lag_s : delayed;
       v += h * (-plant.damping_per_s * v + plant.stiffness_per_s2 * x +
-                plant.gain_deg_s2_per_v * delayed);
+                plant.gain_deg_s2_per_v * drive);
       x += h * v;
     }
   }
@@ -67,6 +69,32 @@ TEST(JointEstimatorTest, RecoversALinearPlantWithAFractionalDeadTime) {
   EXPECT_NEAR(m->gravity_stiffness_per_s2.value, plant.stiffness_per_s2, 0.5);
   EXPECT_NEAR(m->dead_time_s.value, plant.dead_time_s, 0.001);
   EXPECT_NEAR(m->coulomb_v.value, 0.0, 1e-3);
+}
+
+// Joint 3 of arm4.yaml in miniature: a 15 ms drive lag beside a 10 ms mechanical pole. Told
+// the lag, the fit divides its pole out and finds the mechanics; not told, the rigid model
+// takes the slower pole for a (K and a both about 35% low, as docs/commissioning.md measured).
+TEST(JointEstimatorTest, ADriveLagFromTheDatasheetIsDividedOut) {
+  const Plant plant{9775.0, 98.9, 30.9, 0.0123, 0.015};
+  const Record r = simulate(plant, 0.0, 2000);
+  EstimatorParams told;
+  told.drive_lag_s = plant.drive_lag_s;
+  auto m = estimate_joint_model(r.position_deg, r.voltage_v, {}, told);
+  ASSERT_TRUE(m.has_value()) << m.error().message;
+  EXPECT_NEAR(m->gain_deg_s2_per_v.value / plant.gain_deg_s2_per_v, 1.0, 0.02);
+  EXPECT_NEAR(m->damping_per_s.value / plant.damping_per_s, 1.0, 0.02);
+  EXPECT_NEAR(m->gravity_stiffness_per_s2.value, plant.stiffness_per_s2, 1.0);
+  EXPECT_NEAR(m->dead_time_s.value, plant.dead_time_s, 0.002);
+
+  auto rigid = estimate_joint_model(r.position_deg, r.voltage_v, {}, EstimatorParams{});
+  ASSERT_TRUE(rigid.has_value()) << rigid.error().message;
+  EXPECT_LT(rigid->damping_per_s.value / plant.damping_per_s, 0.85);
+
+  EstimatorParams bad;
+  bad.drive_lag_s = -0.01;
+  auto refused = estimate_joint_model(r.position_deg, r.voltage_v, {}, bad);
+  ASSERT_FALSE(refused.has_value());
+  EXPECT_NE(refused.error().message.find("drive_lag_s"), std::string::npos);
 }
 
 TEST(JointEstimatorTest, WithPositionNoiseAndMultipleShootingStaysClose) {
@@ -122,8 +150,7 @@ TEST(JointEstimatorTest, SegmentStandardErrorsAreAFloorUnderTheCriterionsOwn) {
   EXPECT_GT(m->gain_segment_stderr_deg_s2_per_v, 0.0);
   EXPECT_GT(m->damping_segment_stderr_per_s, 0.0);
   EXPECT_EQ(m->gain_deg_s2_per_v.standard_error,
-            std::max(plain->gain_deg_s2_per_v.standard_error,
-                     m->gain_segment_stderr_deg_s2_per_v));
+            std::max(plain->gain_deg_s2_per_v.standard_error, m->gain_segment_stderr_deg_s2_per_v));
   EXPECT_EQ(m->damping_per_s.standard_error,
             std::max(plain->damping_per_s.standard_error, m->damping_segment_stderr_per_s));
 }

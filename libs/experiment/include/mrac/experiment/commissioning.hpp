@@ -28,6 +28,12 @@
 
 namespace mrac::experiment {
 
+/// The voltage-loop time constants [s] of the calibrated arm's drives (joints 1-4) as their
+/// datasheets state them, rounded as a datasheet does (deploy/robots/arm4.yaml's simulated
+/// drives have 2.24, 8.03, 15.3 and 1.28 ms). Another arm's drives have their own values
+/// (mrac-commission --drive-lag-s).
+inline constexpr std::array<double, kJointCount> kDatasheetDriveLag_s{0.002, 0.008, 0.015, 0.001};
+
 struct CommissioningSpec {
   ident::ExcitationBounds bounds;  ///< the same for every joint
   double control_period_s = 0.01;
@@ -39,8 +45,15 @@ struct CommissioningSpec {
   bool sequential = true;
   double settle_s = 0.5;  ///< hold before the first and after the last excitation
   std::uint64_t seed = 1;
-  /// The estimator's settings; its period_s is set to control_period_s.
+  /// The estimator's settings; its period_s is set to control_period_s and its drive_lag_s to
+  /// drive_lag_s of the joint.
   ident::EstimatorParams estimator;
+  /// Each joint's drive lag [s] (its voltage loop's time constant) as the drive's datasheet
+  /// states it, divided out of the fit (ident::EstimatorParams::drive_lag_s); 0: none, the
+  /// default: on the calibrated arm the rigid model is better off without kDatasheetDriveLag_s
+  /// (its compliance then dominates, docs/commissioning.md). The estimator never reads the
+  /// simulated arm's model.
+  std::array<double, kJointCount> drive_lag_s{};
 };
 
 using ArmModels = std::array<ident::JointModel, kJointCount>;

@@ -46,6 +46,11 @@ struct EstimatorParams {
   /// A fit whose K or a has a standard error above this fraction of its value is refused,
   /// with the values, as not reproducible; 0: off.
   double max_relative_stderr = 0.5;
+  /// The drive's voltage (or current) loop time constant [s] as its datasheet states it: a
+  /// first-order lag between the command and the motor, divided out of the fit (its pole and
+  /// the mechanical one are interchangeable from u to θ, so no fit can tell them apart; with
+  /// it known, K and a are the mechanics'). 0: no lag (the rigid model takes it as part of a).
+  double drive_lag_s = 0.0;
 };
 
 Result<void> validate(const EstimatorParams& params);
