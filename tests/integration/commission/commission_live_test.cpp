@@ -52,8 +52,12 @@ class LiveCommissioning {
   ChildProcess launcher_;
 };
 
+// 10 s per joint: at 4 s the compliant joint 1 is refused as not reproducible for 3 of 8
+// excitation seeds in process, and the live run's noise differs from run to run (the arm
+// simulator free-runs 39-41 periods before the first SYNC), so the test flaked; at 10 s all 8
+// seeds fit in process (docs/commissioning.md).
 TEST(CommissionLiveTest, CommissionsEveryJointAndWritesALoadableControlYaml) {
-  LiveCommissioning run("commission_live_ok", 1, {"--set", "excitation_s=4"});
+  LiveCommissioning run("commission_live_ok", 1, {"--set", "excitation_s=10"});
   const auto code = run.wait(seconds(100));
   ASSERT_TRUE(code.has_value()) << "mrac-launch did not end in 100 s";
   EXPECT_EQ(*code, 0) << run.commission_log();
