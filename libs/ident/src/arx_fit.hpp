@@ -30,6 +30,8 @@ inline constexpr int kRegressors = kOwnRegressors + kMaxCoupledJoints;
 // Instruments (two-stage least squares): the regressors with θ taken two samples earlier, so
 // that the position noise in y (at n+1, n, n−1) is not correlated with them; the other joints'
 // noise is independent of this joint's, so their second differences are their own instruments.
+// With a drive lag divided out, y' holds the noise of θ[n−2] too (through z_d·θ[n−2]), which the
+// first instrument shares: a small noise bias remains there (not yet moved a sample earlier).
 inline constexpr int kOwnInstruments = 11;
 inline constexpr int kInstruments = kOwnInstruments + kMaxCoupledJoints;
 using Vector = Eigen::Matrix<double, kRegressors, 1>;
