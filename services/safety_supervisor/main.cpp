@@ -27,6 +27,8 @@ mrac::service::Outcome run(mrac::service::Main& main) {
   double saturation_s = 2.0;
   double stop_timeout_s = 3.0;
   bool no_auto_run = false;
+  bool lockstep = false;
+  double lockstep_backstop_s = 2.0;
   app.add_option("--robot", robot, "Robot YAML (joint limits)");
   app.add_option("--rate", rate_hz, "Control rate of the system, Hz")
       ->check(service::control_rate());
@@ -40,6 +42,12 @@ mrac::service::Outcome run(mrac::service::Main& main) {
   app.add_option("--stop-timeout-s", stop_timeout_s, "STOPPING -> STOPPED at the latest, s")
       ->check(service::finite_range(0.1, 60.0));
   app.add_flag("--no-auto-run", no_auto_run, "Stay READY until a reset command");
+  app.add_flag("--lockstep", lockstep,
+               "Lock-step run: silence counts the gateway's cycles (--silence-ms in periods), "
+               "with the wall-clock backstop --lockstep-backstop-s");
+  app.add_option("--lockstep-backstop-s", lockstep_backstop_s,
+                 "Lock-step: a writer the cycle waits for, quiet this long, is dead, s")
+      ->check(service::finite_range(0.2, 600.0));
   std::vector<int> standby_joints;
   app.add_option("--standby", standby_joints,
                  "Joints with a standby controller (participant mrac-joint-N-backup), e.g. 1,2,3,4")
@@ -66,8 +74,12 @@ mrac::service::Outcome run(mrac::service::Main& main) {
   }
   config.safety.max_following_error_rad = rad_from_deg(following_error_deg);
   const double default_silence_ms = std::max(10.0 * 1000.0 / rate_hz, 50.0);
-  config.safety.silence_timeout_ns =
-      static_cast<std::int64_t>((silence_ms > 0 ? silence_ms : default_silence_ms) * 1e6);
+  const double chosen_silence_ms = silence_ms > 0 ? silence_ms : default_silence_ms;
+  config.safety.silence_timeout_ns = static_cast<std::int64_t>(chosen_silence_ms * 1e6);
+  config.safety.lockstep = lockstep;
+  config.safety.silence_cycles =
+      std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::lround(chosen_silence_ms * rate_hz / 1000.0)));
+  config.safety.lockstep_backstop_ns = static_cast<std::int64_t>(lockstep_backstop_s * 1e9);
   config.safety.saturation_timeout_ns = static_cast<std::int64_t>(saturation_s * 1e9);
   config.safety.stop_timeout_ns = static_cast<std::int64_t>(stop_timeout_s * 1e9);
   config.safety.auto_run = !no_auto_run;
@@ -82,7 +94,13 @@ mrac::service::Outcome run(mrac::service::Main& main) {
     return service::failure(ok.error());
   }
   service::apply_and_log_rt_options(main.rt);
-  spdlog::info("supervising at {} Hz on domain {}", rate_hz, main.common.domain_id);
+  if (lockstep) {
+    spdlog::info("supervising at {} Hz on domain {} (lock-step: silence after {} cycles, or {} s "
+                 "waited for)",
+                 rate_hz, main.common.domain_id, config.safety.silence_cycles, lockstep_backstop_s);
+  } else {
+    spdlog::info("supervising at {} Hz on domain {}", rate_hz, main.common.domain_id);
+  }
   return node.run();
 }
 

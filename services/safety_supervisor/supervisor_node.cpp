@@ -79,7 +79,7 @@ Result<void> SupervisorNode::configure() {
       return;
     }
     supervisor_.on_setpoint(static_cast<int>(s.joint_id()), s.position_rad(), s.velocity_rad_s(),
-                            s.acceleration_rad_s2(), monotonic_ns());
+                            s.acceleration_rad_s2(), monotonic_ns(), s.seq());
   };
   dds::SubscriberCallbacks<msg::JointCommand> on_command;
   on_command.on_sample = [this](const msg::JointCommand& c, const dds::SampleMeta& meta) {
@@ -95,7 +95,7 @@ Result<void> SupervisorNode::configure() {
       return;
     }
     supervisor_.on_command(static_cast<int>(c.joint_id()), c.voltage_v(),
-                           (c.status_bits() & wire::kBitSaturated) != 0, monotonic_ns());
+                           (c.status_bits() & wire::kBitSaturated) != 0, monotonic_ns(), c.seq());
   };
   dds::SubscriberCallbacks<msg::GatewayStatus> on_gateway;
   on_gateway.on_sample = [this](const msg::GatewayStatus& g, const dds::SampleMeta& meta) {

@@ -38,6 +38,9 @@ void Supervisor::on_joint_state(const JointStateInput& in, std::int64_t now_ns) 
   }
   Watch& w = watch_[static_cast<std::size_t>(in.joint_id - 1)];
   w.state_ns = now_ns;
+  w.state_seq = std::max(w.state_seq, in.seq);
+  cycle_ = std::max(cycle_, in.seq);
+  last_state_ns_ = now_ns;
   if (!std::isfinite(in.position_rad) || !std::isfinite(in.velocity_rad_s) ||
       !std::isfinite(in.voltage_v)) {
     raise(Reason::kNonFinite, in.joint_id, joint_text(in.joint_id, "non-finite JointState"),
@@ -118,7 +121,8 @@ void Supervisor::on_joint_state(const JointStateInput& in, std::int64_t now_ns) 
 }
 
 void Supervisor::on_setpoint(int joint_id, double position_rad, double velocity_rad_s,
-                             double acceleration_rad_s2, std::int64_t now_ns) {
+                             double acceleration_rad_s2, std::int64_t now_ns,
+                             std::uint64_t seq) {
   if (!valid_joint(joint_id)) {
     return;
   }
@@ -129,11 +133,13 @@ void Supervisor::on_setpoint(int joint_id, double position_rad, double velocity_
     return;
   }
   w.setpoint_ns = now_ns;
+  w.setpoint_seq = std::max(w.setpoint_seq, seq);
   w.setpoint_rad = position_rad;
   w.have_setpoint = true;
 }
 
-void Supervisor::on_command(int joint_id, double voltage_v, bool saturated, std::int64_t now_ns) {
+void Supervisor::on_command(int joint_id, double voltage_v, bool saturated, std::int64_t now_ns,
+                            std::uint64_t seq) {
   if (!valid_joint(joint_id)) {
     return;
   }
@@ -143,6 +149,7 @@ void Supervisor::on_command(int joint_id, double voltage_v, bool saturated, std:
     return;
   }
   w.command_ns = now_ns;
+  w.command_seq = std::max(w.command_seq, seq);
   if (saturated && w.enabled) {
     if (w.saturated_since_ns < 0) {
       w.saturated_since_ns = now_ns;
@@ -282,13 +289,35 @@ void Supervisor::enter(SafetyStateId state, StopCategory category, Reason reason
   }
 }
 
+bool Supervisor::silent_in_lockstep(std::int64_t t_ns, std::uint64_t seq,
+                                    std::int64_t now_ns) const {
+  if (t_ns < 0) {
+    return true;
+  }
+  if (cycle_ > seq && cycle_ - seq > config_.silence_cycles) {
+    return true;  // the gateway cycled on without it
+  }
+  // Behind and quiet: the cycle waits for this writer, and it has not answered for long.
+  return seq < cycle_ && now_ns - t_ns > config_.lockstep_backstop_ns;
+}
+
 bool Supervisor::all_alive(std::int64_t now_ns, Reason* why, int* joint) const {
-  const auto silent = [&](std::int64_t t) {
+  // Real time: silent after the wall-clock timeout. Lock-step: by cycles, with a wall-clock
+  // backstop (silent_in_lockstep).
+  const auto silent = [&](std::int64_t t, std::uint64_t seq) {
+    if (config_.lockstep) {
+      return silent_in_lockstep(t, seq, now_ns);
+    }
     return t < 0 || now_ns - t > config_.silence_timeout_ns;
   };
   int silent_states = 0;
   for (const auto& w : watch_) {
-    silent_states += silent(w.state_ns) ? 1 : 0;
+    silent_states += silent(w.state_ns, w.state_seq) ? 1 : 0;
+  }
+  // Lock-step: the gateway sets the cycle, and re-sends a waiting cycle's JointState of every
+  // joint whose command is missing; a live gateway is never quiet for long.
+  if (config_.lockstep && now_ns - last_state_ns_ > config_.lockstep_backstop_ns) {
+    ++silent_states;
   }
   if (silent_states > 0) {
     *why = Reason::kGatewaySilent;
@@ -297,14 +326,14 @@ bool Supervisor::all_alive(std::int64_t now_ns, Reason* why, int* joint) const {
   }
   for (int j = 1; j <= kJointCount; ++j) {
     const Watch& w = watch_[static_cast<std::size_t>(j - 1)];
-    if (silent(w.command_ns)) {
+    if (silent(w.command_ns, w.command_seq)) {
       *why = Reason::kControllerSilent;
       *joint = j;
       return false;
     }
   }
   for (const auto& w : watch_) {
-    if (silent(w.setpoint_ns)) {
+    if (silent(w.setpoint_ns, w.setpoint_seq)) {
       *why = Reason::kPlannerSilent;
       *joint = 0;
       return false;

@@ -1,1 +1,2 @@
 mrac_add_test(supervisor_test SOURCES supervisor_test.cpp DEPS mrac_safety)
+mrac_add_test(supervisor_lockstep_test SOURCES supervisor_lockstep_test.cpp DEPS mrac_safety)

@@ -28,6 +28,15 @@ struct SupervisorConfig {
   /// RUNNING while the gateway still holds its stop this long is a fault (kGatewayStopped):
   /// the gateway did not see the reset.
   std::int64_t gateway_latch_grace_ns = 500'000'000;
+  /// Lock-step (docs/safety.md, "Silence in lock-step"): silence counts the gateway's cycles
+  /// (the highest JointState seq), not wall-clock time. A loop writer is silent when it is more
+  /// than `silence_cycles` cycles behind the gateway, or when it is behind (nothing yet for the
+  /// current cycle) and has been quiet for `lockstep_backstop_ns`; the gateway is silent when
+  /// none of its JointStates came for `lockstep_backstop_ns`. The real-time bound
+  /// `silence_timeout_ns` is then unused.
+  bool lockstep = false;
+  std::uint64_t silence_cycles = 10;
+  std::int64_t lockstep_backstop_ns = 2'000'000'000;  ///< wall-clock, for a truly dead peer
 };
 
 /// What the gateway reports of its own stop latch (GatewayStatus).
@@ -62,9 +71,12 @@ class Supervisor {
   explicit Supervisor(const SupervisorConfig& config);
 
   void on_joint_state(const JointStateInput& input, std::int64_t now_ns);
+  /// `seq`: the gateway cycle the setpoint is for (JointSetpoint.seq); counted in lock-step.
   void on_setpoint(int joint_id, double position_rad, double velocity_rad_s,
-                   double acceleration_rad_s2, std::int64_t now_ns);
-  void on_command(int joint_id, double voltage_v, bool saturated, std::int64_t now_ns);
+                   double acceleration_rad_s2, std::int64_t now_ns, std::uint64_t seq = 0);
+  /// `seq`: the gateway cycle the command answers (JointCommand.seq); counted in lock-step.
+  void on_command(int joint_id, double voltage_v, bool saturated, std::int64_t now_ns,
+                  std::uint64_t seq = 0);
   /// A drive fault seen by the gateway (EMCY code or fault statusword) on `joint_id`.
   void on_drive_fault(int joint_id, std::uint16_t emcy_code, std::int64_t now_ns);
   /// The gateway's latch. The first report after this supervisor started tells whether it
@@ -83,6 +95,7 @@ class Supervisor {
  private:
   struct Watch {
     std::int64_t state_ns = -1, setpoint_ns = -1, command_ns = -1, saturated_since_ns = -1;
+    std::uint64_t state_seq = 0, setpoint_seq = 0, command_seq = 0;  ///< lock-step: newest cycle
     double position_rad = 0, velocity_rad_s = 0, setpoint_rad = 0;
     bool have_setpoint = false, enabled = false, drive_fault = false, drive_known = false;
     bool enabled_in_run = false;  ///< reached Operation enabled since RUNNING was entered
@@ -92,6 +105,8 @@ class Supervisor {
   void enter(SafetyStateId state, StopCategory category, Reason reason, int joint, std::string text,
              std::int64_t now_ns);
   bool all_alive(std::int64_t now_ns, Reason* why, int* joint) const;
+  /// Lock-step: a writer whose newest sample is for cycle `seq`, received at `t_ns`.
+  bool silent_in_lockstep(std::int64_t t_ns, std::uint64_t seq, std::int64_t now_ns) const;
   bool any_enabled() const;
 
   SupervisorConfig config_;
@@ -103,6 +118,8 @@ class Supervisor {
   bool gateway_reported_ = false;
   std::int64_t gateway_latched_since_ns_ = -1;
   std::int64_t reset_at_ns_ = -1;
+  std::uint64_t cycle_ = 0;            ///< lock-step: the highest JointState seq seen
+  std::int64_t last_state_ns_ = -1;    ///< lock-step: the newest JointState of any joint
 };
 
 }  // namespace mrac::safety
