@@ -98,12 +98,25 @@ Result<void> ArmSimNode::configure() {
   return {};
 }
 
+bool ArmSimNode::master_lost() const noexcept {
+  for (int k = 0; k < kDriveCount; ++k) {
+    if (monitoring_at_sync_[static_cast<std::size_t>(k)] && !core_->drive(k).heartbeat_monitoring()) {
+      return true;
+    }
+  }
+  return false;
+}
+
+std::int64_t ArmSimNode::sync_quiet_allowed_ns() const noexcept {
+  return arm_sim::sync_quiet_allowed_ns(config_.sync, seen_sync_, master_lost());
+}
+
 std::int64_t ArmSimNode::wait_budget_ns(std::int64_t now_ns) const noexcept {
   std::int64_t budget = kTickInterval_ns;
   if (free_running_) {
     budget = std::min(budget, physics_ns_ + period_ns_ - now_ns);
   } else {
-    budget = std::min(budget, last_sync_ns_ + config_.sync_timeout_ns - now_ns);
+    budget = std::min(budget, last_sync_ns_ + sync_quiet_allowed_ns() - now_ns);
   }
   return std::max<std::int64_t>(budget, 0);
 }
@@ -115,9 +128,13 @@ int ArmSimNode::run() {
   const std::int64_t deadline_ns =
       config_.timeout_s > 0.0 ? start_ns_ + ns_from_s(config_.timeout_s) : INT64_MAX;
   next_stats_ns_ = start_ns_ + ns_from_s(config_.stats_interval_s);
-  spdlog::info("simulating 4 drives on {} at a control period of {:.3f} ms (sync timeout {} ms)",
+  spdlog::info("simulating 4 drives on {} at a control period of {:.3f} ms (sync timeout {} ms{})",
                bus_->uri(), static_cast<double>(period_ns_) / 1e6,
-               config_.sync_timeout_ns / 1'000'000);
+               config_.sync.sync_timeout_ns / 1'000'000,
+               config_.sync.lockstep
+                   ? fmt::format("; lock-step: while the master's heartbeat is heard, {} ms",
+                                 config_.sync.lockstep_backstop_ns / 1'000'000)
+                   : std::string());
   core_->tick(start_ns_);  // boot: every drive sends its boot-up heartbeat
   flush(false);
   log_drive_changes();
@@ -213,6 +230,9 @@ void ArmSimNode::run_sync_cycle(std::int64_t now_ns) noexcept {
   }
   seen_sync_ = true;
   last_sync_ns_ = now_ns;
+  for (int k = 0; k < kDriveCount; ++k) {
+    monitoring_at_sync_[static_cast<std::size_t>(k)] = core_->drive(k).heartbeat_monitoring();
+  }
   // The frames the timers and the received frames queued go first, so that the TPDOs of all
   // four drives (and any EMCY the samples raise) fit one datagram.
   core_->tick(now_ns);
@@ -223,7 +243,7 @@ void ArmSimNode::run_sync_cycle(std::int64_t now_ns) noexcept {
 
 void ArmSimNode::free_run_if_due(std::int64_t now_ns) noexcept {
   if (!free_running_) {
-    if (now_ns - last_sync_ns_ < config_.sync_timeout_ns) {
+    if (now_ns - last_sync_ns_ < sync_quiet_allowed_ns()) {
       return;
     }
     free_running_ = true;
@@ -231,9 +251,11 @@ void ArmSimNode::free_run_if_due(std::int64_t now_ns) noexcept {
     physics_ns_ = last_sync_ns_;  // the physics stands at the last SYNC (or at start)
     if (seen_sync_) {
       spdlog::warn(
-          "no SYNC for {} ms: free-running the physics in real time on the drives' "
+          "no SYNC for {} ms{}: free-running the physics in real time on the drives' "
           "outputs",
-          (now_ns - last_sync_ns_) / 1'000'000);
+          (now_ns - last_sync_ns_) / 1'000'000,
+          config_.sync.lockstep ? (master_lost() ? " and the master is lost" : " (lock-step backstop)")
+                                : "");
     } else {
       spdlog::info("no SYNC yet: free-running the physics in real time");
     }

@@ -1,7 +1,8 @@
 #pragma once
 /// mrac-arm-sim: wires a CAN bus (SocketCAN or CAN-ETH) and the wall clock to the pure
 /// ArmSimCore. SYNC drives the physics; without SYNC for sync_timeout_ms the arm free-runs in
-/// real time on the drives' outputs. Counts every frame by kind and logs a summary.
+/// real time on the drives' outputs (in lock-step only once the master is lost, or after a
+/// backstop: sync_timeout.hpp). Counts every frame by kind and logs a summary.
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -10,6 +11,7 @@
 
 #include "arm_sim_core.hpp"
 #include "count_bursts.hpp"
+#include "sync_timeout.hpp"
 #include "mrac/can/can_bus.hpp"
 #include "mrac/can/faulty_bus.hpp"
 
@@ -36,7 +38,7 @@ struct NodeConfig {
   std::string bus_log;           ///< candump -L file, "" = none
   std::uint64_t max_cycles = 0;  ///< SYNC periods, 0 = unlimited
   double timeout_s = 0.0;        ///< 0 = none
-  std::int64_t sync_timeout_ns = 100'000'000;
+  SyncTimeoutConfig sync;
   double stats_interval_s = 10.0;  ///< periodic counts in the log
   FaultInjection faults;
 };
@@ -78,6 +80,10 @@ class ArmSimNode {
   bool max_cycles_reached() const noexcept {
     return config_.max_cycles != 0 && core_->sync_periods() >= config_.max_cycles;
   }
+  /// A drive's heartbeat consumer timed out since the last SYNC (it watched the master then).
+  bool master_lost() const noexcept;
+  /// How long SYNC may stay away now (sync_quiet_allowed_ns).
+  std::int64_t sync_quiet_allowed_ns() const noexcept;
   /// Time the loop may wait for a frame before it must tick or free-run.
   std::int64_t wait_budget_ns(std::int64_t now_ns) const noexcept;
 
@@ -96,6 +102,7 @@ class ArmSimNode {
   std::int64_t physics_ns_ = 0;  ///< wall time the free-running physics has reached
   bool free_running_ = false;
   bool seen_sync_ = false;
+  std::array<bool, kDriveCount> monitoring_at_sync_{};  ///< heartbeat consumer on at last SYNC
   bool muted_ = false;
   bool emcy_injected_ = false;
   bool tampered_ = false;

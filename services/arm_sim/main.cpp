@@ -119,6 +119,14 @@ service::Outcome run(service::Main& main) {
   app.add_option("--max-cycles", config.max_cycles, "Stop after this many SYNC periods (0: never)");
   app.add_option("--timeout-s", config.timeout_s, "Stop after this many seconds (0: never)")
       ->check(service::finite_range(0.0, 1e7));
+  double lockstep_backstop_s = 2.0;
+  app.add_flag("--lockstep", config.sync.lockstep,
+               "Lock-step run: a SYNC gap is the gateway waiting for its cycle; the physics "
+               "waits while the master's heartbeat is heard (free-runs once a drive's consumer "
+               "times out, or after --lockstep-backstop-s)");
+  app.add_option("--lockstep-backstop-s", lockstep_backstop_s,
+                 "Lock-step: free-run after this long without SYNC even with the master heard, s")
+      ->check(service::finite_range(0.2, 600.0));
   app.add_option("--bus-log", config.bus_log, "Write every frame to this candump -L file");
   app.add_option("--stats-interval-s", config.stats_interval_s,
                  "Log the frame counts this often, s (0: only at exit)")
@@ -160,8 +168,10 @@ service::Outcome run(service::Main& main) {
     return service::bad_input(robot_path + ": " + core.error().message);
   }
   config.core = *core;
-  config.sync_timeout_ns = static_cast<std::int64_t>(drives->drives.sync_timeout_ms) * 1'000'000;
-  if (static_cast<double>(config.sync_timeout_ns) <= 1e9 / rate_hz) {
+  config.sync.sync_timeout_ns =
+      static_cast<std::int64_t>(drives->drives.sync_timeout_ms) * 1'000'000;
+  config.sync.lockstep_backstop_ns = static_cast<std::int64_t>(lockstep_backstop_s * 1e9);
+  if (static_cast<double>(config.sync.sync_timeout_ns) <= 1e9 / rate_hz) {
     return service::bad_input(
         fmt::format("--rate {} Hz: the control period must be shorter than "
                     "drives.sync_timeout_ms ({} ms) in {}",
