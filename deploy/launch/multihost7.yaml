@@ -32,7 +32,7 @@ defaults:
   trajectory: "sine:T=20"         # hold | sine:T=<s>[,A=<deg>]
   duration_s: 40                  # trajectory seconds; the planner ends the run after them
   rate_hz: 100                    # control rate, 10-2000 Hz; also the arm simulator's period
-  lockstep: false                 # true: ${lockstep_flag} is --lockstep (gateway, joints, planner)
+  lockstep: false                 # true: ${lockstep_flag} is --lockstep (gateway, joints, planner, supervisor, arm_sim)
   domain: 0
   out: out/run
   log_level: info
@@ -59,13 +59,13 @@ processes:
     exec: mrac-supervisor
     args: [--domain, "${domain}", --dds-profile, "${dds_profile}", --root, "${root}", --log-level, "${log_level}",
            --robot, "${robot}", --rate, "${rate_hz}",
-           --following-error-deg, "${following_error_deg}"]
+           --following-error-deg, "${following_error_deg}", "${lockstep_flag}"]
     priority: 50
 
   - name: arm_sim
     exec: mrac-arm-sim            # no DDS: CAN-ETH only, so no --dds-profile
     args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
-           --robot, "${robot}", --rate, "${rate_hz}",
+           --robot, "${robot}", --rate, "${rate_hz}", "${lockstep_flag}",
            --bus, "caneth:${can_port_sim}@127.0.0.1:${can_port_gw}"]
     cpu: [0]
     priority: 60

@@ -12,7 +12,7 @@ defaults:
   trajectory: "sine:T=20"         # hold | sine:T=<s>[,A=<deg>]
   duration_s: 40                  # trajectory seconds; the planner ends the run after them
   rate_hz: 100                    # control rate, 10-2000 Hz; also the arm simulator's period
-  lockstep: false                 # true: ${lockstep_flag} is --lockstep (gateway, joints, planner)
+  lockstep: false                 # true: ${lockstep_flag} is --lockstep (gateway, joints, planner, supervisor, arm_sim)
   bus_log: false                  # true: candump -L logs ${out}/bus_gateway.log, bus_arm_sim.log
   domain: 0
   out: out/run
@@ -45,13 +45,13 @@ processes:
     args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
            --dds-profile, "${dds_profile}",
            --robot, "${robot}", --rate, "${rate_hz}",
-           --following-error-deg, "${following_error_deg}", "${standby_flag}"]
+           --following-error-deg, "${following_error_deg}", "${standby_flag}", "${lockstep_flag}"]
     priority: 50
 
   - name: arm_sim
     exec: mrac-arm-sim
     args: [--domain, "${domain}", --root, "${root}", --log-level, "${log_level}",
-           --robot, "${robot}", --rate, "${rate_hz}",
+           --robot, "${robot}", --rate, "${rate_hz}", "${lockstep_flag}",
            "${bus_log_flag}", "${arm_sim_bus_log}",
            --bus, "caneth:${can_port_sim}@127.0.0.1:${can_port_gw}"]
     cpu: [0]
