@@ -174,6 +174,12 @@
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos>
       </topic>
+      <!-- A short-lived writer must repair a late joiner's missed first exchange before it
+           leaves: with the default 3 s heartbeat a recorder that matched after the write got
+           the request only at a later periodic exchange, or never (MoveResult.*). -->
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
     </data_writer>
     <data_reader profile_name="request_reader">
       <qos>

@@ -23,6 +23,11 @@ constexpr auto kGatewayWait = std::chrono::milliseconds(1000);
 constexpr auto kLinger = std::chrono::milliseconds(300);
 constexpr auto kRecorderSettle = std::chrono::milliseconds(700);
 constexpr auto kLateRecorderWait = std::chrono::milliseconds(1500);
+/// mrac-record reads MotionRequest and SafetyCommand twice (services/recorder/recorder.cpp): a
+/// VOLATILE reader and a TRANSIENT_LOCAL one. Only the second gets a request written before it
+/// matched, so a request is recorded only once both matched: "a reader of mrac-record" let the
+/// VOLATILE one alone pass for both.
+constexpr std::size_t kRecorderReaders = 2;
 
 template <class T>
 Result<void> publish(dds::Participant& participant, const T& sample, std::chrono::milliseconds wait,
@@ -57,7 +62,8 @@ Result<void> publish(dds::Participant& participant, const T& sample, std::chrono
   // discovered yet is waited for after the write (below).
   bool recorder_reading = false;
   if (participant.watch_name("mrac-record").alive() > 0) {
-    recorder_reading = (*writer)->wait_for_reader_of("mrac-record", std::min(wait, kGatewayWait));
+    recorder_reading = (*writer)->wait_for_readers_of("mrac-record", kRecorderReaders,
+                                                      std::min(wait, kGatewayWait));
     if (!recorder_reading) {
       std::fprintf(stderr, "mrac-move: the running mrac-record does not subscribe to %s yet\n",
                    topic.c_str());
@@ -100,11 +106,24 @@ Result<void> publish(dds::Participant& participant, const T& sample, std::chrono
   // A recorder discovered only now (seen under load: about 1 in 25 requests) matches this
   // writer after the write and gets the request from its history, if the writer is still
   // there: wait for its reader and its acknowledgment, up to kLateRecorderWait.
-  if (!recorder_reading &&
-      (*writer)->wait_for_reader_of("mrac-record", std::min(wait, kLateRecorderWait)) &&
-      !(*writer)->wait_for_acknowledgments(wait)) {
-    std::fprintf(stderr, "mrac-move: the mrac-record that joined late did not acknowledge %s\n",
-                 topic.c_str());
+  // As before the write, the recorder's side of the match needs its time too: an
+  // acknowledgment wait right after a late match returned at once (in 28 us, measured: Fast DDS
+  // counted the reader that had just matched as acknowledged) and the process left before the
+  // recorder's reader had matched this writer: both requests MoveResult.* found unrecorded (in
+  // 4 runs, load ~10) had taken this path (planner's result 0.31 s after the stamp).
+  if (!recorder_reading) {
+    const bool matched = (*writer)->wait_for_readers_of("mrac-record", kRecorderReaders,
+                                                        std::min(wait, kLateRecorderWait));
+    if (matched) {
+      std::this_thread::sleep_for(kRecorderSettle);
+    }
+    if (matched && !(*writer)->wait_for_acknowledgments(wait)) {
+      std::fprintf(stderr, "mrac-move: the mrac-record that joined late did not acknowledge %s\n",
+                   topic.c_str());
+    } else if (!matched && (*writer)->has_reader_of("mrac-record")) {
+      std::fprintf(stderr, "mrac-move: only one of mrac-record's %s readers matched: the %s may "
+                   "not be recorded\n", topic.c_str(), topic.c_str());
+    }
   }
   // An acknowledged sample may still wait in a reader's history for its listener, and Fast DDS
   // drops the unread samples of a writer whose participant left: exiting at once lost
@@ -245,16 +264,19 @@ Result<MotionOutcome> send(dds::Participant& participant, const Request& request
     return fail("no MotionResult from mrac-planner on DDS domain " + domain + " within " +
                 std::to_string(wait.count()) + " ms (it acknowledged the request)");
   }
+  if (!final_result && !std::isfinite(accepted->duration_s)) {
+    return *accepted;  // runs until the next request: nothing more will come
+  }
+  // The acceptance is reported even when the end came with it: publish() may stay past a short
+  // motion (waiting for a late recorder), and "accepted" then went unreported (MoveResult.*).
+  if (accepted && on_accepted) {
+    const MotionOutcome now_accepted = *accepted;
+    lock.unlock();
+    on_accepted(now_accepted);
+    lock.lock();
+  }
   if (!final_result) {
     const MotionOutcome now_accepted = *accepted;
-    if (!std::isfinite(now_accepted.duration_s)) {
-      return now_accepted;  // runs until the next request: nothing more will come
-    }
-    lock.unlock();
-    if (on_accepted) {
-      on_accepted(now_accepted);
-    }
-    lock.lock();
     const auto motion = std::chrono::milliseconds(
         static_cast<std::int64_t>(std::ceil(std::max(0.0, now_accepted.duration_s) * 1000.0)));
     if (!changed.wait_for(lock, motion + wait, [&] { return final_result.has_value(); })) {

@@ -91,13 +91,26 @@ class Publisher {
     return poll_until([&] { return has_reader_of(participant_name); }, timeout);
   }
 
+  /// Set-up/CLI use: waits until `count` readers of the participant named `participant_name`
+  /// matched (a participant may read one topic with several readers of different QoS).
+  bool wait_for_readers_of(const std::string& participant_name, std::size_t count,
+                           std::chrono::milliseconds timeout) const {
+    return poll_until([&] { return readers_of(participant_name) >= count; }, timeout);
+  }
+
   /// Whether a reader of the participant named `participant_name` is matched now.
   bool has_reader_of(const std::string& participant_name) const {
+    return readers_of(participant_name) > 0;
+  }
+
+  /// How many readers of the participant named `participant_name` are matched now.
+  std::size_t readers_of(const std::string& participant_name) const {
     std::lock_guard lock(listener_.readers_mutex);
-    return std::any_of(listener_.reader_prefixes.begin(), listener_.reader_prefixes.end(),
-                       [&](const auto& prefix) {
-                         return participant_.participant_name(prefix) == participant_name;
-                       });
+    return static_cast<std::size_t>(
+        std::count_if(listener_.reader_prefixes.begin(), listener_.reader_prefixes.end(),
+                      [&](const auto& prefix) {
+                        return participant_.participant_name(prefix) == participant_name;
+                      }));
   }
 
   /// RELIABLE topics: waits until every matched reader acknowledged what was written.
