@@ -100,7 +100,8 @@ Result<void> ArmSimNode::configure() {
 
 bool ArmSimNode::master_lost() const noexcept {
   for (int k = 0; k < kDriveCount; ++k) {
-    if (monitoring_at_sync_[static_cast<std::size_t>(k)] && !core_->drive(k).heartbeat_monitoring()) {
+    if (monitoring_at_sync_[static_cast<std::size_t>(k)] &&
+        !core_->drive(k).heartbeat_monitoring()) {
       return true;
     }
   }
@@ -254,8 +255,9 @@ void ArmSimNode::free_run_if_due(std::int64_t now_ns) noexcept {
           "no SYNC for {} ms{}: free-running the physics in real time on the drives' "
           "outputs",
           (now_ns - last_sync_ns_) / 1'000'000,
-          config_.sync.lockstep ? (master_lost() ? " and the master is lost" : " (lock-step backstop)")
-                                : "");
+          config_.sync.lockstep
+              ? (master_lost() ? " and the master is lost" : " (lock-step backstop)")
+              : "");
     } else {
       spdlog::info("no SYNC yet: free-running the physics in real time");
     }

@@ -11,9 +11,9 @@
 
 #include "arm_sim_core.hpp"
 #include "count_bursts.hpp"
-#include "sync_timeout.hpp"
 #include "mrac/can/can_bus.hpp"
 #include "mrac/can/faulty_bus.hpp"
+#include "sync_timeout.hpp"
 
 namespace mrac::arm_sim {
 

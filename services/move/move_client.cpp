@@ -121,8 +121,10 @@ Result<void> publish(dds::Participant& participant, const T& sample, std::chrono
       std::fprintf(stderr, "mrac-move: the mrac-record that joined late did not acknowledge %s\n",
                    topic.c_str());
     } else if (!matched && (*writer)->has_reader_of("mrac-record")) {
-      std::fprintf(stderr, "mrac-move: only one of mrac-record's %s readers matched: the %s may "
-                   "not be recorded\n", topic.c_str(), topic.c_str());
+      std::fprintf(stderr,
+                   "mrac-move: only one of mrac-record's %s readers matched: the %s may "
+                   "not be recorded\n",
+                   topic.c_str(), topic.c_str());
     }
   }
   // An acknowledged sample may still wait in a reader's history for its listener, and Fast DDS

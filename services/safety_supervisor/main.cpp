@@ -77,8 +77,8 @@ mrac::service::Outcome run(mrac::service::Main& main) {
   const double chosen_silence_ms = silence_ms > 0 ? silence_ms : default_silence_ms;
   config.safety.silence_timeout_ns = static_cast<std::int64_t>(chosen_silence_ms * 1e6);
   config.safety.lockstep = lockstep;
-  config.safety.silence_cycles =
-      std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::lround(chosen_silence_ms * rate_hz / 1000.0)));
+  config.safety.silence_cycles = std::max<std::uint64_t>(
+      1, static_cast<std::uint64_t>(std::lround(chosen_silence_ms * rate_hz / 1000.0)));
   config.safety.lockstep_backstop_ns = static_cast<std::int64_t>(lockstep_backstop_s * 1e9);
   config.safety.saturation_timeout_ns = static_cast<std::int64_t>(saturation_s * 1e9);
   config.safety.stop_timeout_ns = static_cast<std::int64_t>(stop_timeout_s * 1e9);
@@ -95,9 +95,10 @@ mrac::service::Outcome run(mrac::service::Main& main) {
   }
   service::apply_and_log_rt_options(main.rt);
   if (lockstep) {
-    spdlog::info("supervising at {} Hz on domain {} (lock-step: silence after {} cycles, or {} s "
-                 "waited for)",
-                 rate_hz, main.common.domain_id, config.safety.silence_cycles, lockstep_backstop_s);
+    spdlog::info(
+        "supervising at {} Hz on domain {} (lock-step: silence after {} cycles, or {} s "
+        "waited for)",
+        rate_hz, main.common.domain_id, config.safety.silence_cycles, lockstep_backstop_s);
   } else {
     spdlog::info("supervising at {} Hz on domain {}", rate_hz, main.common.domain_id);
   }

@@ -121,8 +121,7 @@ void Supervisor::on_joint_state(const JointStateInput& in, std::int64_t now_ns) 
 }
 
 void Supervisor::on_setpoint(int joint_id, double position_rad, double velocity_rad_s,
-                             double acceleration_rad_s2, std::int64_t now_ns,
-                             std::uint64_t seq) {
+                             double acceleration_rad_s2, std::int64_t now_ns, std::uint64_t seq) {
   if (!valid_joint(joint_id)) {
     return;
   }

@@ -118,8 +118,8 @@ class Supervisor {
   bool gateway_reported_ = false;
   std::int64_t gateway_latched_since_ns_ = -1;
   std::int64_t reset_at_ns_ = -1;
-  std::uint64_t cycle_ = 0;            ///< lock-step: the highest JointState seq seen
-  std::int64_t last_state_ns_ = -1;    ///< lock-step: the newest JointState of any joint
+  std::uint64_t cycle_ = 0;          ///< lock-step: the highest JointState seq seen
+  std::int64_t last_state_ns_ = -1;  ///< lock-step: the newest JointState of any joint
 };
 
 }  // namespace mrac::safety
