@@ -244,3 +244,15 @@ joints:
       # rad/s above this level) the observer's bandwidth drops towards the floor.
       observer_backoff_limit_v: 0.05
       observer_min_bandwidth_rad_s: 10.0
+      observer_command_delay_s: 0.01   # one period, commissioning's 9.8 ms (docs/mrac_dr.md)
+      # Loop stiffness from the joint's measured ultimate gain (docs/mrac_dr.md, "The loop from
+      # the measured ultimate gain"): wn = min(sqrt(rho*Ku*K0), beta*2*pi/Tu), xi at least
+      # a0/(2*wn) (no positive velocity feedback), a projection box in fractions of Ku.
+      # mrac-experiment replaces the measurement with its own on the plant it runs.
+      loop_from_ultimate_gain:
+        gain_fraction: 0.5             # rho: |k1| <= 0.5 Ku
+        max_bandwidth_fraction: 0.8    # beta: wn <= 0.8 * 2*pi/Tu (binds: 48.3 rad/s)
+        max_gain_fraction: 0.5         # the adapted |k1| <= 0.5 Ku
+        velocity_gain_fraction: 0.05   # the adapted k2 within k2* +- 0.05 Ku Tu/(2 pi)
+        measured_ultimate_gain_v_per_deg: 0.2124   # MEASURED: mrac-zn-tune on arm4.yaml, 100 Hz
+        measured_ultimate_period_s: 0.104          # MEASURED: mrac-zn-tune on arm4.yaml, 100 Hz

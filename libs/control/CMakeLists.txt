@@ -10,6 +10,7 @@ mrac_add_library(control
     src/observer_backoff.cpp
     src/noise_dead_zone.cpp
     src/confidence_bounds.cpp
+    src/ultimate_gain_loop.cpp
     src/mrac_dr.cpp
     src/pid.cpp
     src/tde_ntsm.cpp

@@ -27,11 +27,10 @@
 #include "mrac/experiment/zn_tuning.hpp"
 #include "mrac/service/paths.hpp"
 #include "mrac/service/run_main.hpp"
-#include "adaptation_scenarios.hpp"
-#include "montecarlo.hpp"
 #include "mrac/sim/linearised_joint_model.hpp"
 #include "rms_table.hpp"
 #include "scenario.hpp"
+#include "ultimate_gain_handoff.hpp"
 
 namespace {
 
@@ -313,16 +312,24 @@ int run_experiment(const Options& options) {
                              .table2_deg = *paper_rms_deg(id, kSpeeds[0]),
                              .table3_deg = *paper_rms_deg(id, kSpeeds[1])});
   }
-  JointLawParams zn = *laws;
+  // The ultimate-gain experiment on this plant: pid_zn's gains, and the measurement of mrac_dr's
+  // loop from the ultimate gain where the control YAML turns it on.
+  bool wants_zn = false;
   for (const ExperimentLaw& law : *law_ids) {
-    if (law.name == kPidZn) {
-      auto tuned = zn_laws(*arm, *laws, *scenario, context);
-      if (!tuned) {
-        std::fprintf(stderr, "mrac-experiment: %s\n", tuned.error().message.c_str());
-        return service::kExitFailure;
-      }
-      zn = *tuned;
-      break;
+    wants_zn = wants_zn || law.name == kPidZn ||
+               (law.id == control::LawId::kMracDr && uses_ultimate_gain(*laws));
+  }
+  JointLawParams zn = *laws;
+  if (wants_zn) {
+    auto tuned = zn_laws(*arm, *laws, *scenario, context);
+    if (!tuned) {
+      std::fprintf(stderr, "mrac-experiment: %s\n", tuned.error().message.c_str());
+      return service::kExitFailure;
+    }
+    zn = *tuned;
+    if (uses_ultimate_gain(*laws)) {
+      in.laws = with_measured_ultimate_gain(in.laws, context.zn_ku_v_per_deg, context.zn_tu_s);
+      print_ultimate_gain_loops(stdout, in.laws);
     }
   }
   for (const ExperimentLaw& law : *law_ids) {

@@ -23,6 +23,7 @@
 #include "parallel.hpp"
 #include "random_arm.hpp"
 #include "scenario.hpp"
+#include "ultimate_gain_handoff.hpp"
 
 namespace mrac::experiment {
 namespace {
@@ -148,8 +149,6 @@ PlantResult run_plant(const MonteCarloInput& input, int index) {
     plant.true_gain[j] = truth[j].gain_deg_s2_per_v;
     plant.true_damping[j] = truth[j].damping_per_s;
   }
-  const JointLawParams model_laws = with_variant(nominal_laws(arm, input.laws, plant),
-                                                 kMracDrVariant);
   OscillationTest test;
   test.bisection_steps = 12;
   auto zn = zn_tuned_laws(arm, input.laws, test);
@@ -160,6 +159,12 @@ PlantResult run_plant(const MonteCarloInput& input, int index) {
   } else {
     plant.zn_error = zn.error().message;
   }
+  // mrac_dr's loop from the ultimate gain takes this arm's measurement; without one, it is off.
+  const JointLawParams measured_laws =
+      zn ? with_measured_ultimate_gain(input.laws, zn->ku_v_per_deg, zn->tu_s)
+         : without_ultimate_gain(input.laws);
+  const JointLawParams model_laws =
+      with_variant(nominal_laws(arm, measured_laws, plant), kMracDrVariant);
   if (input.diagnose) {
     ArmModels oracle{};
     for (std::size_t j = 0; j < kJointCount; ++j) {
@@ -169,7 +174,7 @@ PlantResult run_plant(const MonteCarloInput& input, int index) {
       m.gravity_stiffness_per_s2 = {truth[j].gravity_stiffness_per_s2, 0.0};
     }
     const JointLawParams oracle_laws =
-        with_variant(with_commissioned_nominal(input.laws, oracle), kMracDrVariant);
+        with_variant(with_commissioned_nominal(measured_laws, oracle), kMracDrVariant);
     const JointLawParams frozen_laws = with_variant(model_laws, AdaptationVariant::kFrozen);
     for (std::size_t s = 0; s < kSpeedCount; ++s) {
       plant.oracle_runs[s] = run_law(arm, oracle_laws, control::LawId::kMracDr, kSpeeds[s],

@@ -122,6 +122,48 @@ Result<control::GainBounds> read_projection(const ConfigNode& node) {
   return bounds;
 }
 
+// mrac_dr's loop from the joint's measured ultimate gain (docs/mrac_dr.md); the measurement is
+// both keys or neither (mrac-experiment fills it from its own ultimate-gain experiment).
+Result<control::UltimateGainLoopParams> read_loop_from_ultimate_gain(const ConfigNode& node) {
+  if (auto ok = node.allow_only({"gain_fraction", "max_bandwidth_fraction", "damping_ratio",
+                                 "max_gain_fraction", "velocity_gain_fraction",
+                                 "measured_ultimate_gain_v_per_deg", "measured_ultimate_period_s"});
+      !ok) {
+    return std::unexpected(ok.error());
+  }
+  control::UltimateGainLoopParams params;
+  if (auto ok = read_numbers(
+          node,
+          {{"gain_fraction", &params.gain_fraction, 0.0, 1.0},
+           {"max_bandwidth_fraction", &params.max_bandwidth_fraction, 0.01, 1.0,
+            params.max_bandwidth_fraction},
+           {"damping_ratio", &params.damping_ratio, 0.0, 10.0, params.damping_ratio},
+           {"max_gain_fraction", &params.max_gain_fraction, 0.0, 1.0, params.max_gain_fraction},
+           {"velocity_gain_fraction", &params.velocity_gain_fraction, 0.0, 10.0,
+            params.velocity_gain_fraction}});
+      !ok) {
+    return std::unexpected(ok.error());
+  }
+  const bool has_gain = node.has("measured_ultimate_gain_v_per_deg");
+  const bool has_period = node.has("measured_ultimate_period_s");
+  if (has_gain != has_period) {
+    return std::unexpected(
+        node.error_at(has_gain ? "measured_ultimate_period_s" : "measured_ultimate_gain_v_per_deg",
+                      "missing: the measurement is Ku and Tu together (mrac-zn-tune prints both)"));
+  }
+  if (has_gain) {
+    control::UltimateGainMeasurement measured;
+    if (auto ok = read_numbers(
+            node, {{"measured_ultimate_gain_v_per_deg", &measured.gain_v_per_deg, 1e-6, 1e3},
+                   {"measured_ultimate_period_s", &measured.period_s, 1e-4, 100.0}});
+        !ok) {
+      return std::unexpected(ok.error());
+    }
+    params.measured = measured;
+  }
+  return params;
+}
+
 // The keys that mrac and mrac_dr share; the nominal model and voltage limit come from outside.
 Result<control::MracParams> read_mrac_common(const ConfigNode& node,
                                              const control::MracParams& defaults) {
@@ -197,7 +239,8 @@ Result<control::MracDrParams> read_mrac_dr(const ConfigNode& node,
                                  "nominal_gain_stderr_deg_s2_per_v",
                                  "nominal_damping_stderr_per_s", "observer_backoff_limit_v",
                                  "observer_min_bandwidth_rad_s", "observer_command_delay_s",
-                                 "initial_gain_scale", "reference_model"});
+                                 "initial_gain_scale", "reference_model",
+                                 "loop_from_ultimate_gain"});
       !ok) {
     return std::unexpected(ok.error());
   }
@@ -241,6 +284,13 @@ Result<control::MracDrParams> read_mrac_dr(const ConfigNode& node,
     return std::unexpected(mrac.error());
   }
   params.mrac = *mrac;
+  if (node.has("loop_from_ultimate_gain")) {
+    auto loop = read_child(node, "loop_from_ultimate_gain", read_loop_from_ultimate_gain);
+    if (!loop) {
+      return std::unexpected(loop.error());
+    }
+    params.loop_from_ultimate_gain = *loop;
+  }
   if (auto ok = read_numbers(
           node, {{"disturbance_bandwidth_rad_s", &params.disturbance_bandwidth_rad_s, 0.1, 1e4},
                  {"disturbance_limit_v", &params.disturbance_limit_v, 0.0, 10.0},

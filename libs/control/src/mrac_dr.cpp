@@ -15,9 +15,10 @@ DisturbanceObserverParams observer_params(const MracDrParams& params) {
           .command_delay_s = params.observer_command_delay_s};
 }
 
+// The loop from the ultimate gain brings its own box.
 bool confidence_projection_on(const MracDrParams& params) noexcept {
-  return params.confidence_box.sigmas > 0.0 && params.confidence.gain_stderr_deg_s2_per_v &&
-         params.confidence.damping_stderr_per_s;
+  return !params.loop_from_ultimate_gain.on() && params.confidence_box.sigmas > 0.0 &&
+         params.confidence.gain_stderr_deg_s2_per_v && params.confidence.damping_stderr_per_s;
 }
 
 // With the back-off off, parameters that validate; it is then never stepped.
@@ -31,7 +32,21 @@ ObserverBackoffParams backoff_params(const MracDrParams& params) {
 
 }  // namespace
 
-MracParams adapted_model(const MracDrParams& params) noexcept {
+MracDrParams resolved(const MracDrParams& params) noexcept {
+  if (!params.loop_from_ultimate_gain.on()) {
+    return params;
+  }
+  MracDrParams out = params;
+  const ReferenceModelParams& configured = params.mrac.reference_model;
+  out.mrac.reference_model = reference_model_from_ultimate_gain(params.loop_from_ultimate_gain,
+                                                                params.mrac.nominal, configured);
+  out.mrac.adaptation.projection = ultimate_gain_box(params.loop_from_ultimate_gain,
+                                                     params.mrac.nominal, out.mrac.reference_model);
+  return out;
+}
+
+MracParams adapted_model(const MracDrParams& unresolved) noexcept {
+  const MracDrParams params = resolved(unresolved);
   MracParams mrac = params.mrac;
   if (params.disturbance_limit_v > 0.0) {
     mrac.nominal.gravity_stiffness_per_s2 = 0.0;
@@ -39,7 +54,11 @@ MracParams adapted_model(const MracDrParams& params) noexcept {
   return mrac;
 }
 
-Result<void> validate(const MracDrParams& params) {
+Result<void> validate(const MracDrParams& unresolved) {
+  if (auto ok = validate(unresolved.loop_from_ultimate_gain); !ok) {
+    return ok;
+  }
+  const MracDrParams params = resolved(unresolved);
   // A confidence box replaces the configured one, and the start is moved into it.
   MracParams mrac = adapted_model(params);
   if (confidence_projection_on(params)) {
@@ -70,7 +89,8 @@ Result<void> validate(const MracDrParams& params) {
   return {};
 }
 
-std::optional<GainBounds> effective_projection(const MracDrParams& params) noexcept {
+std::optional<GainBounds> effective_projection(const MracDrParams& unresolved) noexcept {
+  const MracDrParams params = resolved(unresolved);
   const NominalModelConfidence& confidence = params.confidence;
   if (confidence_projection_on(params)) {
     return confidence_bounds(adapted_model(params).nominal, *confidence.gain_stderr_deg_s2_per_v,
@@ -80,10 +100,11 @@ std::optional<GainBounds> effective_projection(const MracDrParams& params) noexc
   return params.mrac.adaptation.projection;
 }
 
-Result<MracDr> MracDr::create(const MracDrParams& params, double period_s) {
-  if (auto ok = validate(params); !ok) {
+Result<MracDr> MracDr::create(const MracDrParams& unresolved, double period_s) {
+  if (auto ok = validate(unresolved); !ok) {
     return std::unexpected(ok.error());
   }
+  const MracDrParams params = resolved(unresolved);
   auto reference = ReferenceModel::create(params.mrac.reference_model, period_s);
   if (!reference) {
     return std::unexpected(reference.error());

@@ -79,9 +79,11 @@ TEST(ControlConfig, MracDrMayHaveItsOwnReferenceModelAndObserverDelay) {
   EXPECT_DOUBLE_EQ(j2.mrac_dr.mrac.reference_model.natural_frequency_rad_s, 16.5);
   EXPECT_DOUBLE_EQ(j2.mrac_dr.mrac.reference_model.damping_ratio, 0.9103);
   EXPECT_DOUBLE_EQ(j2.mrac_dr.observer_command_delay_s, 0.0);
-  const control::LawParams& j4 = paper->joints[3];  // retune reverted: the shared model
+  // Joint 4's loop comes from its measured ultimate gain (below); the configured model is the
+  // shared one, and its observer pairs with the commands of one period earlier.
+  const control::LawParams& j4 = paper->joints[3];
   EXPECT_DOUBLE_EQ(j4.mrac_dr.mrac.reference_model.natural_frequency_rad_s, 16.5);
-  EXPECT_DOUBLE_EQ(j4.mrac_dr.observer_command_delay_s, 0.0);
+  EXPECT_DOUBLE_EQ(j4.mrac_dr.observer_command_delay_s, 0.01);
 
   auto bad_ratio = load_edited("        damping_ratio: 1.2\n", "        damping_ratio: 0.01\n");
   ASSERT_FALSE(bad_ratio.has_value());
@@ -152,6 +154,54 @@ TEST(ControlConfig, ObserverBackoffIsReadAndItsFloorChecked) {
   ASSERT_FALSE(high_floor.has_value());
   EXPECT_NE(high_floor.error().message.find("observer_min_bandwidth_rad_s"), std::string::npos)
       << high_floor.error().message;
+}
+
+// mrac_dr's loop from the measured ultimate gain (docs/mrac_dr.md): on for joint 4 in
+// paper.yaml with mrac-zn-tune's measurement, off (and without a measurement) elsewhere.
+TEST(ControlConfig, LoopFromUltimateGainIsReadWithItsMeasurement) {
+  auto paper = load_control_config_file(kPaperYaml);
+  ASSERT_TRUE(paper.has_value()) << paper.error().message;
+  const control::UltimateGainLoopParams& j4 = paper->joints[3].mrac_dr.loop_from_ultimate_gain;
+  EXPECT_TRUE(j4.on());
+  EXPECT_DOUBLE_EQ(j4.gain_fraction, 0.5);
+  EXPECT_DOUBLE_EQ(j4.max_bandwidth_fraction, 0.8);
+  EXPECT_DOUBLE_EQ(j4.max_gain_fraction, 0.5);
+  EXPECT_DOUBLE_EQ(j4.velocity_gain_fraction, 0.05);
+  EXPECT_DOUBLE_EQ(j4.damping_ratio, 0.0);  // the configured reference model's
+  ASSERT_TRUE(j4.measured.has_value());
+  EXPECT_DOUBLE_EQ(j4.measured->gain_v_per_deg, 0.2124);
+  EXPECT_DOUBLE_EQ(j4.measured->period_s, 0.104);
+  const control::UltimateGainLoopParams& j3 = paper->joints[2].mrac_dr.loop_from_ultimate_gain;
+  EXPECT_FALSE(j3.on());
+  EXPECT_FALSE(j3.measured.has_value());
+}
+
+TEST(ControlConfig, LoopFromUltimateGainNamesABadOrMissingMeasurement) {
+  auto half = load_edited("        measured_ultimate_period_s: 0.104", "");
+  ASSERT_FALSE(half.has_value());
+  EXPECT_NE(half.error().message.find("loop_from_ultimate_gain.measured_ultimate_period_s"),
+            std::string::npos)
+      << half.error().message;
+  auto neither = load_edited(
+      "        measured_ultimate_gain_v_per_deg: 0.2124   # MEASURED: mrac-zn-tune on arm4.yaml, "
+      "100 Hz\n        measured_ultimate_period_s: 0.104",
+      "");
+  ASSERT_FALSE(neither.has_value());
+  EXPECT_NE(neither.error().message.find("no measurement"), std::string::npos)
+      << neither.error().message;
+  auto negative = load_edited("measured_ultimate_gain_v_per_deg: 0.2124",
+                              "measured_ultimate_gain_v_per_deg: -0.2");
+  ASSERT_FALSE(negative.has_value());
+  EXPECT_NE(negative.error().message.find("measured_ultimate_gain_v_per_deg"), std::string::npos)
+      << negative.error().message;
+  auto fraction = load_edited("gain_fraction: 0.5", "gain_fraction: 2.0");
+  ASSERT_FALSE(fraction.has_value());
+  EXPECT_NE(fraction.error().message.find("loop_from_ultimate_gain.gain_fraction"),
+            std::string::npos)
+      << fraction.error().message;
+  auto unknown = load_edited("        gain_fraction: 0.5", "        gain_fraction: 0.5\n        ku: 1");
+  ASSERT_FALSE(unknown.has_value());
+  EXPECT_NE(unknown.error().message.find("ku"), std::string::npos) << unknown.error().message;
 }
 
 TEST(ControlConfig, EveryLawOfEveryJointCreatesAtBothRates) {

@@ -12,6 +12,7 @@
 #include "mrac/control/noise_dead_zone.hpp"
 #include "mrac/control/observer_backoff.hpp"
 #include "mrac/control/types.hpp"
+#include "mrac/control/ultimate_gain_loop.hpp"
 
 namespace mrac::control {
 
@@ -45,7 +46,16 @@ struct MracDrParams {
   /// The observer's command dead time [s] (DisturbanceObserverParams::command_delay_s), e.g.
   /// commissioning's dead time; 0 = a command acts from its own period on.
   double observer_command_delay_s = 0.0;
+  /// The reference model from the joint's measured ultimate gain (ultimate_gain_loop.hpp) in
+  /// place of `mrac.reference_model`; off by default.
+  UltimateGainLoopParams loop_from_ultimate_gain;
 };
+
+/// `params` with the loop from the ultimate gain applied when it is on: the reference model from
+/// the measurement and the nominal K0, a0, and the rule's projection box (ultimate_gain_box()) in
+/// place of the configured and the confidence box. Unchanged when off; applying it twice changes
+/// nothing. The other functions here and MracDr apply it themselves. Set-up code.
+MracDrParams resolved(const MracDrParams& params) noexcept;
 
 /// The model whose ideal gains mrac_dr starts from (×initial_gain_scale) and leaks towards:
 /// `mrac` itself, but without the gravity stiffness g_s while the observer is on, because the
