@@ -178,7 +178,7 @@ joints:
         k1_v_per_deg: [-0.0826, -0.00517]
         k2_v_s_per_deg: [-0.00311, 0.0132]
         phi_v_per_deg: [0.00464, 0.0742]
-      disturbance_bandwidth_rad_s: 150.0
+      disturbance_bandwidth_rad_s: 40.0   # with loop_from_ultimate_gain (below)
       disturbance_limit_v: 3.0
       adaptation_filter_time_constant_s: 0.02
       e_modification: 0.0
@@ -190,6 +190,17 @@ joints:
       # rad/s above this level) the observer's bandwidth drops towards the floor.
       observer_backoff_limit_v: 0.05
       observer_min_bandwidth_rad_s: 10.0
+      # Loop from the joint's measured ultimate gain (docs/mrac_dr.md, "The loop from the
+      # measured ultimate gain"): wn = 0.54*2*pi/Tu = 16.5 rad/s (the cap binds), xi raised to
+      # a0/(2*wn) = 3.2, so k2 = 0 (no positive velocity feedback); it needs the observer's
+      # bandwidth at 40 rad/s (at 150 the loop rings at 1/Tu). k2 does not adapt (box width 0).
+      loop_from_ultimate_gain:
+        gain_fraction: 0.5             # rho: |k1| <= 0.5 Ku
+        max_bandwidth_fraction: 0.54   # beta: wn <= 0.54 * 2*pi/Tu
+        max_gain_fraction: 0.5         # the adapted |k1| <= 0.5 Ku
+        velocity_gain_fraction: 0.0    # k2 stays at k2* = 0
+        measured_ultimate_gain_v_per_deg: 0.2463   # MEASURED: mrac-zn-tune on arm4.yaml, 100 Hz
+        measured_ultimate_period_s: 0.206          # MEASURED: mrac-zn-tune on arm4.yaml, 100 Hz
 
   # ---------------------------------------------------------------- joint 4 (pitch, RE 25)
   - nominal_gain_deg_s2_per_v: 31875.4

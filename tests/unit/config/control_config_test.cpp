@@ -156,8 +156,8 @@ TEST(ControlConfig, ObserverBackoffIsReadAndItsFloorChecked) {
       << high_floor.error().message;
 }
 
-// mrac_dr's loop from the measured ultimate gain (docs/mrac_dr.md): on for joint 4 in
-// paper.yaml with mrac-zn-tune's measurement, off (and without a measurement) elsewhere.
+// mrac_dr's loop from the measured ultimate gain (docs/mrac_dr.md): on for joints 3 and 4 in
+// paper.yaml with mrac-zn-tune's measurement, off (and without a measurement) on joints 1-2.
 TEST(ControlConfig, LoopFromUltimateGainIsReadWithItsMeasurement) {
   auto paper = load_control_config_file(kPaperYaml);
   ASSERT_TRUE(paper.has_value()) << paper.error().message;
@@ -172,24 +172,29 @@ TEST(ControlConfig, LoopFromUltimateGainIsReadWithItsMeasurement) {
   EXPECT_DOUBLE_EQ(j4.measured->gain_v_per_deg, 0.2124);
   EXPECT_DOUBLE_EQ(j4.measured->period_s, 0.104);
   const control::UltimateGainLoopParams& j3 = paper->joints[2].mrac_dr.loop_from_ultimate_gain;
-  EXPECT_FALSE(j3.on());
-  EXPECT_FALSE(j3.measured.has_value());
+  EXPECT_TRUE(j3.on());
+  EXPECT_DOUBLE_EQ(j3.velocity_gain_fraction, 0.0);
+  ASSERT_TRUE(j3.measured.has_value());
+  EXPECT_DOUBLE_EQ(j3.measured->period_s, 0.206);
+  const control::UltimateGainLoopParams& j2 = paper->joints[1].mrac_dr.loop_from_ultimate_gain;
+  EXPECT_FALSE(j2.on());
+  EXPECT_FALSE(j2.measured.has_value());
 }
 
 TEST(ControlConfig, LoopFromUltimateGainNamesABadOrMissingMeasurement) {
-  auto half = load_edited("        measured_ultimate_period_s: 0.104", "");
+  auto half = load_edited("        measured_ultimate_period_s: 0.206", "");
   ASSERT_FALSE(half.has_value());
   EXPECT_NE(half.error().message.find("loop_from_ultimate_gain.measured_ultimate_period_s"),
             std::string::npos)
       << half.error().message;
   auto neither = load_edited(
-      "        measured_ultimate_gain_v_per_deg: 0.2124   # MEASURED: mrac-zn-tune on arm4.yaml, "
-      "100 Hz\n        measured_ultimate_period_s: 0.104",
+      "        measured_ultimate_gain_v_per_deg: 0.2463   # MEASURED: mrac-zn-tune on arm4.yaml, "
+      "100 Hz\n        measured_ultimate_period_s: 0.206",
       "");
   ASSERT_FALSE(neither.has_value());
   EXPECT_NE(neither.error().message.find("no measurement"), std::string::npos)
       << neither.error().message;
-  auto negative = load_edited("measured_ultimate_gain_v_per_deg: 0.2124",
+  auto negative = load_edited("measured_ultimate_gain_v_per_deg: 0.2463",
                               "measured_ultimate_gain_v_per_deg: -0.2");
   ASSERT_FALSE(negative.has_value());
   EXPECT_NE(negative.error().message.find("measured_ultimate_gain_v_per_deg"), std::string::npos)
