@@ -27,6 +27,8 @@
 #include "mrac/experiment/zn_tuning.hpp"
 #include "mrac/service/paths.hpp"
 #include "mrac/service/run_main.hpp"
+#include "adaptation_scenarios.hpp"
+#include "montecarlo.hpp"
 #include "mrac/sim/linearised_joint_model.hpp"
 #include "rms_table.hpp"
 #include "scenario.hpp"
