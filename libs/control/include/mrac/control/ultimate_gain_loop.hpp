@@ -2,8 +2,8 @@
 /// mrac_dr's loop stiffness from a measurement of the arm (docs/mrac_dr.md, "The loop from the
 /// measured ultimate gain"). The joint's ultimate gain Ku [V/deg] and period Tu [s]
 /// (Ziegler-Nichols' closed-loop experiment, `mrac-zn-tune`) set the reference model:
-///   ωn = min(√(ρ·Ku·K0), β·2π/Tu),  ξ as configured (or the rule's own),
-/// so the ideal position gain is |k1| = ωn²/K0 ≤ ρ·Ku and the loop's bandwidth stays below the
+///   ωn = min(√(ρ·Ku·K0), β·2π/Tu),  ξ = max(ξ configured (or the rule's own), a0/(2ωn)),
+/// so k2 = (a0 − 2ξωn)/K0 ≤ 0 (no positive velocity feedback), the ideal position gain is |k1| = ωn²/K0 ≤ ρ·Ku and the loop's bandwidth stays below the
 /// frequency where the arm's phase reaches −180° by the margin β. A K0 off by ±30% moves ωn by at
 /// most ±14% and leaves |k1| ≤ ρ·Ku; the projection box (ultimate_gain_box()) bounds the adapted
 /// gains by the measurement too.
@@ -27,7 +27,7 @@ struct UltimateGainLoopParams {
   double gain_fraction = 0.0;
   /// β: ωn at most β·2π/Tu, below the frequency where the arm's phase reaches −180°.
   double max_bandwidth_fraction = 0.5;
-  /// ξ of the reference model; 0 = the configured reference model's.
+  /// ξ of the reference model, raised to a0/(2ωn) if below; 0 = the configured model's.
   double damping_ratio = 0.0;
   /// κ: the adapted |k1| at most κ·Ku (the projection box, ultimate_gain_box()).
   double max_gain_fraction = 0.5;
