@@ -2,6 +2,7 @@
 mrac_add_executable(mrac_experiment OUTPUT mrac-experiment
   SOURCES main.cpp scenario.cpp rms_table.cpp commission_step.cpp adaptation_variants.cpp
           adaptation_scenarios.cpp random_arm.cpp montecarlo.cpp montecarlo_report.cpp
+          montecarlo_feasibility.cpp montecarlo_onset.cpp
   DEPS mrac_experiment_core mrac_control mrac_sim mrac_config_control mrac_config_arm mrac_service
     Threads::Threads)
 

@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "adaptation_variants.hpp"
+#include "montecarlo_feasibility.hpp"
+#include "montecarlo_onset.hpp"
 #include "montecarlo_results.hpp"
 #include "mrac/common/text.hpp"
 #include "mrac/control/mrac_dr.hpp"
@@ -37,9 +39,9 @@ constexpr AdaptationVariant kMracDrVariant = AdaptationVariant::kConfigured;
 /// Confidence box width when the control YAML leaves it off: a commissioned model has one.
 constexpr double kDefaultConfidenceSigmas = 4.0;
 
-/// The nominal model mrac_dr and mrac start from: the arm commissioned in process (docs/experiment.md,
-/// item 1, branch ident), or the control YAML's datasheet estimate when commissioning fails.
-/// The seam where the model source is chosen.
+/// The nominal model mrac_dr and mrac start from: the arm commissioned in process
+/// (docs/experiment.md, item 1, branch ident), or the control YAML's datasheet estimate when
+/// commissioning fails. The seam where the model source is chosen.
 JointLawParams nominal_laws(const sim::ArmModel& arm, const JointLawParams& base,
                             PlantResult& plant) {
   CommissioningSpec spec;
@@ -94,38 +96,26 @@ LawRun run_law(const sim::ArmModel& arm, const JointLawParams& laws, control::La
       }
     }
   }
+  const double voltage_limit_v = arm.command_limit_v;
+  double first_s = INFINITY;
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    out.onset[j] = divergence_onset(result->cycles, j, kDivergedDeg, voltage_limit_v);
+    if (out.onset[j].diverged_at_s < first_s) {
+      first_s = out.onset[j].diverged_at_s;
+      out.first_joint = static_cast<int>(j);
+    }
+  }
   std::array<std::optional<control::GainBounds>, kJointCount> none{};
   const GainBoundCheck bounds = check_gain_bounds(
       result->cycles, id == control::LawId::kMracDr ? mrac_dr_bounds(laws) : none);
   for (std::size_t j = 0; j < kJointCount; ++j) {
-    const bool gains_ok = id == control::LawId::kPid || id == control::LawId::kTdeNtsm ||
-                          bounds.inside[j];
-    out.diverged_joint[j] = !(out.max_abs_error_deg[j] <= kDivergedDeg) || !gains_ok ||
-                            !std::isfinite(out.rms_deg[j]);
+    const bool gains_ok =
+        id == control::LawId::kPid || id == control::LawId::kTdeNtsm || bounds.inside[j];
+    out.diverged_joint[j] =
+        !(out.max_abs_error_deg[j] <= kDivergedDeg) || !gains_ok || !std::isfinite(out.rms_deg[j]);
     out.diverged = out.diverged || out.diverged_joint[j];
   }
   return out;
-}
-
-// The trajectory moves every joint in phase, q = x·[30°, 30°, 30°, 30°] with x in [−1, 1].
-JointValues gravity_load(const sim::ArmModel& arm, double payload_kg) {
-  const sim::ArmDynamics dynamics(arm, payload_kg);
-  JointValues worst{};
-  for (int k = -20; k <= 20; ++k) {
-    const sim::JointVector q =
-        sim::JointVector::Constant(k / 20.0 * 30.0 * std::numbers::pi / 180.0);
-    const sim::JointVector g = dynamics.gravity_torque(q);
-    for (std::size_t j = 0; j < kJointCount; ++j) {
-      worst[j] = std::max(worst[j], std::abs(g(static_cast<int>(j))));
-    }
-  }
-  for (std::size_t j = 0; j < kJointCount; ++j) {
-    const sim::JointParameters& joint = arm.joints[j];
-    const double current_a = std::min(
-        joint.current_limit_a, arm.driver_gain_v_per_v * arm.command_limit_v / joint.resistance_ohm);
-    worst[j] /= current_a * joint.torque_constant_nm_per_a * joint.gear_ratio * arm.gear_efficiency;
-  }
-  return worst;
 }
 
 PlantResult run_plant(const MonteCarloInput& input, int index) {
@@ -137,10 +127,16 @@ PlantResult run_plant(const MonteCarloInput& input, int index) {
   for (std::size_t j = 0; j < kJointCount; ++j) {
     q0(static_cast<int>(j)) = arm.joints[j].initial_position_deg * std::numbers::pi / 180.0;
   }
-  plant.gravity_load =
-      gravity_load(arm, arm.payload_kg + (plant.draw.payload_step ? 0.5 : 0.0));
-  for (double load : plant.gravity_load) {
-    plant.feasible = plant.feasible && load <= 1.0;
+  const double largest_payload_kg = arm.payload_kg + (plant.draw.payload_step ? 0.5 : 0.0);
+  plant.gravity_load = static_gravity_load(arm, largest_payload_kg, SineTrajectory{});
+  for (std::size_t s = 0; s < kSpeedCount; ++s) {
+    const SineTrajectory trajectory{.period_s = kSpeeds[s].trajectory_period_s};
+    const JointValues before = torque_load(arm, arm.payload_kg, trajectory);
+    const JointValues after = torque_load(arm, largest_payload_kg, trajectory);
+    for (std::size_t j = 0; j < kJointCount; ++j) {
+      plant.torque_load[s][j] = std::max(before[j], after[j]);
+      plant.feasible[s] = plant.feasible[s] && plant.torque_load[s][j] <= 1.0;
+    }
   }
   std::array<sim::LinearisedJointModel, kJointCount> truth{};
   for (std::size_t j = 0; j < kJointCount; ++j) {  // reported only; only --diagnose runs it
@@ -148,8 +144,8 @@ PlantResult run_plant(const MonteCarloInput& input, int index) {
     plant.true_gain[j] = truth[j].gain_deg_s2_per_v;
     plant.true_damping[j] = truth[j].damping_per_s;
   }
-  const JointLawParams model_laws = with_variant(nominal_laws(arm, input.laws, plant),
-                                                 kMracDrVariant);
+  const JointLawParams model_laws =
+      with_variant(nominal_laws(arm, input.laws, plant), kMracDrVariant);
   OscillationTest test;
   test.bisection_steps = 12;
   auto zn = zn_tuned_laws(arm, input.laws, test);
@@ -172,20 +168,22 @@ PlantResult run_plant(const MonteCarloInput& input, int index) {
         with_variant(with_commissioned_nominal(input.laws, oracle), kMracDrVariant);
     const JointLawParams frozen_laws = with_variant(model_laws, AdaptationVariant::kFrozen);
     for (std::size_t s = 0; s < kSpeedCount; ++s) {
-      plant.oracle_runs[s] = run_law(arm, oracle_laws, control::LawId::kMracDr, kSpeeds[s],
-                                     plant.draw.payload_step);
-      plant.frozen_runs[s] = run_law(arm, frozen_laws, control::LawId::kMracDr, kSpeeds[s],
-                                     plant.draw.payload_step);
+      plant.oracle_runs[s] =
+          run_law(arm, oracle_laws, control::LawId::kMracDr, kSpeeds[s], plant.draw.payload_step);
+      plant.frozen_runs[s] =
+          run_law(arm, frozen_laws, control::LawId::kMracDr, kSpeeds[s], plant.draw.payload_step);
     }
   }
   for (std::size_t l = 0; l < kLawCount; ++l) {
     for (std::size_t s = 0; s < kSpeedCount; ++s) {
-      const bool is_zn = std::string(kLaws[l].name) == "pid_zn";
+      const std::string name = kLaws[l].name;
+      const bool is_zn = name == "pid_zn";
       if (is_zn && !zn) {
         plant.runs[l][s].error = plant.zn_error;
         continue;
       }
-      const JointLawParams& laws = is_zn ? zn->laws : model_laws;
+      // pid: Table 1's gains as configured, the same on every arm.
+      const JointLawParams& laws = is_zn ? zn->laws : (name == "pid" ? input.laws : model_laws);
       plant.runs[l][s] = run_law(arm, laws, kLaws[l].id, kSpeeds[s], plant.draw.payload_step);
     }
   }
@@ -197,9 +195,8 @@ PlantResult run_plant(const MonteCarloInput& input, int index) {
 int run_montecarlo(const MonteCarloInput& input) {
   const auto started = std::chrono::steady_clock::now();
   std::vector<PlantResult> plants(static_cast<std::size_t>(input.plants));
-  parallel_for(plants.size(), input.threads, [&](std::size_t i) {
-    plants[i] = run_plant(input, static_cast<int>(i));
-  });
+  parallel_for(plants.size(), input.threads,
+               [&](std::size_t i) { plants[i] = run_plant(input, static_cast<int>(i)); });
   const double elapsed_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
 
@@ -220,22 +217,33 @@ int run_montecarlo(const MonteCarloInput& input) {
   }
   const std::string summary = summary_json(plants, false);
   print_report(plants, false);
-  int feasible = 0;
+  std::array<int, kSpeedCount> feasible{};
+  int static_ok = 0;
   for (const PlantResult& p : plants) {
-    feasible += p.feasible ? 1 : 0;
+    for (std::size_t s = 0; s < kSpeedCount; ++s) {
+      feasible[s] += p.feasible[s] ? 1 : 0;
+    }
+    bool holds = true;
+    for (double load : p.gravity_load) {
+      holds = holds && load <= 1.0;
+    }
+    static_ok += holds ? 1 : 0;
   }
   std::printf(
-      "\n%d of %d arms can hold their own gravity along the trajectory (gravity torque <= the "
-      "motor's largest torque on every joint); the same over those arms only:\n",
-      feasible, input.plants);
+      "\nFeasible arms: the motors give the torque the trajectory needs (rigid-body dynamics, "
+      "friction, back-EMF at 24 V, current limit, payload step included) on every joint: %d of "
+      "%d slow, %d of %d fast (the static gravity check alone passes %d); the same over the "
+      "feasible arms only:\n",
+      feasible[0], input.plants, feasible[1], input.plants, static_ok);
   for (const PlantResult& p : plants) {
-    if (!p.feasible) {
-      std::printf("  arm %d cannot: gravity load / motor torque %s\n", p.index,
-                  json_array(p.gravity_load, 6).c_str());
+    if (!p.feasible[0] || !p.feasible[1]) {
+      std::printf("  arm %d is not: torque needed / available slow %s, fast %s\n", p.index,
+                  json_array(p.torque_load[0], 3).c_str(), json_array(p.torque_load[1], 3).c_str());
     }
   }
   print_report(plants, true);
   print_by_payload(plants);
+  print_onsets(plants);
   if (input.diagnose) {
     print_diagnosis(plants);
   }
@@ -246,7 +254,8 @@ int run_montecarlo(const MonteCarloInput& input) {
                      ", \"mrac_dr_variant\": \"" + variant_name(kMracDrVariant) +
                      "\", \"commissioned_plants\": " + std::to_string(commissioned) +
                      ", \"wall_time_s\": " + std::to_string(elapsed_s) +
-                     ", \"feasible_plants\": " + std::to_string(feasible) +
+                     ", \"feasible_plants\": {\"slow\": " + std::to_string(feasible[0]) +
+                     ", \"fast\": " + std::to_string(feasible[1]) + "}" +
                      ", \"summary_feasible\": " + summary_feasible + ", \"plants_detail\": [";
   for (std::size_t i = 0; i < plants.size(); ++i) {
     json += (i > 0 ? ", " : "") + plant_json(plants[i]);

@@ -38,7 +38,7 @@ Stats stats(const std::vector<PlantResult>& plants, std::size_t law, std::size_t
     std::vector<double> rms;
     for (const PlantResult& p : plants) {
       const LawRun& r = p.runs[law][speed];
-      if (r.ran && (p.feasible || !feasible_only)) {
+      if (r.ran && (p.feasible[speed] || !feasible_only)) {
         // A diverged run's RMS may be huge or NaN; it enters as +inf so it sorts last.
         rms.push_back(std::isfinite(r.rms_deg[j]) ? r.rms_deg[j] : INFINITY);
       }
@@ -49,7 +49,7 @@ Stats stats(const std::vector<PlantResult>& plants, std::size_t law, std::size_t
   }
   for (const PlantResult& p : plants) {
     const LawRun& r = p.runs[law][speed];
-    const bool counted = r.ran && (p.feasible || !feasible_only);
+    const bool counted = r.ran && (p.feasible[speed] || !feasible_only);
     out.runs += counted ? 1 : 0;
     out.diverged += counted && r.diverged ? 1 : 0;
   }
@@ -77,6 +77,25 @@ std::string summary_json(const std::vector<PlantResult>& plants, bool feasible_o
   return json + "}";
 }
 
+namespace {
+
+// ", \"onset\": {...}" of the joint that diverged first, or "" when none did.
+std::string onset_json(const LawRun& r) {
+  if (r.first_joint < 0) {
+    return "";
+  }
+  const DivergenceOnset& o = r.onset[static_cast<std::size_t>(r.first_joint)];
+  return ", \"onset\": {\"joint\": " + std::to_string(r.first_joint + 1) +
+         ", \"cause\": " + json_string(onset_cause_name(o.cause)) +
+         ", \"diverged_at_s\": " + json_number(o.diverged_at_s, 4) +
+         ", \"saturated_at_s\": " + json_number(o.saturated_at_s, 4) +
+         ", \"saturated_s\": " + json_number(o.saturated_s, 4) +
+         ", \"oscillation_hz\": " + json_number(o.oscillation_hz, 4) +
+         ", \"oscillation_growth\": " + json_number(o.oscillation_growth, 4) + "}";
+}
+
+}  // namespace
+
 std::string plant_json(const PlantResult& p) {
   std::string json =
       "{\"index\": " + std::to_string(p.index) + ", \"draw\": " + draw_json(p.draw) +
@@ -93,7 +112,10 @@ std::string plant_json(const PlantResult& p) {
   json += ", \"true_linearised\": {\"gain_deg_s2_per_v\": " + json_array(p.true_gain, 6) +
           ", \"damping_per_s\": " + json_array(p.true_damping, 6) + "}";
   json += ", \"gravity_load\": " + json_array(p.gravity_load, 6) +
-          ", \"feasible\": " + (p.feasible ? "true" : "false");
+          ", \"torque_load\": {\"slow\": " + json_array(p.torque_load[0], 6) +
+          ", \"fast\": " + json_array(p.torque_load[1], 6) + "}" +
+          ", \"feasible\": {\"slow\": " + (p.feasible[0] ? "true" : "false") +
+          ", \"fast\": " + (p.feasible[1] ? "true" : "false") + "}";
   json += ", \"zn\": {\"ku_v_per_deg\": " + json_array(p.zn_ku, 6) +
           ", \"tu_s\": " + json_array(p.zn_tu, 6) + ", \"error\": " + json_string(p.zn_error) +
           "}, \"runs\": {";
@@ -105,7 +127,7 @@ std::string plant_json(const PlantResult& p) {
               "\": {\"ran\": " + (r.ran ? "true" : "false") +
               ", \"rms_deg\": " + json_array(r.rms_deg, 6) +
               ", \"max_abs_error_deg\": " + json_array(r.max_abs_error_deg, 6) +
-              ", \"diverged\": " + (r.diverged ? "true" : "false") +
+              ", \"diverged\": " + (r.diverged ? "true" : "false") + onset_json(r) +
               ", \"error\": " + json_string(r.error) + "}";
     }
     json += "}";
@@ -138,7 +160,7 @@ void print_breakers(const std::vector<PlantResult>& plants, std::size_t speed, s
   const std::size_t tde = law_index("tde_ntsm");
   for (const PlantResult& p : plants) {
     const LawRun& r = p.runs[dr][speed];
-    if (feasible_only && !p.feasible) {
+    if (feasible_only && !p.feasible[speed]) {
       continue;
     }
     double best = INFINITY;
@@ -153,8 +175,7 @@ void print_breakers(const std::vector<PlantResult>& plants, std::size_t speed, s
   }
   std::sort(breakers.begin(), breakers.end(),
             [](const Breaker& a, const Breaker& b) { return a.ratio > b.ratio; });
-  std::printf("      %zu arms have mrac_dr above min(pid_zn, tde_ntsm); worst:\n",
-              breakers.size());
+  std::printf("      %zu arms have mrac_dr above min(pid_zn, tde_ntsm); worst:\n", breakers.size());
   for (std::size_t k = 0; k < std::min<std::size_t>(breakers.size(), 4); ++k) {
     const PlantResult& p = *breakers[k].plant;
     std::array<char, 64> k_error{};
@@ -227,7 +248,7 @@ void print_report(const std::vector<PlantResult>& plants, bool feasible_only) {
   for (const PlantResult& p : plants) {
     for (std::size_t s = 0; s < kSpeedCount; ++s) {
       const LawRun& r = p.runs[dr][s];
-      if (r.ran && r.diverged && (p.feasible || !feasible_only)) {
+      if (r.ran && r.diverged && (p.feasible[s] || !feasible_only)) {
         std::printf("      arm %d %s: max |e| %s\n", p.index, kSpeeds[s].name,
                     json_array(r.max_abs_error_deg, 6).c_str());
       }
@@ -241,7 +262,6 @@ void print_report(const std::vector<PlantResult>& plants, bool feasible_only) {
                   met ? "met" : "MISSED");
     }
   }
-
 }
 
 /// Diverged arms (at either speed) per law, split by the arm's largest payload (start + step):
@@ -266,6 +286,61 @@ void print_by_payload(const std::vector<PlantResult>& plants) {
   }
 }
 
+void print_onsets(const std::vector<PlantResult>& plants) {
+  std::printf(
+      "\nDiverged runs by what happened first on the joint that diverged first (oscillation: "
+      "e grew at the frequency given before any saturation; saturation: |u| at the limit for "
+      ">= 0.1 s first; drift: neither):\n");
+  for (std::size_t l = 0; l < kLawCount; ++l) {
+    for (std::size_t s = 0; s < kSpeedCount; ++s) {
+      std::array<int, 4> count{};
+      std::vector<double> hz;
+      std::array<int, kJointCount> by_joint{};
+      for (const PlantResult& p : plants) {
+        const LawRun& r = p.runs[l][s];
+        if (!r.ran || r.first_joint < 0) {
+          continue;
+        }
+        const DivergenceOnset& o = r.onset[static_cast<std::size_t>(r.first_joint)];
+        ++count[static_cast<std::size_t>(o.cause)];
+        ++by_joint[static_cast<std::size_t>(r.first_joint)];
+        if (o.cause == OnsetCause::kOscillation) {
+          hz.push_back(o.oscillation_hz);
+        }
+      }
+      std::sort(hz.begin(), hz.end());
+      std::printf(
+          "  %-9s %s: oscillation %2d (%.1f-%.1f Hz, median %.1f), saturation %2d, drift %2d; "
+          "first joint 1-4: %d %d %d %d\n",
+          kLaws[l].name, kSpeeds[s].name, count[1], hz.empty() ? NAN : hz.front(),
+          hz.empty() ? NAN : hz.back(), hz.empty() ? NAN : hz[hz.size() / 2], count[2], count[3],
+          by_joint[0], by_joint[1], by_joint[2], by_joint[3]);
+    }
+  }
+  const std::size_t dr = law_index("mrac_dr");
+  const std::size_t pid = law_index("pid");
+  std::printf(
+      "  each diverged mrac_dr run (first joint: cause, |e| > 10 deg at t, time at the limit "
+      "before, e's frequency and growth before the first event; pid on the same arm):\n");
+  for (const PlantResult& p : plants) {
+    for (std::size_t s = 0; s < kSpeedCount; ++s) {
+      const LawRun& r = p.runs[dr][s];
+      if (!r.ran || r.first_joint < 0) {
+        continue;
+      }
+      const DivergenceOnset& o = r.onset[static_cast<std::size_t>(r.first_joint)];
+      const LawRun& other = p.runs[pid][s];
+      std::printf(
+          "    arm %2d %s payload %.2f%s kg%s: joint %d %-11s t %5.2f s, %4.2f s at limit, %4.1f "
+          "Hz x%.1f | pid %s\n",
+          p.index, kSpeeds[s].name, p.draw.payload_kg, p.draw.payload_step ? "+.5" : "   ",
+          p.feasible[s] ? "" : " (infeasible)", r.first_joint + 1, onset_cause_name(o.cause),
+          o.diverged_at_s, o.saturated_s, o.oscillation_hz, o.oscillation_growth,
+          other.diverged ? "diverged" : "held");
+    }
+  }
+}
+
 void print_diagnosis(const std::vector<PlantResult>& plants) {
   std::printf(
       "\ndiagnosis, slow: per arm the payload (+step), commissioned K / true K - 1 [%%], and "
@@ -283,8 +358,8 @@ void print_diagnosis(const std::vector<PlantResult>& plants) {
   };
   for (const PlantResult& p : plants) {
     std::array<char, 96> head{};
-    std::snprintf(head.data(), head.size(), "  arm %2d %.2f%s kg K err", p.index,
-                  p.draw.payload_kg, p.draw.payload_step ? "+.5" : "   ");
+    std::snprintf(head.data(), head.size(), "  arm %2d %.2f%s kg K err", p.index, p.draw.payload_kg,
+                  p.draw.payload_step ? "+.5" : "   ");
     std::string line = head.data();
     for (std::size_t j = 0; j < kJointCount; ++j) {
       std::array<char, 16> k{};
@@ -296,13 +371,14 @@ void print_diagnosis(const std::vector<PlantResult>& plants) {
                 row(p.runs[0][0]).c_str(), row(p.frozen_runs[0]).c_str(),
                 row(p.oracle_runs[0]).c_str(), row(p.runs[1][0]).c_str());
     std::printf("         gravity load %s\n", json_array(p.gravity_load, 6).c_str());
-    for (const auto& [name, r] : {std::pair{"model", &p.runs[0][0]}, {"true ", &p.oracle_runs[0]}}) {
+    for (const auto& [name, r] :
+         {std::pair{"model", &p.runs[0][0]}, {"true ", &p.oracle_runs[0]}}) {
       for (std::size_t j = 0; j < kJointCount; ++j) {
         if (r->ran && std::isfinite(r->diverged_at_s[j])) {
-          std::printf("         %s joint %zu: |e| > 10 deg at t = %.2f s, max |u| %.2f V, max |d| "
-                      "%.2f V before\n",
-                      name, j + 1, r->diverged_at_s[j], r->max_u_before_v[j],
-                      r->max_d_before_v[j]);
+          std::printf(
+              "         %s joint %zu: |e| > 10 deg at t = %.2f s, max |u| %.2f V, max |d| "
+              "%.2f V before\n",
+              name, j + 1, r->diverged_at_s[j], r->max_u_before_v[j], r->max_d_before_v[j]);
         }
       }
     }

@@ -11,7 +11,7 @@ import json
 import math
 import sys
 
-LAWS = ("mrac_dr", "pid_zn", "tde_ntsm", "mrac")
+LAWS = ("mrac_dr", "pid_zn", "pid", "tde_ntsm", "mrac")
 SPEEDS = ("slow", "fast")
 
 

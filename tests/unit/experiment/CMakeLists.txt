@@ -13,3 +13,13 @@ mrac_add_test(random_arm_test SOURCES random_arm_test.cpp
   DEPS mrac_experiment_core mrac_config_arm)
 target_include_directories(random_arm_test PRIVATE ${PROJECT_SOURCE_DIR}/services/experiment)
 target_compile_definitions(random_arm_test PRIVATE MRAC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The Monte-Carlo's feasibility check and divergence onsets (services/experiment/montecarlo_*).
+mrac_add_test(montecarlo_feasibility_test SOURCES montecarlo_feasibility_test.cpp
+  ${PROJECT_SOURCE_DIR}/services/experiment/montecarlo_feasibility.cpp
+  DEPS mrac_experiment_core mrac_config_arm)
+target_include_directories(montecarlo_feasibility_test PRIVATE
+  ${PROJECT_SOURCE_DIR}/services/experiment)
+mrac_add_test(montecarlo_onset_test SOURCES montecarlo_onset_test.cpp
+  ${PROJECT_SOURCE_DIR}/services/experiment/montecarlo_onset.cpp DEPS mrac_experiment_core)
+target_include_directories(montecarlo_onset_test PRIVATE ${PROJECT_SOURCE_DIR}/services/experiment)
