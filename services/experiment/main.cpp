@@ -53,6 +53,7 @@ struct Options {
   std::uint64_t seed = 1;   // montecarlo
   unsigned threads = 0;     // adaptation scenarios and montecarlo; 0 = every core
   bool diagnose = false;    // montecarlo
+  std::vector<int> arms;    // montecarlo: only these arms (empty: 0 .. plants - 1)
 };
 
 constexpr const char* kPidZn = "pid_zn";
@@ -252,6 +253,17 @@ int run_issue13_scenario(const Options& options) {
     return *code;
   }
   if (options.scenario == "montecarlo") {
+    std::vector<std::string> mc_laws;  // every law unless --laws says otherwise
+    if (options.laws != Options{}.laws) {
+      auto ids = parse_laws(options.laws);
+      if (!ids) {
+        std::fprintf(stderr, "mrac-experiment: %s\n", ids.error().message.c_str());
+        return service::kExitBadInput;
+      }
+      for (const ExperimentLaw& law : *ids) {
+        mc_laws.push_back(law.name);
+      }
+    }
     return run_montecarlo({.arm = in.arm,
                            .laws = in.laws,
                            .plants = options.plants,
@@ -261,7 +273,9 @@ int run_issue13_scenario(const Options& options) {
                            .json_path = options.json_path,
                            .figures = !options.no_figures,
                            .threads = options.threads,
-                           .diagnose = options.diagnose});
+                           .diagnose = options.diagnose,
+                           .arms = options.arms,
+                           .only_laws = mc_laws});
   }
   print_nominal_errors(in.arm, in.laws);
   return run_adaptation_scenario(options.scenario, {.arm = in.arm,
@@ -416,6 +430,12 @@ service::Outcome run(service::Main& main) {
   app.add_flag("--diagnose", options.diagnose,
                "montecarlo: per arm, mrac_dr also with gamma = 0 and from the simulator's "
                "linearised model (a diagnostic: no result row uses it)");
+  app.add_option("--arms", options.arms,
+                 "montecarlo: run only these arms of the seed's sequence (indices from 0), e.g. "
+                 "3,12,14, in place of 0 .. plants - 1")
+      ->delimiter(',')
+      ->check(CLI::NonNegativeNumber)
+      ->type_name("INDEX,...");
   app.add_option("--out", options.out_dir, "Folder for the CSV files and figures");
   app.add_option("--json", options.json_path,
                  "Write the RMS summary as JSON here (default: OUT/<scenario>_summary.json)");

@@ -146,9 +146,16 @@ PlantResult run_plant(const MonteCarloInput& input, int index) {
   }
   const JointLawParams model_laws =
       with_variant(nominal_laws(arm, input.laws, plant), kMracDrVariant);
+  const auto selected = [&](const std::string& name) {
+    return input.only_laws.empty() ||
+           std::find(input.only_laws.begin(), input.only_laws.end(), name) != input.only_laws.end();
+  };
   OscillationTest test;
   test.bisection_steps = 12;
-  auto zn = zn_tuned_laws(arm, input.laws, test);
+  Result<ZnTuning> zn = std::unexpected(Error{"not selected (--laws)"});
+  if (selected("pid_zn")) {
+    zn = zn_tuned_laws(arm, input.laws, test);
+  }
   plant.zn_ok = zn.has_value();
   if (zn) {
     plant.zn_ku = zn->ku_v_per_deg;
@@ -177,6 +184,10 @@ PlantResult run_plant(const MonteCarloInput& input, int index) {
   for (std::size_t l = 0; l < kLawCount; ++l) {
     for (std::size_t s = 0; s < kSpeedCount; ++s) {
       const std::string name = kLaws[l].name;
+      if (!selected(name)) {
+        plant.runs[l][s].error = "not selected (--laws)";
+        continue;
+      }
       const bool is_zn = name == "pid_zn";
       if (is_zn && !zn) {
         plant.runs[l][s].error = plant.zn_error;
@@ -194,9 +205,16 @@ PlantResult run_plant(const MonteCarloInput& input, int index) {
 
 int run_montecarlo(const MonteCarloInput& input) {
   const auto started = std::chrono::steady_clock::now();
-  std::vector<PlantResult> plants(static_cast<std::size_t>(input.plants));
+  std::vector<int> indices = input.arms;
+  if (indices.empty()) {
+    for (int i = 0; i < input.plants; ++i) {
+      indices.push_back(i);
+    }
+  }
+  const int count = static_cast<int>(indices.size());
+  std::vector<PlantResult> plants(indices.size());
   parallel_for(plants.size(), input.threads,
-               [&](std::size_t i) { plants[i] = run_plant(input, static_cast<int>(i)); });
+               [&](std::size_t i) { plants[i] = run_plant(input, indices[i]); });
   const double elapsed_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
 
@@ -208,8 +226,8 @@ int run_montecarlo(const MonteCarloInput& input) {
       "montecarlo: %d arms around the calibrated arm, seed %llu, %.1f s wall; mrac_dr (%s "
       "variant) and mrac from the commissioned model on %d arms, the datasheet estimate on %d "
       "(commissioning failed)\n",
-      input.plants, static_cast<unsigned long long>(input.seed), elapsed_s,
-      variant_name(kMracDrVariant), commissioned, input.plants - commissioned);
+      count, static_cast<unsigned long long>(input.seed), elapsed_s, variant_name(kMracDrVariant),
+      commissioned, count - commissioned);
   for (const PlantResult& p : plants) {
     if (!p.commissioned) {
       std::printf("  arm %d: commissioning failed: %s\n", p.index, p.commissioning_error.c_str());
@@ -234,7 +252,7 @@ int run_montecarlo(const MonteCarloInput& input) {
       "friction, back-EMF at 24 V, current limit, payload step included) on every joint: %d of "
       "%d slow, %d of %d fast (the static gravity check alone passes %d); the same over the "
       "feasible arms only:\n",
-      feasible[0], input.plants, feasible[1], input.plants, static_ok);
+      feasible[0], count, feasible[1], count, static_ok);
   for (const PlantResult& p : plants) {
     if (!p.feasible[0] || !p.feasible[1]) {
       std::printf("  arm %d is not: torque needed / available slow %s, fast %s\n", p.index,
@@ -249,7 +267,7 @@ int run_montecarlo(const MonteCarloInput& input) {
   }
   const std::string summary_feasible = summary_json(plants, true);
 
-  std::string json = "{\"scenario\": \"montecarlo\", \"plants\": " + std::to_string(input.plants) +
+  std::string json = "{\"scenario\": \"montecarlo\", \"plants\": " + std::to_string(count) +
                      ", \"seed\": " + std::to_string(input.seed) + ", \"summary\": " + summary +
                      ", \"mrac_dr_variant\": \"" + variant_name(kMracDrVariant) +
                      "\", \"commissioned_plants\": " + std::to_string(commissioned) +

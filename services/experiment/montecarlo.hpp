@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "mrac/experiment/run_loop.hpp"
 #include "mrac/sim/arm_model.hpp"
@@ -22,10 +23,15 @@ struct MonteCarloInput {
   std::filesystem::path root;  ///< for tools/plot_montecarlo.py
   std::string json_path;       ///< "" = OUT/montecarlo_summary.json
   bool figures = true;
-  unsigned threads = 0;        ///< 0 = every core
+  unsigned threads = 0;  ///< 0 = every core
   /// Per arm, mrac_dr also from the simulator's linearised model (a diagnostic only: it
   /// separates the commissioned model's error from the law's) and with γ = 0; printed per arm.
   bool diagnose = false;
+  /// Only these arms of the seed's sequence (indices from 0); empty: 0 .. plants − 1.
+  std::vector<int> arms;
+  /// Only these laws (names as in the report; a diagnostic: the targets need them all);
+  /// empty: every law.
+  std::vector<std::string> only_laws;
 };
 
 /// Returns the process exit code (0 also when a target is missed: that is a result).
