@@ -8,6 +8,7 @@ mrac_add_library(control
     src/mrac.cpp
     src/disturbance_observer.cpp
     src/observer_backoff.cpp
+    src/loop_guard.cpp
     src/noise_dead_zone.cpp
     src/confidence_bounds.cpp
     src/mrac_dr.cpp

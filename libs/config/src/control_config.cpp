@@ -197,7 +197,8 @@ Result<control::MracDrParams> read_mrac_dr(const ConfigNode& node,
                                  "nominal_gain_stderr_deg_s2_per_v",
                                  "nominal_damping_stderr_per_s", "observer_backoff_limit_v",
                                  "observer_min_bandwidth_rad_s", "observer_command_delay_s",
-                                 "initial_gain_scale", "reference_model"});
+                                 "initial_gain_scale", "reference_model", "loop_guard_error_deg",
+                                 "loop_guard_budget_deg_s", "loop_guard_blend_s"});
       !ok) {
     return std::unexpected(ok.error());
   }
@@ -253,7 +254,11 @@ Result<control::MracDrParams> read_mrac_dr(const ConfigNode& node,
                  {"observer_backoff_limit_v", &params.observer_backoff_limit_v, 0.0, 10.0, 0.0},
                  {"observer_min_bandwidth_rad_s", &params.observer_min_bandwidth_rad_s, 0.1, 1e4,
                   10.0},
-                 {"observer_command_delay_s", &params.observer_command_delay_s, 0.0, 0.5, 0.0}});
+                 {"observer_command_delay_s", &params.observer_command_delay_s, 0.0, 0.5, 0.0},
+                 {"loop_guard_error_deg", &params.loop_guard.trip_error_deg, 0.0, 90.0, 0.0},
+                 {"loop_guard_budget_deg_s", &params.loop_guard.trip_budget_deg_s, 0.0, 100.0,
+                  0.0},
+                 {"loop_guard_blend_s", &params.loop_guard.blend_s, 0.001, 10.0, 0.05}});
       !ok) {
     return std::unexpected(ok.error());
   }
@@ -304,6 +309,7 @@ Result<LawParams> read_joint(const ConfigNode& node, const ControlConfig& shared
     return std::unexpected(mrac_dr.error());
   }
   params.mrac_dr = *mrac_dr;
+  params.mrac_dr.loop_guard.fallback = params.pid;  // mrac_dr's loop guard falls back on it
 
   // Cross-field checks (odd exponents, projection holding the initial gains, ...).
   for (control::LawId id : {control::LawId::kPid, control::LawId::kTdeNtsm, control::LawId::kMrac,

@@ -56,6 +56,11 @@ Result<void> validate(const MracDrParams& params) {
       return ok;
     }
   }
+  if (params.loop_guard.trip_error_deg != 0.0) {
+    if (auto ok = validate(params.loop_guard); !ok) {
+      return ok;
+    }
+  }
   for (const auto& [name, value] :
        {std::pair{"disturbance_limit_v", params.disturbance_limit_v},
         {"adaptation_filter_time_constant_s", params.adaptation_filter_time_constant_s},
@@ -124,8 +129,12 @@ Result<MracDr> MracDr::create(const MracDrParams& params, double period_s) {
   if (!backoff) {
     return std::unexpected(backoff.error());
   }
+  auto guard = LoopGuard::create(params.loop_guard, period_s);
+  if (!guard) {
+    return std::unexpected(guard.error());
+  }
   return MracDr(params, Mrac::from_parts(params.mrac, *reference, *adaptation), *observer,
-                *dead_zone, *backoff, smoothing);
+                *dead_zone, *backoff, *guard, smoothing);
 }
 
 LawOutput MracDr::step(const MeasurementDeg& measurement, const SetpointDeg& setpoint,
@@ -147,14 +156,18 @@ LawOutput MracDr::step(const MeasurementDeg& measurement, const SetpointDeg& set
   if (params_.observer_backoff_limit_v > 0.0) {
     observer_.set_bandwidth(backoff_.update(rejection_v), dt_s);
   }
-  const LawOutput output = clamp_voltage(mrac_.command_v(tracking) + rejection_v,
-                                         params_.mrac.voltage_limit_v);  // eq. (9) + rejection
+  const double command_v =
+      guard_.step(measurement, setpoint, tracking.error(0), mrac_.command_v(tracking) + rejection_v,
+                  dt_s);  // eq. (9) + rejection
+  const LawOutput output = clamp_voltage(command_v, params_.mrac.voltage_limit_v);
   observer_.record_command(output.voltage_v);
 
   dead_zone_.observe(measurement.position_deg);
   const double sliding_error = dead_zone_.apply(
       mrac_.sliding_error(Eigen::Vector2d{tracking.error(0), filtered_velocity_error_deg_s_}));
-  if (params_.dead_zone_sigmas <= 0.0 || sliding_error != 0.0) {
+  // Frozen while the loop guard's fallback is applied: this law's command is not.
+  if ((params_.dead_zone_sigmas <= 0.0 || sliding_error != 0.0) &&
+      guard_.fallback_weight() == 0.0) {
     mrac_.adapt(sliding_error, Eigen::Vector3d{x(0), filtered_velocity_deg_s_, tracking.r}, dt_s,
                 output.saturated);  // eq. (12) on filtered velocities
   }
@@ -167,6 +180,7 @@ void MracDr::reset() noexcept {
   observer_.reset();
   dead_zone_.reset();
   backoff_.reset();
+  guard_.reset();
 }
 
 AdaptedState MracDr::adapted_state() const noexcept {

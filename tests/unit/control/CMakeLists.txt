@@ -3,6 +3,7 @@ mrac_add_test(reference_model_test SOURCES reference_model_test.cpp DEPS mrac_co
 mrac_add_test(mrac_test SOURCES mrac_test.cpp DEPS mrac_control)
 mrac_add_test(mrac_dr_test SOURCES mrac_dr_test.cpp DEPS mrac_control)
 mrac_add_test(observer_backoff_test SOURCES observer_backoff_test.cpp DEPS mrac_control)
+mrac_add_test(loop_guard_test SOURCES loop_guard_test.cpp DEPS mrac_control)
 mrac_add_test(robust_adaptation_test SOURCES robust_adaptation_test.cpp DEPS mrac_control)
 mrac_add_test(pid_test SOURCES pid_test.cpp DEPS mrac_control)
 mrac_add_test(tde_ntsm_test SOURCES tde_ntsm_test.cpp DEPS mrac_control)

@@ -8,6 +8,7 @@
 #include "mrac/control/adapted_state.hpp"
 #include "mrac/control/confidence_bounds.hpp"
 #include "mrac/control/disturbance_observer.hpp"
+#include "mrac/control/loop_guard.hpp"
 #include "mrac/control/mrac.hpp"
 #include "mrac/control/noise_dead_zone.hpp"
 #include "mrac/control/observer_backoff.hpp"
@@ -45,6 +46,10 @@ struct MracDrParams {
   /// The observer's command dead time [s] (DisturbanceObserverParams::command_delay_s), e.g.
   /// commissioning's dead time; 0 = a command acts from its own period on.
   double observer_command_delay_s = 0.0;
+  /// The supervisor that hands the joint to its fallback PID when |θm − θ| leaves the band
+  /// (LoopGuard); `loop_guard.trip_error_deg` = 0 = off. The adaptation freezes while the
+  /// fallback has any weight.
+  LoopGuardParams loop_guard;
 };
 
 /// The model whose ideal gains mrac_dr starts from (×initial_gain_scale) and leaks towards:
@@ -97,16 +102,21 @@ class MracDr {
   const std::optional<GainBounds>& projection() const noexcept { return mrac_.projection(); }
   /// The observer's bandwidth now (ωf unless the back-off lowered it) [rad/s].
   double observer_bandwidth_rad_s() const noexcept { return backoff_.bandwidth_rad_s(); }
+  /// The loop guard's state: its fallback's weight in the command (0: the adaptive law) and
+  /// whether it has tripped since the last reset().
+  const LoopGuard& loop_guard() const noexcept { return guard_; }
   const MracDrParams& params() const noexcept { return params_; }
 
  private:
   MracDr(const MracDrParams& params, const Mrac& mrac, const DisturbanceObserver& observer,
-         const NoiseDeadZone& dead_zone, const ObserverBackoff& backoff, double filter_smoothing)
+         const NoiseDeadZone& dead_zone, const ObserverBackoff& backoff, const LoopGuard& guard,
+         double filter_smoothing)
       : params_(params),
         mrac_(mrac),
         observer_(observer),
         dead_zone_(dead_zone),
         backoff_(backoff),
+        guard_(guard),
         filter_smoothing_(filter_smoothing) {}
 
   MracDrParams params_;
@@ -114,6 +124,7 @@ class MracDr {
   DisturbanceObserver observer_;
   NoiseDeadZone dead_zone_;
   ObserverBackoff backoff_;
+  LoopGuard guard_;
   double filter_smoothing_;  // 1 − exp(−T/τ), 1 when unfiltered
   double filtered_velocity_deg_s_ = 0.0;
   double filtered_velocity_error_deg_s_ = 0.0;
