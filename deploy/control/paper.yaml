@@ -82,6 +82,10 @@ joints:
       # Observer bandwidth back-off (docs/mrac_dr.md): off on joint 1, whose payload response
       # is stable and whose 0.01 deg noise alone would lower the observer's bandwidth.
       observer_backoff_limit_v: 0.0
+      # Loop guard (docs/mrac_dr.md): once the error against the reference model has exceeded
+      # 1 deg by this much (a CUSUM, deg*s), the joint goes to its pid: section above.
+      loop_guard_error_deg: 1.0
+      loop_guard_budget_deg_s: 0.05
 
   # ---------------------------------------------------------------- joint 2 (pitch, RE 35)
   - nominal_gain_deg_s2_per_v: 7791.6
@@ -136,6 +140,10 @@ joints:
       # rad/s above this level) the observer's bandwidth drops towards the floor.
       observer_backoff_limit_v: 0.05
       observer_min_bandwidth_rad_s: 10.0
+      # Loop guard (docs/mrac_dr.md): once the error against the reference model has exceeded
+      # 1 deg by this much (a CUSUM, deg*s), the joint goes to its pid: section above.
+      loop_guard_error_deg: 1.0
+      loop_guard_budget_deg_s: 0.05
 
   # ---------------------------------------------------------------- joint 3 (pitch, RE 30)
   - nominal_gain_deg_s2_per_v: 13694.0
@@ -190,6 +198,12 @@ joints:
       # rad/s above this level) the observer's bandwidth drops towards the floor.
       observer_backoff_limit_v: 0.05
       observer_min_bandwidth_rad_s: 10.0
+      # Loop guard (docs/mrac_dr.md): once the error against the reference model has exceeded
+      # 3 deg by this much (a CUSUM, deg*s), the joint goes to its pid: section above; wider
+      # than on the other joints: this joint's moderate errors on heavy arms are still better
+      # than its pid's.
+      loop_guard_error_deg: 3.0
+      loop_guard_budget_deg_s: 0.1
 
   # ---------------------------------------------------------------- joint 4 (pitch, RE 25)
   - nominal_gain_deg_s2_per_v: 31875.4
@@ -244,3 +258,7 @@ joints:
       # rad/s above this level) the observer's bandwidth drops towards the floor.
       observer_backoff_limit_v: 0.05
       observer_min_bandwidth_rad_s: 10.0
+      # Loop guard (docs/mrac_dr.md): once the error against the reference model has exceeded
+      # 1 deg by this much (a CUSUM, deg*s), the joint goes to its pid: section above.
+      loop_guard_error_deg: 1.0
+      loop_guard_budget_deg_s: 0.05
