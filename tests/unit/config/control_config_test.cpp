@@ -160,12 +160,12 @@ TEST(ControlConfig, LoopGuardIsReadWithTheJointsPidAsItsFallback) {
   const control::LoopGuardParams& guard = paper->joints[2].mrac_dr.loop_guard;
   EXPECT_DOUBLE_EQ(guard.trip_error_deg, 3.0);
   EXPECT_DOUBLE_EQ(guard.trip_budget_deg_s, 0.1);
-  EXPECT_DOUBLE_EQ(guard.blend_s, 0.05);  // the default
+  EXPECT_DOUBLE_EQ(guard.blend_s, 0.05);                      // the default
   EXPECT_DOUBLE_EQ(guard.fallback.gains.kp_v_per_deg, 0.15);  // joint 3's pid: (Table 1)
   EXPECT_DOUBLE_EQ(guard.fallback.gains.kd_v_s_per_deg, 0.0039);
   EXPECT_DOUBLE_EQ(guard.fallback.voltage_limit_v, 5.0);
-  auto negative = load_edited("      loop_guard_budget_deg_s: 0.1\n",
-                              "      loop_guard_budget_deg_s: -0.1\n");
+  auto negative =
+      load_edited("      loop_guard_budget_deg_s: 0.1\n", "      loop_guard_budget_deg_s: -0.1\n");
   ASSERT_FALSE(negative.has_value());
   EXPECT_NE(negative.error().message.find("joints[2].mrac_dr.loop_guard_budget_deg_s"),
             std::string::npos)
