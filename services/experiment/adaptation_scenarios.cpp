@@ -297,7 +297,13 @@ bool is_adaptation_scenario(const std::string& name) noexcept {
   return name == "adapt_start" || name == "adapt_noise" || name == "adapt_payload";
 }
 
-int run_adaptation_scenario(const std::string& name, const AdaptationScenarioInput& input) {
+int run_adaptation_scenario(const std::string& name, const AdaptationScenarioInput& given) {
+  // These scenarios measure the adaptation itself: mrac_dr's loop guard (docs/mrac_dr.md) would
+  // hand a joint to its PID and freeze the gains, so it is off here.
+  AdaptationScenarioInput input = given;
+  for (control::LawParams& joint : input.laws) {
+    joint.mrac_dr.loop_guard.trip_error_deg = 0.0;
+  }
   if (name == "adapt_start") {
     return adapt_start(input);
   }

@@ -27,6 +27,7 @@ struct AdaptationScenarioInput {
 bool is_adaptation_scenario(const std::string& name) noexcept;
 
 /// Runs, prints and writes the scenario's JSON; returns the process exit code.
+/// mrac_dr runs with its loop guard off: these scenarios measure the adaptation itself.
 int run_adaptation_scenario(const std::string& name, const AdaptationScenarioInput& input);
 
 }  // namespace mrac::experiment
