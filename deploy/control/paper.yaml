@@ -82,10 +82,6 @@ joints:
       # Observer bandwidth back-off (docs/mrac_dr.md): off on joint 1, whose payload response
       # is stable and whose 0.01 deg noise alone would lower the observer's bandwidth.
       observer_backoff_limit_v: 0.0
-      # Loop guard (docs/mrac_dr.md): once the error against the reference model has exceeded
-      # 1 deg by this much (a CUSUM, deg*s), the joint goes to its pid: section above.
-      loop_guard_error_deg: 1.0
-      loop_guard_budget_deg_s: 0.05
 
   # ---------------------------------------------------------------- joint 2 (pitch, RE 35)
   - nominal_gain_deg_s2_per_v: 7791.6
@@ -140,10 +136,6 @@ joints:
       # rad/s above this level) the observer's bandwidth drops towards the floor.
       observer_backoff_limit_v: 0.05
       observer_min_bandwidth_rad_s: 10.0
-      # Loop guard (docs/mrac_dr.md): once the error against the reference model has exceeded
-      # 1 deg by this much (a CUSUM, deg*s), the joint goes to its pid: section above.
-      loop_guard_error_deg: 1.0
-      loop_guard_budget_deg_s: 0.05
 
   # ---------------------------------------------------------------- joint 3 (pitch, RE 30)
   - nominal_gain_deg_s2_per_v: 13694.0
@@ -209,12 +201,13 @@ joints:
         velocity_gain_fraction: 0.0    # k2 stays at k2* = 0
         measured_ultimate_gain_v_per_deg: 0.2463   # MEASURED: mrac-zn-tune on arm4.yaml, 100 Hz
         measured_ultimate_period_s: 0.206          # MEASURED: mrac-zn-tune on arm4.yaml, 100 Hz
-      # Loop guard (docs/mrac_dr.md): once the error against the reference model has exceeded
-      # 3 deg by this much (a CUSUM, deg*s), the joint goes to its pid: section above; wider
-      # than on the other joints: this joint's moderate errors on heavy arms are still better
-      # than its pid's.
-      loop_guard_error_deg: 3.0
-      loop_guard_budget_deg_s: 0.1
+      # Loop guard (docs/mrac_dr.md, "The loop guard"): OFF in this file. It hands a joint to its
+      # pid: section once the error against the reference model has exceeded a band by a CUSUM
+      # budget; it also trips on a poor start (initial gains x0.3) and on the +0.5 kg payload
+      # step, where mrac_dr itself holds. The Monte-Carlo measured it with 3 deg / 0.1 deg*s on
+      # this joint and 1 deg / 0.05 deg*s on the others:
+      # loop_guard_error_deg: 3.0
+      # loop_guard_budget_deg_s: 0.1
 
   # ---------------------------------------------------------------- joint 4 (pitch, RE 25)
   - nominal_gain_deg_s2_per_v: 31875.4
@@ -281,7 +274,3 @@ joints:
         velocity_gain_fraction: 0.05   # the adapted k2 within k2* +- 0.05 Ku Tu/(2 pi)
         measured_ultimate_gain_v_per_deg: 0.2124   # MEASURED: mrac-zn-tune on arm4.yaml, 100 Hz
         measured_ultimate_period_s: 0.104          # MEASURED: mrac-zn-tune on arm4.yaml, 100 Hz
-      # Loop guard (docs/mrac_dr.md): once the error against the reference model has exceeded
-      # 1 deg by this much (a CUSUM, deg*s), the joint goes to its pid: section above.
-      loop_guard_error_deg: 1.0
-      loop_guard_budget_deg_s: 0.05

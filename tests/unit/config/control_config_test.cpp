@@ -210,7 +210,15 @@ TEST(ControlConfig, LoopFromUltimateGainNamesABadOrMissingMeasurement) {
 }
 
 TEST(ControlConfig, LoopGuardIsReadWithTheJointsPidAsItsFallback) {
-  auto paper = load_control_config_file(kPaperYaml);
+  // Off in paper.yaml; joint 3 carries the Monte-Carlo's keys commented out.
+  auto plain = load_control_config_file(kPaperYaml);
+  ASSERT_TRUE(plain.has_value()) << plain.error().message;
+  for (const auto& joint : plain->joints) {
+    EXPECT_DOUBLE_EQ(joint.mrac_dr.loop_guard.trip_error_deg, 0.0);
+  }
+  auto paper = load_edited(
+      "      # loop_guard_error_deg: 3.0\n      # loop_guard_budget_deg_s: 0.1\n",
+      "      loop_guard_error_deg: 3.0\n      loop_guard_budget_deg_s: 0.1\n");
   ASSERT_TRUE(paper.has_value()) << paper.error().message;
   const control::LoopGuardParams& guard = paper->joints[2].mrac_dr.loop_guard;
   EXPECT_DOUBLE_EQ(guard.trip_error_deg, 3.0);
@@ -220,7 +228,8 @@ TEST(ControlConfig, LoopGuardIsReadWithTheJointsPidAsItsFallback) {
   EXPECT_DOUBLE_EQ(guard.fallback.gains.kd_v_s_per_deg, 0.0039);
   EXPECT_DOUBLE_EQ(guard.fallback.voltage_limit_v, 5.0);
   auto negative =
-      load_edited("      loop_guard_budget_deg_s: 0.1\n", "      loop_guard_budget_deg_s: -0.1\n");
+      load_edited("      # loop_guard_error_deg: 3.0\n      # loop_guard_budget_deg_s: 0.1\n",
+                  "      loop_guard_error_deg: 3.0\n      loop_guard_budget_deg_s: -0.1\n");
   ASSERT_FALSE(negative.has_value());
   EXPECT_NE(negative.error().message.find("joints[2].mrac_dr.loop_guard_budget_deg_s"),
             std::string::npos)
