@@ -53,9 +53,15 @@ CommandVerdict CommandInbox::offer(std::uint32_t joint_id, std::uint64_t seq, do
     return reject(CommandVerdict::kFutureCycle);
   }
   const auto mv = static_cast<std::int16_t>(std::lround(voltage_v * 1000.0));
-  slot.packed.store((seq << 16) | static_cast<std::uint16_t>(mv), std::memory_order_release);
+  // seq_cst with complete()'s loads: of two listeners storing the last two commands at once,
+  // at least one sees both, so the cycle's completion is never missed.
+  slot.packed.store((seq << 16) | static_cast<std::uint16_t>(mv), std::memory_order_seq_cst);
   count(slot, CommandVerdict::kAccepted);
-  signal_.notify();
+  // The cycle thread waits for all of the cycle's commands: one wake-up when the last one is
+  // in, not one per command (docs/performance.md).
+  if (complete(seq)) {
+    signal_.notify();
+  }
   return CommandVerdict::kAccepted;
 }
 
@@ -72,7 +78,7 @@ bool CommandInbox::take(int joint_index, std::uint64_t seq,
 
 bool CommandInbox::complete(std::uint64_t seq) const noexcept {
   for (const auto& slot : slots_) {
-    if ((slot.packed.load(std::memory_order_acquire) >> 16) != seq) {
+    if ((slot.packed.load(std::memory_order_seq_cst) >> 16) != seq) {
       return false;
     }
   }

@@ -76,6 +76,7 @@ class CommandInbox {
   /// True when every joint's command for `seq` arrived.
   bool complete(std::uint64_t seq) const noexcept;
 
+  /// Notified once per cycle, by the offer() that completes it (not once per command).
   rt::WakeSignal& signal() noexcept { return signal_; }
   InboxCounters counters(int joint_index) const noexcept;
   /// True when a second controller writer commanded `joint_index` while its owner was alive

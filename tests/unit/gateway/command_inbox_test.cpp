@@ -84,5 +84,29 @@ TEST(CommandInbox, AStrangerNeitherCommandsNorSwitches) {
   EXPECT_EQ(inbox.counters(1).foreign, 1U);
 }
 
+
+// The cycle thread sleeps until the cycle's commands are all in: one wake-up per cycle, not
+// one per joint (docs/performance.md). A rejected or past command wakes nobody.
+TEST(CommandInbox, OnlyTheCommandThatCompletesTheCycleWakesTheCycleThread) {
+  CommandInbox inbox;
+  inbox.open_cycle(7);
+  const std::uint32_t before = inbox.signal().count();
+
+  for (std::uint32_t joint = 1; joint < CommandInbox::kJoints; ++joint) {
+    ASSERT_EQ(inbox.offer(joint, 7, 0.1, 100 + joint, CommandSource::kPrimary, kMs),
+              CommandVerdict::kAccepted);
+  }
+  inbox.offer(4, 6, 0.1, 104, CommandSource::kPrimary, kMs);  // past cycle
+  inbox.offer(4, 7, 9.0, 104, CommandSource::kPrimary, kMs);  // out of range
+  EXPECT_EQ(inbox.signal().count(), before);
+  EXPECT_FALSE(inbox.complete(7));
+
+  ASSERT_EQ(inbox.offer(4, 7, 0.1, 104, CommandSource::kPrimary, kMs), CommandVerdict::kAccepted);
+
+  EXPECT_TRUE(inbox.complete(7));
+  EXPECT_EQ(inbox.signal().count(), before + 1);
+  EXPECT_TRUE(inbox.signal().wait_for(before, 0));
+}
+
 }  // namespace
 }  // namespace mrac::gateway
