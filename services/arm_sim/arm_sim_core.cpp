@@ -1,5 +1,6 @@
 #include "arm_sim_core.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -129,6 +130,14 @@ void ArmSimCore::tick(std::int64_t now_ns) noexcept {
   for (auto& d : drives_) {
     d.tick(now_ns);
   }
+}
+
+std::int64_t ArmSimCore::next_timer_ns(std::int64_t now_ns) const noexcept {
+  std::int64_t next = std::numeric_limits<std::int64_t>::max();
+  for (const auto& d : drives_) {
+    next = std::min(next, d.next_timer_ns(now_ns));
+  }
+  return next;
 }
 
 std::array<drive::MotorSample, kDriveCount> ArmSimCore::step_physics() noexcept {

@@ -69,6 +69,9 @@ class ArmSimCore {
   /// often on the wall clock (every few milliseconds), SYNC or not.
   /// Real-time: no allocation, locks or I/O.
   void tick(std::int64_t now_ns) noexcept;
+  /// The earliest SimulatedDrive::next_timer_ns() of the drives: tick() has nothing to do
+  /// before then. Real-time: no allocation, locks or I/O.
+  std::int64_t next_timer_ns(std::int64_t now_ns) const noexcept;
 
   /// One control period on SYNC: integrates the period just ended with the voltage each drive
   /// applies and its brake, samples the encoders, and queues TPDO1/TPDO2 of every drive.

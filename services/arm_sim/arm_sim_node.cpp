@@ -18,10 +18,13 @@ namespace mrac::arm_sim {
 namespace {
 
 constexpr std::int64_t kNsPerS = 1'000'000'000;
-/// The drives' timers run at least this often (heartbeats, consumer timeout); they also run
-/// on every frame and before every SYNC, and the quick-stop ramp is computed from the elapsed
-/// time, so 5 ms only bounds the heartbeat jitter (5 % of 100 ms). A 1 ms tick cost more CPU
-/// than the physics at 100 Hz (docs/performance.md).
+/// The drives' timers (heartbeats, consumer timeout) run at most this late: on the first frame
+/// after they are due (they run on every frame and before every SYNC), else on a wake-up this
+/// long after. While SYNC runs the frames carry them and the simulator wakes only for frames;
+/// a quick-stop ramp or a fault reaction is ticked at least this often. The ramp is computed
+/// from the elapsed time, so 5 ms only bounds the heartbeat jitter (5 % of 100 ms). A 1 ms tick
+/// cost more CPU than the physics at 100 Hz, and one every 5 ms a wake-up per 100 Hz cycle
+/// (docs/performance.md).
 constexpr std::int64_t kTickInterval_ns = 5'000'000;
 /// At most this many frames are taken off the bus before the timers run again.
 constexpr int kMaxFramesPerBurst = 64;
@@ -99,13 +102,31 @@ Result<void> ArmSimNode::configure() {
 }
 
 std::int64_t ArmSimNode::wait_budget_ns(std::int64_t now_ns) const noexcept {
-  std::int64_t budget = kTickInterval_ns;
+  const std::int64_t timer_ns = core_->next_timer_ns(now_ns);
+  std::int64_t wake_ns = timer_ns > INT64_MAX - kTickInterval_ns ? INT64_MAX
+                                                                 : timer_ns + kTickInterval_ns;
+  wake_ns = std::min(wake_ns, next_injection_ns());
   if (free_running_) {
-    budget = std::min(budget, physics_ns_ + period_ns_ - now_ns);
+    wake_ns = std::min(wake_ns, physics_ns_ + period_ns_);
   } else {
-    budget = std::min(budget, last_sync_ns_ + config_.sync_timeout_ns - now_ns);
+    wake_ns = std::min(wake_ns, last_sync_ns_ + config_.sync_timeout_ns);
   }
-  return std::max<std::int64_t>(budget, 0);
+  return std::max<std::int64_t>(wake_ns - now_ns, 0);
+}
+
+std::int64_t ArmSimNode::next_injection_ns() const noexcept {
+  const FaultInjection& f = config_.faults;
+  std::int64_t next = INT64_MAX;
+  const auto pending = [&](const std::optional<double>& at_s, bool done) {
+    if (at_s && !done) {
+      next = std::min(next, start_ns_ + ns_from_s(*at_s));
+    }
+  };
+  pending(f.emcy_at_s, emcy_injected_);
+  pending(f.tamper_at_s, tampered_);
+  pending(f.other_master_at_s, other_master_sent_);
+  pending(f.stop_after_s, muted_);
+  return next;
 }
 
 int ArmSimNode::run() {
@@ -136,7 +157,8 @@ int ArmSimNode::run() {
       break;
     }
     can::ReceivedFrame received;
-    if (bus_->receive(received, std::chrono::nanoseconds(wait_budget_ns(now))) ==
+    const std::int64_t budget_ns = std::min(wait_budget_ns(now), deadline_ns - now);
+    if (bus_->receive(received, std::chrono::nanoseconds(budget_ns)) ==
         can::BusStatus::kOk) {
       process(received);
       for (int i = 1; i < kMaxFramesPerBurst && !max_cycles_reached(); ++i) {
@@ -213,10 +235,10 @@ void ArmSimNode::run_sync_cycle(std::int64_t now_ns) noexcept {
   }
   seen_sync_ = true;
   last_sync_ns_ = now_ns;
-  // The frames the timers and the received frames queued go first, so that the TPDOs of all
-  // four drives (and any EMCY the samples raise) fit one datagram.
+  // One datagram: what the timers and the frames before SYNC queued (a heartbeat, an SDO
+  // answer), then the TPDOs of all four drives and any EMCY the samples raise (at most 16
+  // frames). Only TPDOs are dropped by --drop-tpdo-percent.
   core_->tick(now_ns);
-  flush(false);
   core_->sync(now_ns);
   flush(true);
 }

@@ -78,8 +78,10 @@ class ArmSimNode {
   bool max_cycles_reached() const noexcept {
     return config_.max_cycles != 0 && core_->sync_periods() >= config_.max_cycles;
   }
-  /// Time the loop may wait for a frame before it must tick or free-run.
+  /// Time the loop may wait for a frame before it must tick, free-run or inject a fault.
   std::int64_t wait_budget_ns(std::int64_t now_ns) const noexcept;
+  /// When the next fault injection is due (monotonic ns), INT64_MAX when none is pending.
+  std::int64_t next_injection_ns() const noexcept;
 
   NodeConfig config_;
   std::optional<ArmSimCore> core_;

@@ -1,5 +1,6 @@
 #include "mrac/drive_sim/simulated_drive.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -358,6 +359,22 @@ void SimulatedDrive::tick(std::int64_t now_ns) noexcept {
   if (state_ == DriveState::kQuickStopActive) {
     run_quick_stop_ramp(now_ns);
   }
+}
+
+std::int64_t SimulatedDrive::next_timer_ns(std::int64_t now_ns) const noexcept {
+  if (nmt_state_ == NmtState::kBootUp || state_ == DriveState::kFaultReactionActive ||
+      state_ == DriveState::kQuickStopActive) {
+    return now_ns;
+  }
+  std::int64_t next = std::numeric_limits<std::int64_t>::max();
+  if (heartbeat_producer_ms_ != 0) {
+    next = std::min(next, next_heartbeat_ns_);
+  }
+  if (monitoring_) {
+    next = std::min(next, last_consumed_heartbeat_ns_ +
+                              static_cast<std::int64_t>(consumer_heartbeat_ & 0xFFFFU) * kNsPerMs);
+  }
+  return next;
 }
 
 void SimulatedDrive::measure(const MotorSample& measurement, std::int64_t now_ns) noexcept {

@@ -234,6 +234,20 @@ TEST(ArmSimCore, ResolutionThatIsNotWholeMicroDegreesIsRejectedWithTheJointNamed
   EXPECT_NE(config.error().message.find("encoder_resolution_deg"), std::string::npos);
 }
 
+// The simulator sleeps until the earliest drive timer (mrac-arm-sim's wait budget): after the
+// boot at 0 ms that is every drive's first heartbeat, one producer period later.
+TEST(ArmSimCore, NextTimerIsTheEarliestDriveHeartbeat) {
+  CoreHarness h(arm_model());
+  const std::int64_t producer_ns = std::int64_t{drive_params().heartbeat_producer_ms} * kMs;
+
+  EXPECT_EQ(h.core().next_timer_ns(h.now()), h.now() + producer_ns);
+  h.core().tick(h.now() + producer_ns - 1);
+  EXPECT_EQ(h.take(), 0u);
+  h.core().tick(h.now() + producer_ns);
+  EXPECT_EQ(h.take(), static_cast<std::size_t>(kDriveCount));  // one heartbeat per drive
+  EXPECT_EQ(h.core().next_timer_ns(h.now() + producer_ns), h.now() + 2 * producer_ns);
+}
+
 TEST(ArmSimCore, SteadyStateCycleAllocatesNothing) {
   CoreHarness h(arm_model());
   ASSERT_TRUE(h.enable());

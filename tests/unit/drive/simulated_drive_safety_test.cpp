@@ -1,6 +1,8 @@
 // SimulatedDrive: heartbeat consumer and its 0x6007 reaction, quick stop, brake and faults.
 #include <gtest/gtest.h>
 
+#include <cstdint>
+
 #include "drive_fixture.hpp"
 #include "frame_helpers.hpp"
 #include "mrac/drive_sim/simulated_drive.hpp"
@@ -79,6 +81,31 @@ TEST_F(HeartbeatConsumerTest, TripsAtConsumerTimeWithQuickStop) {
   EXPECT_EQ(drive().state(), DriveState::kSwitchOnDisabled);  // ramp 2 V at 50 V/s: 40 ms
   EXPECT_EQ(emcy_codes(sent_), std::vector<std::uint16_t>{emcy::kHeartbeatError});
   EXPECT_NE(drive().error_register() & error_register::kCommunication, 0);
+}
+
+// The arm simulator sleeps until next_timer_ns() (docs/performance.md): a tick before it has
+// nothing to do, a tick at it does the work.
+TEST_F(HeartbeatConsumerTest, NextTimerIsTheHeartbeatTheConsumerTimeoutOrNowDuringARamp) {
+  enable(2000);  // booted at 0: the next heartbeat is due at 100 ms
+  EXPECT_EQ(drive().next_timer_ns(1 * kMs), 100 * kMs);
+  drive().tick(99 * kMs);
+  EXPECT_TRUE(take().empty());
+  drive().tick(100 * kMs);
+  EXPECT_EQ(take().size(), 1u);
+  EXPECT_EQ(drive().next_timer_ns(100 * kMs), 200 * kMs);
+
+  ASSERT_EQ(download(0x1017, 0, 0, 2, 110 * kMs).type, SdoResponseType::kDownloadAck);
+  EXPECT_EQ(drive().next_timer_ns(110 * kMs), INT64_MAX);  // producer off, consumer not armed
+  ASSERT_EQ(download(0x1016, 1, kConsumeMaster150ms, 4, 110 * kMs).type,
+            SdoResponseType::kDownloadAck);
+  send(encode_heartbeat(kMasterNodeId, NmtState::kOperational), 120 * kMs);
+  EXPECT_EQ(drive().next_timer_ns(121 * kMs), 270 * kMs);  // the consumer timeout
+  drive().tick(269 * kMs);
+  EXPECT_EQ(drive().state(), DriveState::kOperationEnabled);
+
+  drive().tick(270 * kMs);  // timeout: 0x6007 = quick stop, the ramp runs
+  ASSERT_EQ(drive().state(), DriveState::kQuickStopActive);
+  EXPECT_EQ(drive().next_timer_ns(271 * kMs), 271 * kMs);  // every tick has work
 }
 
 struct ReactionCase {

@@ -66,6 +66,12 @@ class SimulatedDrive {
   /// Real-time: no allocation, locks or I/O.
   void tick(std::int64_t now_ns) noexcept;
 
+  /// The earliest time at which tick() has work: the next heartbeat to produce or the
+  /// consumer timeout; `now_ns` while it has work on every call (a boot, a fault reaction, a
+  /// quick-stop ramp); INT64_MAX when nothing is due. A caller may sleep until then.
+  /// Real-time: no allocation, locks or I/O.
+  std::int64_t next_timer_ns(std::int64_t now_ns) const noexcept;
+
   /// Takes a new sample (for 0x6064 and the TPDOs) and checks the position limits and the
   /// over-current time.
   /// Real-time: no allocation, locks or I/O.
