@@ -103,8 +103,8 @@ Result<void> ArmSimNode::configure() {
 
 std::int64_t ArmSimNode::wait_budget_ns(std::int64_t now_ns) const noexcept {
   const std::int64_t timer_ns = core_->next_timer_ns(now_ns);
-  std::int64_t wake_ns = timer_ns > INT64_MAX - kTickInterval_ns ? INT64_MAX
-                                                                 : timer_ns + kTickInterval_ns;
+  std::int64_t wake_ns =
+      timer_ns > INT64_MAX - kTickInterval_ns ? INT64_MAX : timer_ns + kTickInterval_ns;
   wake_ns = std::min(wake_ns, next_injection_ns());
   if (free_running_) {
     wake_ns = std::min(wake_ns, physics_ns_ + period_ns_);
@@ -158,8 +158,7 @@ int ArmSimNode::run() {
     }
     can::ReceivedFrame received;
     const std::int64_t budget_ns = std::min(wait_budget_ns(now), deadline_ns - now);
-    if (bus_->receive(received, std::chrono::nanoseconds(budget_ns)) ==
-        can::BusStatus::kOk) {
+    if (bus_->receive(received, std::chrono::nanoseconds(budget_ns)) == can::BusStatus::kOk) {
       process(received);
       for (int i = 1; i < kMaxFramesPerBurst && !max_cycles_reached(); ++i) {
         if (bus_->receive(received, std::chrono::nanoseconds(0)) != can::BusStatus::kOk) {

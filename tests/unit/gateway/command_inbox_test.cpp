@@ -84,7 +84,6 @@ TEST(CommandInbox, AStrangerNeitherCommandsNorSwitches) {
   EXPECT_EQ(inbox.counters(1).foreign, 1U);
 }
 
-
 // The cycle thread sleeps until the cycle's commands are all in: one wake-up per cycle, not
 // one per joint (docs/performance.md). A rejected or past command wakes nobody.
 TEST(CommandInbox, OnlyTheCommandThatCompletesTheCycleWakesTheCycleThread) {
