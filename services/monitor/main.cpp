@@ -7,6 +7,7 @@
 #include "mrac/service/dds_setup.hpp"
 #include "mrac/service/run_main.hpp"
 #include "mrac/service/signals.hpp"
+#include "mrac/service/stop_wait.hpp"
 
 namespace {
 
@@ -25,6 +26,7 @@ mrac::service::Outcome run(mrac::service::Main& main) {
     return *code;
   }
   mrac::service::install_stop_handlers();
+  mrac::service::block_stop_signals();  // run() takes SIGINT/SIGTERM while it sleeps
   auto participant = mrac::service::make_participant(main.common, "mrac-monitor");
   if (!participant) {
     return mrac::service::failure(participant.error());

@@ -5,15 +5,16 @@
 
 #include <algorithm>
 #include <cstdlib>
-#include <thread>
 
 #include "mrac/common/clock.hpp"
 #include "mrac/msg/wire.hpp"
 #include "mrac/service/signals.hpp"
+#include "mrac/service/stop_wait.hpp"
 
 namespace mrac::monitor {
 namespace {
 
+// --once: how often the view is checked for completeness.
 constexpr auto kPoll = std::chrono::milliseconds(20);
 
 template <class T, class Handler>
@@ -179,7 +180,7 @@ int Monitor::run(std::FILE* out) {
                           std::chrono::duration<double>(options_.discovery_timeout_s);
     while (std::chrono::steady_clock::now() < deadline && !service::stop_requested() &&
            !snapshot().complete()) {
-      std::this_thread::sleep_for(kPoll);
+      service::sleep_until_stop_or(std::chrono::steady_clock::now() + kPoll);
     }
     const View view = snapshot();
     const std::string text =
@@ -214,9 +215,7 @@ int Monitor::run(std::FILE* out) {
     std::fputs(frame.c_str(), out);
     std::fflush(out);
     next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
-    while (std::chrono::steady_clock::now() < next && !service::stop_requested()) {
-      std::this_thread::sleep_for(kPoll);
-    }
+    service::sleep_until_stop_or(next);  // one wake-up per redraw, not one every 20 ms
   }
   return 0;
 }

@@ -6,6 +6,7 @@
 #include "mrac/service/dds_setup.hpp"
 #include "mrac/service/run_main.hpp"
 #include "mrac/service/signals.hpp"
+#include "mrac/service/stop_wait.hpp"
 #include "recorder.hpp"
 
 namespace {
@@ -26,6 +27,7 @@ mrac::service::Outcome run(mrac::service::Main& main) {
   }
   options.out_dir = out_dir;
   mrac::service::install_stop_handlers();
+  mrac::service::block_stop_signals();  // run() takes SIGINT/SIGTERM between its flushes
   auto participant = mrac::service::make_participant(main.common, "mrac-record");
   if (!participant) {
     return mrac::service::failure(participant.error());

@@ -5,15 +5,14 @@
 #include <chrono>
 #include <string>
 #include <system_error>
-#include <thread>
 
 #include "mrac/common/clock.hpp"
 #include "mrac/service/signals.hpp"
+#include "mrac/service/stop_wait.hpp"
 
 namespace mrac::recorder {
 namespace {
 
-constexpr auto kStopPoll = std::chrono::milliseconds(20);
 constexpr auto kStatusInterval = std::chrono::seconds(5);
 constexpr std::size_t kMaxWriterLines = 24;
 
@@ -261,8 +260,13 @@ int Recorder::run() {
       std::chrono::duration<double>(options_.flush_interval_s));
   auto next_flush = std::chrono::steady_clock::now() + interval;
   auto next_status = std::chrono::steady_clock::now() + kStatusInterval;
+  // One wake-up per flush or status line, not one every 20 ms (docs/performance.md); a stop
+  // signal ends the sleep at once.
   while (!service::stop_requested()) {
-    std::this_thread::sleep_for(kStopPoll);
+    service::sleep_until_stop_or(std::min(next_flush, next_status));
+    if (service::stop_requested()) {
+      break;
+    }
     const auto now = std::chrono::steady_clock::now();
     if (now >= next_flush) {
       flush_all();

@@ -29,7 +29,8 @@ class Recorder {
   static Result<std::unique_ptr<Recorder>> create(dds::Participant& participant,
                                                   const RecorderOptions& options);
 
-  /// Flushes every interval until a stop is requested, then stops the readers, flushes the
+  /// Flushes every interval until a stop is requested (sleeping in between: needs
+  /// service::block_stop_signals() in main), then stops the readers, flushes the
   /// rest and logs the counts. Returns 0, or 1 when a sample was dropped or a write failed.
   int run();
 
