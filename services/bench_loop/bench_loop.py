@@ -307,6 +307,27 @@ def stalls(out, rate):
     return found, attributed
 
 
+def can_datagrams(out, cycles):
+    """CAN-ETH datagrams and frames per cycle each way, from the arm simulator's summary line
+    (its counts since it started, bring-up included, divided by the gateway's cycles)."""
+    counts = {}
+    try:
+        with open(os.path.join(out, "logs", "arm_sim.log")) as f:
+            for line in f:
+                if "mrac-arm-sim summary:" in line:
+                    for item in line.split("summary:", 1)[1].split():
+                        key, _, value = item.partition("=")
+                        if value.isdigit():
+                            counts[key] = int(value)
+    except OSError:
+        return {}
+    if not counts or cycles <= 0:
+        return {}
+    per = lambda key: round(counts.get(key, 0) / cycles, 3)
+    return {"gateway_to_sim": {"datagrams": per("datagrams_in"), "frames": per("frames_in")},
+            "sim_to_gateway": {"datagrams": per("datagrams_out"), "frames": per("frames_out")}}
+
+
 def deadline_misses(out):
     last = {}
     for r in read_csv(os.path.join(out, "recording", "ControllerStatus.csv")):
@@ -346,6 +367,7 @@ def bench(args, rate, duration):
         "wakeups_per_cycle": {n: w["wakeups_per_cycle"] for n, w in wake.items()},
         "wakeups_per_cycle_total": round(sum(w["wakeups_per_cycle"] for w in wake.values()), 2),
         "wakeups": wake,
+        "can_per_cycle": can_datagrams(out, gw["cycles"]),
         "load_average": {"before": [round(x, 2) for x in load_before],
                          "after": [round(x, 2) for x in os.getloadavg()]},
         "peak_rss_kb": rss, "recorded_samples": {"JointState": n_states, "JointCommand": n_commands},
@@ -406,6 +428,11 @@ def print_report(r):
         print("  wake-ups per cycle (voluntary + nonvoluntary switches, all threads): " + ", ".join(
             f"{k} {w['wakeups_per_cycle']:.1f}" for k, w in r["wakeups"].items())
               + f"; total {r['wakeups_per_cycle_total']:.1f}")
+    can = r.get("can_per_cycle")
+    if can:
+        print("  CAN-ETH per cycle: " + ", ".join(
+            f"{k.replace('_', ' ')} {v['datagrams']:.2f} datagrams ({v['frames']:.2f} frames)"
+            for k, v in can.items()))
     la = r.get("load_average")
     if la:
         print(f"  load average before / after: {la['before'][0]:.2f} / {la['after'][0]:.2f}")
