@@ -235,8 +235,8 @@ void ArmSimNode::run_sync_cycle(std::int64_t now_ns) noexcept {
   seen_sync_ = true;
   last_sync_ns_ = now_ns;
   // One datagram: what the timers and the frames before SYNC queued (a heartbeat, an SDO
-  // answer), then the TPDOs of all four drives and any EMCY the samples raise (at most 16
-  // frames). Only TPDOs are dropped by --drop-tpdo-percent.
+  // answer), then the TPDOs of all four drives and any EMCY the samples raise (send_batch()
+  // starts a second datagram past 16 frames). Only TPDOs are dropped by --drop-tpdo-percent.
   core_->tick(now_ns);
   core_->sync(now_ns);
   flush(true);
