@@ -12,8 +12,9 @@ namespace mrac::service {
 void block_stop_signals();
 
 /// Sleeps until `deadline` or until a SIGINT/SIGTERM is pending, which becomes
-/// request_stop(). Needs block_stop_signals(): otherwise a signal may run its handler on
-/// another thread and this sleeps to the deadline.
+/// request_stop(). Needs block_stop_signals(): a thread started before it (e.g. the --log-file
+/// copier of tool logging) may still take a signal; its handler then sets the stop flag and
+/// this returns at the deadline, so the stop is only later, never lost.
 void sleep_until_stop_or(std::chrono::steady_clock::time_point deadline);
 
 }  // namespace mrac::service
