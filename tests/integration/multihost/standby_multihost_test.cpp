@@ -49,8 +49,9 @@ std::string standby_deployment(const std::string& dir) {
                   "processes: [joint1, joint3, joint4, planner, recorder, joint2-backup]");
   text = replaced(text, "--stats-json, \"${out}/gateway_stats.json\"]",
                   "--stats-json, \"${out}/gateway_stats.json\", \"${standby_flag}\"]");
-  text = replaced(text, "--following-error-deg, \"${following_error_deg}\"]",
-                  "--following-error-deg, \"${following_error_deg}\", \"${standby_flag}\"]");
+  text = replaced(text, "--following-error-deg, \"${following_error_deg}\", \"${lockstep_flag}\"]",
+                  "--following-error-deg, \"${following_error_deg}\", \"${lockstep_flag}\", "
+                  "\"${standby_flag}\"]");
   text = replaced(text, "  - name: joint2\n", "  - name: joint2\n    standby: true\n");
   const std::string path = dir + "/multihost_standby.yaml";
   std::ofstream(path) << text;
